@@ -1,0 +1,1 @@
+"""ib_solver package."""

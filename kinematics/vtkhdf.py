@@ -1,0 +1,203 @@
+"""VTKHDF (version 2) writers for ParaView: PolyData and ImageData time series.
+
+This is the one place in ``undulate`` that knows the VTKHDF layout; the I/O
+modules of each package call it. Files are written with h5py and read back in
+the tests with VTK's ``vtkHDFReader`` (``SetStep`` selects a time step).
+
+Layout (VTKHDF 2.x specification):
+
+* PolyData: ``/VTKHDF`` with ``NumberOfPoints`` (one entry per step),
+  ``Points`` (all steps stacked, shape ``(sum n_p, 3)``), the topology groups
+  ``Vertices``, ``Lines``, ``Polygons``, ``Strips`` (each with
+  ``NumberOfConnectivityIds``, ``NumberOfCells``, ``Offsets``,
+  ``Connectivity``), ``PointData/<name>``, and ``Steps`` holding
+  ``Values`` (times), ``PointOffsets``, ``CellOffsets`` and
+  ``ConnectivityIdOffsets`` (``(n_steps, 4)``, one column per topology),
+  ``PartOffsets``, ``NumberOfParts`` and ``PointDataOffsets/<name>``.
+  The topology (lines joining consecutive points, or bare vertices) is written
+  once per step so every step is self-contained.
+* ImageData: attributes ``WholeExtent``, ``Origin``, ``Spacing``,
+  ``Direction``; ``PointData/<name>`` shaped ``(n_steps, nz, ny, nx[, 3])``;
+  for a 2D grid the size-1 z axis is dropped (VTK 9.7 rejects it otherwise).
+  ``Steps/PointDataOffsets/<name>`` count *steps*, not values.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+_TOPOLOGIES = ("Vertices", "Lines", "Polygons", "Strips")
+
+
+def _set_header(root: h5py.Group, kind: str) -> None:
+    root.attrs["Version"] = np.array([2, 2], dtype="i8")
+    # VTK expects a fixed-length ASCII string attribute.
+    root.attrs.create("Type", np.bytes_(kind), dtype=h5py.string_dtype("ascii", len(kind)))
+
+
+def write_polydata_series(
+    path: str | Path,
+    times: Sequence[float],
+    points: np.ndarray,
+    point_data: Mapping[str, np.ndarray] | None = None,
+    connect: str = "line",
+) -> Path:
+    """Write a time series of point sets (optionally joined as one polyline).
+
+    Parameters
+    ----------
+    path : output file (``.vtkhdf``).
+    times : shape ``(n_steps,)``, the time of each step (s).
+    points : shape ``(n_steps, n_points, 2 or 3)``; 2D points get ``z = 0``.
+    point_data : name -> array of shape ``(n_steps, n_points)`` or
+        ``(n_steps, n_points, k)``, k in 1..3 (2-vectors padded to 3).
+    connect : ``"line"`` joins the points of each step in order as one
+        polyline (a backbone or a chain of links); ``"vertex"`` writes one
+        vertex cell per point (a cloud of Lagrangian points).
+    """
+    times = np.asarray(times, dtype=float)
+    pts = np.asarray(points, dtype=float)
+    if pts.ndim != 3 or pts.shape[0] != times.size or pts.shape[2] not in (2, 3):
+        raise ValueError(
+            f"points must have shape (n_steps={times.size}, n_points, 2|3), got {pts.shape}"
+        )
+    if connect not in ("line", "vertex"):
+        raise ValueError(f"connect must be 'line' or 'vertex', got {connect!r}")
+    n_steps, n_pts, dim = pts.shape
+    if dim == 2:
+        pts = np.concatenate([pts, np.zeros((n_steps, n_pts, 1))], axis=2)
+
+    if connect == "line":
+        kind_index = 1
+        conn_one = np.arange(n_pts, dtype="i8")
+        offs_one = np.array([0, n_pts], dtype="i8")
+    else:
+        kind_index = 0
+        conn_one = np.arange(n_pts, dtype="i8")
+        offs_one = np.arange(n_pts + 1, dtype="i8")
+    n_cells_one = offs_one.size - 1
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".part")
+    with h5py.File(tmp, "w") as f:
+        root = f.create_group("VTKHDF")
+        _set_header(root, "PolyData")
+        root.create_dataset("NumberOfPoints", data=np.full(n_steps, n_pts, dtype="i8"))
+        root.create_dataset("Points", data=pts.reshape(-1, 3))
+        for k, name in enumerate(_TOPOLOGIES):
+            g = root.create_group(name)
+            if k == kind_index:
+                g.create_dataset("NumberOfConnectivityIds", data=np.full(n_steps, conn_one.size, "i8"))
+                g.create_dataset("NumberOfCells", data=np.full(n_steps, n_cells_one, "i8"))
+                g.create_dataset("Offsets", data=np.tile(offs_one, n_steps))
+                g.create_dataset("Connectivity", data=np.tile(conn_one, n_steps))
+            else:
+                g.create_dataset("NumberOfConnectivityIds", data=np.zeros(n_steps, "i8"))
+                g.create_dataset("NumberOfCells", data=np.zeros(n_steps, "i8"))
+                g.create_dataset("Offsets", data=np.zeros(n_steps, "i8"))
+                g.create_dataset("Connectivity", data=np.zeros(0, "i8"))
+        pd = root.create_group("PointData")
+        steps = root.create_group("Steps")
+        steps.attrs["NSteps"] = n_steps
+        steps.create_dataset("Values", data=times)
+        steps.create_dataset("PartOffsets", data=np.arange(n_steps, dtype="i8"))
+        steps.create_dataset("NumberOfParts", data=np.ones(n_steps, dtype="i8"))
+        steps.create_dataset("PointOffsets", data=np.arange(n_steps, dtype="i8") * n_pts)
+        cell_offs = np.zeros((n_steps, 4), dtype="i8")
+        conn_offs = np.zeros((n_steps, 4), dtype="i8")
+        cell_offs[:, kind_index] = np.arange(n_steps) * n_cells_one
+        conn_offs[:, kind_index] = np.arange(n_steps) * conn_one.size
+        steps.create_dataset("CellOffsets", data=cell_offs)
+        steps.create_dataset("ConnectivityIdOffsets", data=conn_offs)
+        pdo = steps.create_group("PointDataOffsets")
+        for name, arr in (point_data or {}).items():
+            a = np.asarray(arr, dtype=float)
+            if a.shape[:2] != (n_steps, n_pts):
+                raise ValueError(
+                    f"point_data[{name!r}] must start with shape ({n_steps}, {n_pts}), got {a.shape}"
+                )
+            if a.ndim == 3 and a.shape[2] == 2:
+                a = np.concatenate([a, np.zeros((n_steps, n_pts, 1))], axis=2)
+            pd.create_dataset(name, data=a.reshape((n_steps * n_pts,) + a.shape[2:]))
+            pdo.create_dataset(name, data=np.arange(n_steps, dtype="i8") * n_pts)
+    tmp.replace(path)
+    return path
+
+
+def write_imagedata_series(
+    path: str | Path,
+    times: Sequence[float],
+    origin: Sequence[float],
+    spacing: Sequence[float],
+    point_data: Mapping[str, np.ndarray],
+) -> Path:
+    """Write a time series of fields sampled on a uniform grid (as VTK points).
+
+    Parameters
+    ----------
+    times : shape ``(n_steps,)``.
+    origin, spacing : length 2 or 3, the position of sample ``[0, 0(, 0)]`` and
+        the grid spacing (m).
+    point_data : name -> array of shape ``(n_steps, nx, ny[, nz])`` (scalar) or
+        ``(n_steps, nx, ny[, nz], d)`` with ``d == dim`` (vector; 2-vectors are
+        padded to 3). Arrays are given in ``[x, y, z]`` index order and stored
+        in VTK's ``[z, y, x]`` order.
+    """
+    times = np.asarray(times, dtype=float)
+    n_steps = times.size
+    dim = len(origin)
+    if dim not in (2, 3) or len(spacing) != dim:
+        raise ValueError("origin and spacing must both have length 2 or 3")
+    if not point_data:
+        raise ValueError("point_data must hold at least one array")
+    shape = None
+    arrays = {}
+    for name, arr in point_data.items():
+        a = np.asarray(arr, dtype=float)
+        if a.shape[0] != n_steps or a.ndim not in (dim + 1, dim + 2):
+            raise ValueError(f"point_data[{name!r}] has shape {a.shape}, expected (n_steps, *grid[, d])")
+        grid = a.shape[1 : dim + 1]
+        if shape is None:
+            shape = grid
+        elif grid != shape:
+            raise ValueError(f"point_data[{name!r}] grid {grid} differs from {shape}")
+        if a.ndim == dim + 2:
+            if a.shape[-1] == 2:
+                a = np.concatenate([a, np.zeros(a.shape[:-1] + (1,))], axis=-1)
+            axes = (0,) + tuple(range(dim, 0, -1)) + (dim + 1,)
+        else:
+            axes = (0,) + tuple(range(dim, 0, -1))
+        arrays[name] = np.ascontiguousarray(np.transpose(a, axes))
+    extent = []
+    for n in shape:
+        extent += [0, n - 1]
+    if dim == 2:
+        extent += [0, 0]
+    origin3 = list(origin) + [0.0] * (3 - dim)
+    spacing3 = list(spacing) + [1.0] * (3 - dim)
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".part")
+    with h5py.File(tmp, "w") as f:
+        root = f.create_group("VTKHDF")
+        _set_header(root, "ImageData")
+        root.attrs["WholeExtent"] = np.array(extent, dtype="i8")
+        root.attrs["Origin"] = np.array(origin3, dtype=float)
+        root.attrs["Spacing"] = np.array(spacing3, dtype=float)
+        root.attrs["Direction"] = np.eye(3).ravel()
+        pd = root.create_group("PointData")
+        steps = root.create_group("Steps")
+        steps.attrs["NSteps"] = n_steps
+        steps.create_dataset("Values", data=times)
+        pdo = steps.create_group("PointDataOffsets")
+        for name, a in arrays.items():
+            pd.create_dataset(name, data=a)
+            pdo.create_dataset(name, data=np.arange(n_steps, dtype="i8"))
+    tmp.replace(path)
+    return path

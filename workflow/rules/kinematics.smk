@@ -1,0 +1,1 @@
+# kinematics rules: alpha_table, gaits, optimise (filled by the kinematics work)
