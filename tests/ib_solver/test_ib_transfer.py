@@ -1,0 +1,72 @@
+"""Interpolation J and spreading S: adjointness <J u, U>_L = <u, S U>_E and exactness."""
+
+import numpy as np
+import pytest
+
+from ib_solver.grid import Grid
+from ib_solver.transfer import Transfer
+
+
+def _grid(n, L, bc):
+    return Grid(n=tuple(n), lower=(0.0,) * len(n), upper=tuple(L), bc=tuple(bc))
+
+
+CASES = [
+    ((16, 12), (4.0, 3.0), ("periodic", "periodic")),
+    ((16, 12), (4.0, 3.0), ("periodic", "wall")),
+    ((10, 8, 6), (2.5, 2.0, 1.5), ("periodic", "periodic", "periodic")),
+    ((10, 8, 6), (2.5, 2.0, 1.5), ("wall", "periodic", "slip")),
+]
+
+
+@pytest.mark.parametrize("n,L,bc", CASES)
+@pytest.mark.parametrize("kernel", ["IB_4", "IB_3"])
+def test_adjoint(n, L, bc, kernel):
+    rng = np.random.default_rng(1)
+    g = _grid(n, L, bc)
+    T = Transfer(g, kernel)
+    dim = len(n)
+    npts = 57
+    # Points everywhere, including next to bounded ends (stencils cut there) and
+    # outside [0, L) along periodic axes (unwrapped coordinates).
+    X = rng.uniform(-0.5, 1.2, size=(npts, dim)) * np.asarray(L)
+    for a in range(dim):
+        if bc[a] != "periodic":
+            X[:, a] = rng.uniform(0.0, L[a], npts)
+    dV = rng.uniform(0.5, 1.5, npts) * g.dx**dim
+    u = [rng.standard_normal(g.face_shape(d)) for d in range(dim)]
+    U = rng.standard_normal((npts, dim))
+    Ju = T.interpolate(u, X)
+    SU = T.spread(U, X, dV)
+    lhs = float((Ju * U * dV[:, None]).sum())
+    rhs = g.dx**dim * sum(float((u[d] * SU[d]).sum()) for d in range(dim))
+    assert abs(lhs - rhs) <= 1e-13 * (abs(lhs) + abs(rhs) + 1.0)
+    assert abs(lhs) > 1e-6  # the test is not vacuous
+
+
+@pytest.mark.parametrize("kernel", ["IB_4", "IB_3"])
+def test_linear_field_interpolated_exactly(kernel):
+    g = _grid((16, 16), (4.0, 4.0), ("wall", "wall"))
+    T = Transfer(g, kernel)
+    u = []
+    for d in range(2):
+        o = g.face_origin(d)
+        xs = [o[a] + g.dx * np.arange(g.face_shape(d)[a]) for a in range(2)]
+        gx, gy = np.meshgrid(*xs, indexing="ij")
+        u.append(1.0 + 2.0 * gx - 3.0 * gy if d == 0 else -0.5 + gx + gy)
+    X = np.random.default_rng(2).uniform(1.0, 3.0, size=(40, 2))
+    U = T.interpolate(u, X)
+    assert np.allclose(U[:, 0], 1.0 + 2.0 * X[:, 0] - 3.0 * X[:, 1], atol=1e-13)
+    assert np.allclose(U[:, 1], -0.5 + X[:, 0] + X[:, 1], atol=1e-13)
+
+
+def test_spread_conserves_total_force_periodic():
+    g = _grid((12, 10, 8), (3.0, 2.5, 2.0), ("periodic",) * 3)
+    T = Transfer(g, "IB_4")
+    rng = np.random.default_rng(3)
+    X = rng.uniform(0, 2, size=(20, 3))
+    dV = np.full(20, g.dx**3)
+    F = rng.standard_normal((20, 3))
+    f = T.spread(F, X, dV)
+    for d in range(3):
+        assert abs(f[d].sum() * g.dx**3 - (F[:, d] * dV).sum()) < 1e-12
