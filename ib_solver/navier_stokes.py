@@ -1,0 +1,350 @@
+"""Incompressible Navier–Stokes on the MAC grid at constant density.
+
+Equations (SI units): ``rho (du/dt + div(u u)) = -grad p + mu lap u + f``, ``div u = 0``.
+
+Time stepping (our choice; the paper, Bhalla et al. 2013, uses IBAMR and does not state the
+fluid scheme): second-order Adams–Bashforth (AB2, variable step) for the advection term and
+Crank–Nicolson for viscosity, pressure at the half step,
+
+    rho (u^{n+1} - u^n)/dt + rho N^{n+1/2} = -G p^{n+1/2} + (mu/2) L (u^{n+1} + u^n) + f,
+    D u^{n+1} = 0,
+    N^{n+1/2} = (1 + r/2) N^n - (r/2) N^{n-1},   r = dt / dt_prev,
+
+with ``N = div(u u)`` from :mod:`ib_solver.advection`.  The very first step (no history)
+uses ``N^{n+1/2} = N^n`` (one first-order step, global accuracy stays second order).  The
+body force ``f`` is taken as given by the caller (it should be centred at ``t^{n+1/2}``).
+
+* **Fully periodic grids** solve this coupled Stokes system *exactly* in Fourier space: the
+  Helmholtz operator ``H = rho/dt - (mu/2) L`` commutes with ``D`` and ``G``, so
+  ``L p = D r`` and ``u^{n+1} = H^{-1}(r - G p)`` with ``r`` the explicit right-hand side.
+  This equals the pressure-increment projection (Brown, Cortez & Minion 2001) with its
+  pressure update, at the cost of ``dim`` forward and ``dim + 1`` inverse real FFTs.
+* **Non-periodic grids** use the pressure-increment projection method of Brown, Cortez &
+  Minion (2001): a Helmholtz solve for ``u*`` with ``-G p^{n-1/2}`` on the right-hand side
+  and the velocity boundary values, a Poisson solve ``L phi = (rho/dt) D u*`` (homogeneous
+  Neumann at walls and inflow, ``phi = 0`` at the outflow), ``u^{n+1} = u* - (dt/rho) G phi``
+  and ``p^{n+1/2} = p^{n-1/2} + phi - (mu dt / (2 rho)) L phi``; both solves by the geometric
+  multigrid of :mod:`ib_solver.multigrid`.
+
+Conventions: velocity ``u[d]`` on faces (shape ``grid.face_shape(d)``), pressure ``p`` at
+cell centres (shape ``grid.n``), both float64; ``p`` returned by :meth:`INSSolver.advance` is
+``p^{n+1/2}`` [Pa].  Vorticity is returned at cell centres (average of the edge/corner values
+``dv/dx - du/dy`` computed with the MAC differences).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.fft
+
+from ib_solver.advection import SCHEMES, advection_term
+from ib_solver.boundary import pad_velocity
+from ib_solver.grid import Grid
+from ib_solver.operators import G, as3d, divergence, ghost_offsets, momentum_rhs_kernel
+from ib_solver.poisson_fft import FourierSymbols
+from kinematics.validation import (
+    ParameterError,
+    require_choice,
+    require_int,
+    require_nonnegative,
+    require_positive,
+    require_range,
+)
+
+_DUMMY = np.zeros((1, 1, 1))
+
+
+class INSSolver:
+    """Incompressible Navier–Stokes solver on a :class:`~ib_solver.grid.Grid`.
+
+    Parameters
+    ----------
+    grid : Grid
+    rho : float
+        Density [kg/m^3], > 0.
+    mu : float
+        Dynamic viscosity [Pa s], >= 0.
+    advection : str
+        ``"koren"`` (default, limited third-order upwind-biased), ``"upwind3"`` or
+        ``"centered"``; see :mod:`ib_solver.advection`.
+    cfl : float
+        Convective CFL number used by :meth:`stable_dt`, in (0, 1]; default 0.3.
+    viscous_number : float
+        Viscous limit of :meth:`stable_dt`: ``dt <= viscous_number * rho h^2 / (2 dim mu)``
+        (the explicit-diffusion limit; at ``viscous_number = 1`` Crank–Nicolson damps the
+        grid-scale mode completely, beyond it that mode oscillates in sign).  In (0, inf).
+    workers : int
+        Threads for scipy.fft.
+    mg_tol : float
+        Relative residual tolerance of the multigrid solves (non-periodic grids).
+    """
+
+    def __init__(self, grid: Grid, rho: float, mu: float, advection: str = "koren",
+                 cfl: float = 0.3, viscous_number: float = 1.0, workers: int = 2,
+                 mg_tol: float = 1e-10):
+        if not isinstance(grid, Grid):
+            raise ParameterError(f"grid must be an ib_solver.grid.Grid, got {type(grid).__name__}")
+        self.grid = grid
+        self.rho = require_positive("rho", rho)
+        self.mu = require_nonnegative("mu", mu)
+        self.advection = require_choice("advection", advection, tuple(SCHEMES))
+        self.cfl = require_range("cfl", cfl, 0.0, 1.0, lo_open=True)
+        self.viscous_number = require_positive("viscous_number", viscous_number)
+        self.workers = require_int("workers", workers, 1, None)
+        self.mg_tol = require_range("mg_tol", mg_tol, 0.0, 1.0, lo_open=True, hi_open=True)
+        self.dim = grid.dim
+        self.h = grid.dx
+        self._up = None  # padded velocity buffers
+        self._n_now = [np.empty(grid.face_shape(d)) for d in range(self.dim)]
+        self._n_prev = None
+        self._dt_prev = 0.0
+        self.steps = 0
+        if grid.all_periodic:
+            self._sym = FourierSymbols(grid)
+        else:
+            from ib_solver.multigrid import StokesMultigrid  # non-periodic path
+
+            self._mg = StokesMultigrid(grid, tol=self.mg_tol)
+
+    # ------------------------------------------------------------------ state
+    def state_dict(self) -> dict:
+        """Every piece of solver state the next :meth:`advance` uses (copies).
+
+        Returns
+        -------
+        dict
+            ``{"n_prev": list of arrays or None, "dt_prev": float, "steps": int}``;
+            ``n_prev`` is the advection term ``N^n`` of the last step [m/s^2].
+        """
+        return {
+            "n_prev": None if self._n_prev is None else [a.copy() for a in self._n_prev],
+            "dt_prev": float(self._dt_prev),
+            "steps": int(self.steps),
+        }
+
+    def from_state_dict(self, state: dict) -> INSSolver:
+        """Restore the state written by :meth:`state_dict` (in place); returns ``self``."""
+        npv = state["n_prev"]
+        if npv is None:
+            self._n_prev = None
+        else:
+            if len(npv) != self.dim:
+                raise ParameterError(f"state n_prev must have {self.dim} components")
+            self._n_prev = []
+            for d in range(self.dim):
+                a = np.array(npv[d], dtype=float, order="C", copy=True)
+                if a.shape != self.grid.face_shape(d):
+                    raise ParameterError(
+                        f"state n_prev[{d}] must have shape {self.grid.face_shape(d)}, "
+                        f"got {a.shape}")
+                self._n_prev.append(a)
+        self._dt_prev = float(state["dt_prev"])
+        self.steps = int(state["steps"])
+        return self
+
+    load_state_dict = from_state_dict
+
+    # ------------------------------------------------------------------ helpers
+    def _check_velocity(self, u, name="u"):
+        if len(u) != self.dim:
+            raise ParameterError(f"{name} must have {self.dim} components, got {len(u)}")
+        for d in range(self.dim):
+            if u[d].shape != self.grid.face_shape(d):
+                raise ParameterError(
+                    f"{name}[{d}] must have shape {self.grid.face_shape(d)}, got {u[d].shape}")
+
+    def _pad(self, u):
+        self._up = pad_velocity(self.grid, u, self._up)
+        return self._up
+
+    # ------------------------------------------------------------------ time step
+    def stable_dt(self, u) -> float:
+        """Largest time step [s] allowed by the CFL number and the viscous limit.
+
+        ``dt = min(cfl * h / sum_d max|u_d|, viscous_number * rho h^2 / (2 dim mu))``.
+        """
+        self._check_velocity(u)
+        s = sum(float(np.max(np.abs(a))) for a in u) / self.h
+        if self.grid.bc[0] == "inflow-outflow":
+            s = max(s, abs(self.grid.inflow) / self.h)
+        dt_adv = self.cfl / s if s > 0.0 else np.inf
+        dt_vis = (self.viscous_number * self.rho * self.h**2 / (2 * self.dim * self.mu)
+                  if self.mu > 0.0 else np.inf)
+        dt = min(dt_adv, dt_vis)
+        if not np.isfinite(dt):
+            raise ParameterError("stable_dt: fluid at rest and inviscid, no time-step limit")
+        return float(dt)
+
+    def advance(self, u, p, dt: float, force=None):
+        """Advance the velocity by one step ``dt`` [s].
+
+        Parameters
+        ----------
+        u : sequence of ndarray
+            Velocity at ``t^n`` [m/s], component ``d`` of shape ``grid.face_shape(d)``.
+        p : ndarray, shape ``grid.n``
+            Pressure ``p^{n-1/2}`` [Pa] (used by the non-periodic projection; the periodic
+            coupled solve does not need it).
+        dt : float
+            Time step [s], > 0.
+        force : sequence of ndarray or None
+            Body-force density on the faces [N/m^3], same layout as ``u``.
+
+        Returns
+        -------
+        u_new : list of ndarray
+            Velocity at ``t^{n+1}``, discretely divergence-free.
+        p_new : ndarray
+            Pressure ``p^{n+1/2}`` [Pa].
+        """
+        dt = require_positive("dt", dt)
+        self._check_velocity(u)
+        if force is not None:
+            self._check_velocity(force, "force")
+        if p is not None and np.shape(p) != self.grid.n:
+            raise ParameterError(f"p must have shape {self.grid.n}, got {np.shape(p)}")
+        dim, rho, mu, h = self.dim, self.rho, self.mu, self.h
+        up = self._pad(u)
+        advection_term(up, self.advection, h, out=self._n_now)
+        if self._n_prev is None:
+            c_now, c_old = -rho, 0.0
+        else:
+            r = dt / self._dt_prev
+            c_now, c_old = -rho * (1.0 + 0.5 * r), rho * 0.5 * r
+        g, gz = ghost_offsets(dim)
+        rhs = []
+        for d in range(dim):
+            out = np.empty(self.grid.face_shape(d))
+            nold = _DUMMY if self._n_prev is None else as3d(self._n_prev[d])
+            fd = _DUMMY if force is None else as3d(np.ascontiguousarray(force[d], dtype=float))
+            momentum_rhs_kernel(as3d(up[d]), as3d(out), h, dim, g, gz, rho / dt, 0.5 * mu,
+                                as3d(self._n_now[d]), c_now, nold, c_old, fd,
+                                force is not None)
+            rhs.append(out)
+        if self.grid.all_periodic:
+            u_new, p_new = self._solve_periodic(rhs, dt)
+        else:
+            u_new, p_new = self._mg.solve_step(rhs, p, dt, rho, mu)
+        # rotate history buffers
+        if self._n_prev is None:
+            self._n_prev = [np.empty_like(a) for a in self._n_now]
+        self._n_prev, self._n_now = self._n_now, self._n_prev
+        self._dt_prev = dt
+        self.steps += 1
+        return u_new, p_new
+
+    def _solve_periodic(self, rhs, dt):
+        sym = self._sym
+        w = self.workers
+        H = self.rho / dt - 0.5 * self.mu * sym.lam
+        rh = [scipy.fft.rfftn(r, workers=w) for r in rhs]
+        dh = sym.div[0] * rh[0]
+        for d in range(1, self.dim):
+            dh += sym.div[d] * rh[d]
+        lam = sym.lam.copy()
+        lam.flat[0] = 1.0
+        ph = dh / lam
+        ph.flat[0] = 0.0
+        u_new = []
+        for d in range(self.dim):
+            rh[d] -= sym.grad[d] * ph
+            rh[d] /= H
+            u_new.append(scipy.fft.irfftn(rh[d], s=sym.shape, workers=w))
+        p_new = scipy.fft.irfftn(ph, s=sym.shape, workers=w)
+        return u_new, p_new
+
+    # ------------------------------------------------------------------ projection
+    def project(self, u):
+        """Project ``u`` onto discretely divergence-free fields.
+
+        Solves ``L phi = D u`` (zero mean on periodic grids; homogeneous Neumann at walls
+        and inflow, ``phi = 0`` at the outflow) and returns ``(u - G phi, phi)``; ``phi`` has
+        units [m^2/s] (multiply by ``rho/dt`` for a pressure).  Boundary velocities of ``u``
+        are kept on walls/inflow.
+        """
+        self._check_velocity(u)
+        if self.grid.all_periodic:
+            sym = self._sym
+            w = self.workers
+            uh = [scipy.fft.rfftn(a, workers=w) for a in u]
+            dh = sym.div[0] * uh[0]
+            for d in range(1, self.dim):
+                dh += sym.div[d] * uh[d]
+            lam = sym.lam.copy()
+            lam.flat[0] = 1.0
+            ph = dh / lam
+            ph.flat[0] = 0.0
+            out = [scipy.fft.irfftn(uh[d] - sym.grad[d] * ph, s=sym.shape, workers=w)
+                   for d in range(self.dim)]
+            return out, scipy.fft.irfftn(ph, s=sym.shape, workers=w)
+        return self._mg.project(u)
+
+    # ------------------------------------------------------------------ diagnostics
+    def divergence(self, u) -> np.ndarray:
+        """MAC divergence [1/s] at cell centres, shape ``grid.n``."""
+        self._check_velocity(u)
+        return divergence(u, self.h)
+
+    def _curl_cell(self, up, a, b):
+        """Cell-centred ``d u_b/d x_a - d u_a/d x_b`` from padded ``up``."""
+        n = self.grid.n
+        h = self.h
+
+        def sl(comp, shift_a, shift_b):
+            idx = []
+            for ax in range(self.dim):
+                if ax == a:
+                    idx.append(slice(G - 1 + shift_a, G + n[ax] + shift_a))
+                elif ax == b:
+                    idx.append(slice(G - 1 + shift_b, G + n[ax] + shift_b))
+                else:
+                    idx.append(slice(G, G + n[ax]))
+            return up[comp][tuple(idx)]
+
+        # edge values at edge indices 0..n along a and b
+        w = (sl(b, 1, 1) - sl(b, 0, 1) - sl(a, 1, 1) + sl(a, 1, 0)) / h
+        ia0 = [slice(None)] * self.dim
+        ia1 = [slice(None)] * self.dim
+        ia0[a], ia1[a] = slice(0, -1), slice(1, None)
+        w = 0.5 * (w[tuple(ia0)] + w[tuple(ia1)])
+        ib0 = [slice(None)] * self.dim
+        ib1 = [slice(None)] * self.dim
+        ib0[b], ib1[b] = slice(0, -1), slice(1, None)
+        return 0.5 * (w[tuple(ib0)] + w[tuple(ib1)])
+
+    def vorticity(self, u):
+        """Vorticity [1/s] at cell centres.
+
+        Returns ``omega_z`` (shape ``grid.n``) in 2-D and ``(omega_x, omega_y, omega_z)`` in
+        3-D: the MAC curl on cell corners (2-D) or edges (3-D), with wall ghost values from
+        :mod:`ib_solver.boundary`, averaged to the cell centres.
+        """
+        self._check_velocity(u)
+        up = pad_velocity(self.grid, u)
+        if self.dim == 2:
+            return self._curl_cell(up, 0, 1)
+        return (self._curl_cell(up, 1, 2), self._curl_cell(up, 2, 0), self._curl_cell(up, 0, 1))
+
+    def kinetic_energy(self, u) -> float:
+        """Kinetic energy ``(rho/2) sum_d sum u_d^2 dV`` [J] (boundary faces weighted 1/2)."""
+        self._check_velocity(u)
+        e = 0.0
+        for d in range(self.dim):
+            s = float(np.sum(u[d] ** 2))
+            if self.grid.bc[d] != "periodic":
+                idx0 = [slice(None)] * self.dim
+                idx1 = [slice(None)] * self.dim
+                idx0[d], idx1[d] = 0, -1
+                s -= 0.5 * (float(np.sum(u[d][tuple(idx0)] ** 2))
+                            + float(np.sum(u[d][tuple(idx1)] ** 2)))
+            e += s
+        return 0.5 * self.rho * e * self.grid.cell_volume
+
+    def enstrophy(self, u) -> float:
+        """Enstrophy ``(1/2) sum |omega|^2 dV`` [m^dim / s^2] from the cell-centred vorticity."""
+        w = self.vorticity(u)
+        if self.dim == 2:
+            s = float(np.sum(w**2))
+        else:
+            s = sum(float(np.sum(c**2)) for c in w)
+        return 0.5 * s * self.grid.cell_volume

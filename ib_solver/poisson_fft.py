@@ -1,0 +1,110 @@
+"""Fast-transform solvers for the periodic MAC grid (scipy.fft, real transforms).
+
+On a fully periodic uniform grid the second-order operators of :mod:`ib_solver.operators`
+are diagonal in the discrete Fourier basis.  With ``theta_a = 2 pi m_a / n_a``:
+
+* Laplacian (any staggering): ``lambda = sum_a (2 cos theta_a - 2) / h**2 <= 0``;
+* divergence (faces -> cells), axis ``a``: ``(exp(i theta_a) - 1) / h``;
+* gradient (cells -> faces), axis ``a``: ``(1 - exp(-i theta_a)) / h``,
+
+and their product is ``lambda`` exactly.  :class:`FFTPoisson` solves the Helmholtz problem
+``(alpha - beta L) q = f`` (``alpha >= 0``, ``beta > 0``; ``alpha = 0``: Poisson, whose
+zero-mean solution is returned) in ``O(N log N)``.  Transforms use ``scipy.fft.rfftn`` with
+``workers`` threads over the whole array.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.fft
+
+from ib_solver.grid import Grid
+from kinematics.validation import ParameterError, require_nonnegative, require_positive
+
+
+class FourierSymbols:
+    """Broadcastable Fourier symbols of the MAC operators on a periodic grid.
+
+    Attributes
+    ----------
+    lam : ndarray
+        Laplacian symbol on the rfft half-spectrum, shape ``n[:-1] + (n[-1]//2 + 1,)``
+        [1/m^2].
+    div : list of ndarray
+        Per-axis divergence symbols (broadcastable) [1/m].
+    grad : list of ndarray
+        Per-axis gradient symbols (broadcastable) [1/m].
+    """
+
+    def __init__(self, grid: Grid):
+        if not grid.all_periodic:
+            raise ParameterError(f"Fourier solvers need bc periodic on every axis, got {grid.bc}")
+        h = grid.dx
+        dim = grid.dim
+        self.shape = tuple(grid.n)
+        self.hshape = self.shape[:-1] + (self.shape[-1] // 2 + 1,)
+        self.div = []
+        self.grad = []
+        lam = np.zeros(self.hshape)
+        for a in range(dim):
+            m = self.hshape[a]
+            if a == dim - 1:
+                k = np.arange(m)
+            else:
+                k = np.fft.fftfreq(self.shape[a]) * self.shape[a]
+            theta = 2.0 * np.pi * k / self.shape[a]
+            bshape = [1] * dim
+            bshape[a] = m
+            e = np.exp(1j * theta).reshape(bshape)
+            self.div.append((e - 1.0) / h)
+            self.grad.append((1.0 - np.conj(e)) / h)
+            lam = lam + ((2.0 * np.cos(theta) - 2.0) / h**2).reshape(bshape)
+        self.lam = lam
+
+
+class FFTPoisson:
+    """Periodic Helmholtz/Poisson solver ``(alpha - beta L) q = f``.
+
+    Parameters
+    ----------
+    grid : Grid
+        Fully periodic grid.  Any array of shape ``grid.n`` can be solved for (cell- or
+        face-centred: on a periodic grid the Laplacian symbol is the same).
+    workers : int
+        Threads for scipy.fft.
+    """
+
+    def __init__(self, grid: Grid, workers: int = 2):
+        self.grid = grid
+        self.sym = FourierSymbols(grid)
+        self.workers = int(workers)
+
+    def solve(self, f: np.ndarray, alpha: float = 0.0, beta: float = 1.0) -> np.ndarray:
+        """Return ``q`` with ``(alpha - beta L) q = f``.
+
+        Parameters
+        ----------
+        f : ndarray, shape ``grid.n``
+            Right-hand side.  For ``alpha == 0`` its mean is removed (solvability) and the
+            zero-mean solution returned.
+        alpha : float
+            Non-negative shift (e.g. ``rho / dt``).
+        beta : float
+            Positive diffusion coefficient (``beta = -1`` is not allowed; use ``L q = f`` as
+            ``alpha = 0, beta = 1`` with ``-f``).
+        """
+        alpha = require_nonnegative("alpha", alpha)
+        beta = require_positive("beta", beta)
+        if f.shape != self.sym.shape:
+            raise ParameterError(f"f must have shape {self.sym.shape}, got {f.shape}")
+        fh = scipy.fft.rfftn(f, workers=self.workers)
+        den = alpha - beta * self.sym.lam
+        if alpha == 0.0:
+            den.flat[0] = 1.0
+            fh.flat[0] = 0.0
+        fh /= den
+        return scipy.fft.irfftn(fh, s=self.sym.shape, workers=self.workers)
+
+    def solve_poisson(self, f: np.ndarray) -> np.ndarray:
+        """Return the zero-mean ``q`` with ``L q = f`` (mean of ``f`` removed)."""
+        return -self.solve(f, 0.0, 1.0)

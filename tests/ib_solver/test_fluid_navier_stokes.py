@@ -1,0 +1,210 @@
+"""Navier–Stokes solver on periodic grids: Taylor–Green decay (order in space and time),
+discrete divergence, projection, restart state and diagnostics."""
+
+import numpy as np
+import pytest
+
+from ib_solver.grid import Grid
+from ib_solver.navier_stokes import INSSolver
+from kinematics.validation import ParameterError
+
+L = 2.0 * np.pi
+
+
+def tg2d(g, t, nu):
+    X, Y = g.face_mesh(0)
+    X1, Y1 = g.face_mesh(1)
+    f = np.exp(-2.0 * nu * t)
+    return [np.sin(X) * np.cos(Y) * f, -np.cos(X1) * np.sin(Y1) * f]
+
+
+def tg3d(g, t, nu):
+    """3-D Taylor–Green field (exact only at t = 0; used for kinematics and time order)."""
+    X, Y, Z = g.face_mesh(0)
+    X1, Y1, Z1 = g.face_mesh(1)
+    f = np.exp(-3.0 * nu * t)
+    return [np.sin(X) * np.cos(Y) * np.cos(Z) * f,
+            -np.cos(X1) * np.sin(Y1) * np.cos(Z1) * f,
+            np.zeros(g.face_shape(2))]
+
+
+def abc3d(g, t, nu, A=1.0, B=0.7, C=0.5):
+    """Arnold–Beltrami–Childress flow: curl u = u, an exact NS solution decaying as e^{-nu t}."""
+    f = np.exp(-nu * t)
+    X, Y, Z = g.face_mesh(0)
+    u = (A * np.sin(Z) + C * np.cos(Y)) * f
+    X, Y, Z = g.face_mesh(1)
+    v = (B * np.sin(X) + A * np.cos(Z)) * f
+    X, Y, Z = g.face_mesh(2)
+    w = (C * np.sin(Y) + B * np.cos(X)) * f
+    return [u, v, w]
+
+
+def run_exact(n, dim, scheme, nu, T, cfl, umax=1.0):
+    """Run the exact solution (2-D Taylor–Green / 3-D ABC) to T; dt = T / ceil(T/(cfl h/umax))."""
+    g = Grid((n,) * dim, (0.0,) * dim, (L,) * dim, ("periodic",) * dim)
+    exact = tg2d if dim == 2 else abc3d
+    s = INSSolver(g, 1.0, nu, advection=scheme)
+    u = exact(g, 0.0, nu)
+    p = g.zeros_cell()
+    nst = int(np.ceil(T / (cfl * g.dx / umax)))
+    dt = T / nst
+    for _ in range(nst):
+        u, p = s.advance(u, p, dt)
+    ue = exact(g, T, nu)
+    err = max(float(np.max(np.abs(u[d] - ue[d]))) for d in range(dim))
+    return err, float(np.max(np.abs(s.divergence(u)))), u
+
+
+@pytest.mark.parametrize("scheme, nu", [("centered", 0.05), ("upwind3", 1.0), ("koren", 1.0)])
+def test_taylor_green_2d_second_order_space_time(scheme, nu):
+    """dt proportional to h (CFL 0.3): max error vs the exact decaying vortex is O(h^2)."""
+    e = [run_exact(n, 2, scheme, nu, 1.0, 0.3)[0] for n in (32, 64)]
+    order = np.log2(e[0] / e[1])
+    assert e[1] < 1e-3
+    assert order > 1.9, (e, order)
+
+
+def test_upwind_dissipation_is_third_order_2d():
+    """The upwind3 solution differs from the centred one by O(h^3) (its dissipation), so at
+    small viscosity its error tends to the centred O(h^2) error; pre-asymptotically the two
+    partly cancel, which is why the upwind TG test above uses nu = 1."""
+    d = []
+    for n in (32, 64):
+        a = run_exact(n, 2, "upwind3", 0.05, 0.5, 0.3)[2]
+        b = run_exact(n, 2, "centered", 0.05, 0.5, 0.3)[2]
+        d.append(max(float(np.max(np.abs(a[k] - b[k]))) for k in range(2)))
+    assert np.log2(d[0] / d[1]) > 2.8, d
+
+
+def test_abc_flow_3d_second_order_space_time():
+    res = [run_exact(n, 3, "centered", 0.1, 0.5, 0.3, umax=2.2) for n in (16, 32)]
+    e = [r[0] for r in res]
+    order = np.log2(e[0] / e[1])
+    assert order > 1.9, (e, order)
+    assert res[1][1] < 1e-11  # divergence-free to round-off
+
+
+def test_abc_flow_3d_upwind_converges():
+    res = [run_exact(n, 3, "upwind3", 0.1, 0.5, 0.3, umax=2.2) for n in (16, 32)]
+    e = [r[0] for r in res]
+    assert e[1] < 2e-4 and np.log2(e[0] / e[1]) > 1.9, e
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_time_order_fixed_grid(dim):
+    """Fixed grid, dt halved: successive differences shrink by 4 (AB2/CN second order)."""
+    n = 32 if dim == 2 else 12
+    g = Grid((n,) * dim, (0.0,) * dim, (L,) * dim, ("periodic",) * dim)
+    T, nu = 0.8, 0.05
+    res = []
+    for dt in (0.1, 0.05, 0.025, 0.0125):
+        s = INSSolver(g, 1.0, nu, advection="upwind3")
+        u = tg2d(g, 0, nu) if dim == 2 else tg3d(g, 0, nu)
+        # a shear perturbation makes the flow genuinely unsteady and nonlinear
+        u[0] = u[0] + 0.3 * np.sin(g.face_mesh(0)[1])
+        u[1] = u[1] + 0.2 * np.sin(g.face_mesh(1)[0])
+        p = g.zeros_cell()
+        for _ in range(int(round(T / dt))):
+            u, p = s.advance(u, p, dt)
+        res.append(u)
+    diffs = [max(float(np.max(np.abs(res[i][d] - res[i + 1][d]))) for d in range(dim))
+             for i in range(3)]
+    order = np.log2(diffs[1] / diffs[2])
+    assert order > 1.85, (diffs, order)
+
+
+def test_projection_divergence_free_and_idempotent():
+    rng = np.random.default_rng(1)
+    for dim in (2, 3):
+        n = (16, 8, 8)[:dim] if dim == 3 else (16, 8)
+        g = Grid(n, (0.0,) * dim, tuple(m * 0.1 for m in n), ("periodic",) * dim)
+        s = INSSolver(g, 1000.0, 1e-3)
+        u = [rng.standard_normal(g.face_shape(d)) for d in range(dim)]
+        assert np.max(np.abs(s.divergence(u))) > 1.0
+        w, phi = s.project(u)
+        assert np.max(np.abs(s.divergence(w))) < 1e-10
+        w2, _ = s.project(w)
+        assert max(np.max(np.abs(w2[d] - w[d])) for d in range(dim)) < 1e-12
+        # u - w is a discrete gradient of phi
+        gx = (phi - np.roll(phi, 1, axis=0)) / g.dx
+        assert np.max(np.abs(u[0] - w[0] - gx)) < 1e-10
+
+
+def test_restart_bit_for_bit():
+    g = Grid((16, 16), (0.0, 0.0), (L, L), ("periodic", "periodic"))
+    u = tg2d(g, 0.0, 0.01)
+    u[0] = u[0] + 0.2 * np.cos(g.face_mesh(0)[1])
+    p = g.zeros_cell()
+    a = INSSolver(g, 1.0, 0.01)
+    for _ in range(3):
+        u, p = a.advance(u, p, 0.05)
+    state = a.state_dict()
+    ua, pa = u, p
+    for _ in range(3):
+        ua, pa = a.advance(ua, pa, 0.04)
+    b = INSSolver(g, 1.0, 0.01).from_state_dict(state)
+    ub, pb = u, p
+    for _ in range(3):
+        ub, pb = b.advance(ub, pb, 0.04)
+    assert all(np.array_equal(ua[d], ub[d]) for d in range(2))
+    assert np.array_equal(pa, pb)
+    # without the history the result differs (the state matters)
+    c = INSSolver(g, 1.0, 0.01)
+    uc, pc = c.advance(u, p, 0.04)
+    assert not np.array_equal(uc[0], INSSolver(g, 1.0, 0.01).from_state_dict(state).advance(
+        u, p, 0.04)[0][0])
+
+
+def test_diagnostics_taylor_green():
+    nu = 0.0
+    n = 64
+    g = Grid((n, n), (0.0, 0.0), (L, L), ("periodic", "periodic"))
+    s = INSSolver(g, 2.0, nu)
+    u = tg2d(g, 0.0, nu)
+    # exact: KE = rho/2 * int(sin^2 cos^2 + cos^2 sin^2) = rho/2 * 2 * pi^2 = 2 pi^2 (rho = 2)
+    assert s.kinetic_energy(u) == pytest.approx(2.0 * np.pi**2, rel=1e-12)
+    w = s.vorticity(u)
+    Xc, Yc = g.cell_mesh()
+    wex = 2.0 * np.sin(Xc) * np.sin(Yc)  # dv/dx - du/dy
+    assert np.max(np.abs(w - wex)) < 3.0 * (g.dx**2)
+    # enstrophy 1/2 int w^2 = 1/2 * 4 * pi^2 = 2 pi^2
+    assert s.enstrophy(u) == pytest.approx(2.0 * np.pi**2, rel=1e-2)
+    assert s.stable_dt(u) == pytest.approx(0.3 * g.dx / 2.0, rel=3e-3)
+
+
+def test_vorticity_3d_and_stable_dt_viscous():
+    n = 16
+    g = Grid((n,) * 3, (0.0,) * 3, (L,) * 3, ("periodic",) * 3)
+    s = INSSolver(g, 1.0, 10.0)
+    u = tg3d(g, 0.0, 0.0)
+    wx, wy, wz = s.vorticity(u)
+    X, Y, Z = g.cell_mesh()
+    # curl of TG3D: wx = -cos x sin y sin z, wy = -sin x cos y sin z, wz = 2 sin x sin y cos z
+    tol = 3.0 * g.dx**2
+    assert np.max(np.abs(wx + np.cos(X) * np.sin(Y) * np.sin(Z))) < tol
+    assert np.max(np.abs(wy + np.sin(X) * np.cos(Y) * np.sin(Z))) < tol
+    assert np.max(np.abs(wz - 2 * np.sin(X) * np.sin(Y) * np.cos(Z))) < tol
+    assert s.stable_dt(u) == pytest.approx(g.dx**2 / 60.0, rel=1e-12)
+
+
+@pytest.mark.parametrize("kw, name", [({"mu": -1.0}, "mu"), ({"rho": 0.0}, "rho"),
+                                      ({"cfl": 1.5}, "cfl"), ({"advection": "weno9"}, "advection"),
+                                      ({"viscous_number": 0.0}, "viscous_number")])
+def test_solver_rejects_bad_parameters(kw, name):
+    g = Grid((8, 8), (0.0, 0.0), (1.0, 1.0), ("periodic", "periodic"))
+    args = {"rho": 1.0, "mu": 0.1} | kw
+    with pytest.raises(ParameterError, match=name):
+        INSSolver(g, **args)
+
+
+def test_advance_rejects_bad_shapes_and_dt():
+    g = Grid((8, 8), (0.0, 0.0), (1.0, 1.0), ("periodic", "periodic"))
+    s = INSSolver(g, 1.0, 0.1)
+    u = g.zeros_velocity()
+    with pytest.raises(ParameterError, match="dt"):
+        s.advance(u, g.zeros_cell(), -1.0)
+    with pytest.raises(ParameterError, match=r"u\[1\]"):
+        s.advance([u[0], np.zeros((8, 9))], g.zeros_cell(), 0.1)
+    with pytest.raises(ParameterError, match="force"):
+        s.advance(u, g.zeros_cell(), 0.1, force=[u[0]])
