@@ -1,0 +1,82 @@
+"""Advection operator: observed order on a smooth field, boundedness of the limited scheme."""
+
+import numpy as np
+import pytest
+
+from ib_solver.advection import advection_term
+from ib_solver.boundary import pad_velocity
+from ib_solver.grid import Grid
+
+L = 2.0 * np.pi
+
+
+def smooth_errors(n, scheme, dim):
+    """N_0 vs the exact (u . grad) u_x for a divergence-free field with a mean flow."""
+    g = Grid((n,) * dim, (0.0,) * dim, (L,) * dim, ("periodic",) * dim)
+    if dim == 2:
+        X, Y = g.face_mesh(0)
+        X1, Y1 = g.face_mesh(1)
+        U = [np.sin(X) * np.cos(Y) + 0.5, -np.cos(X1) * np.sin(Y1) + 0.3]
+        u, v = U[0], -np.cos(X) * np.sin(Y) + 0.3
+        ex = u * np.cos(X) * np.cos(Y) - v * np.sin(X) * np.sin(Y)
+    else:
+        # ABC flow (A, B, C) = (1, 0.7, 0.5): (u . grad) u = grad |u|^2 / 2 since curl u = u
+        X, Y, Z = g.face_mesh(0)
+        U = []
+        for d in range(3):
+            X, Y, Z = g.face_mesh(d)
+            U.append([np.sin(Z) + 0.5 * np.cos(Y), 0.7 * np.sin(X) + np.cos(Z),
+                      0.5 * np.sin(Y) + 0.7 * np.cos(X)][d])
+        X, Y, Z = g.face_mesh(0)
+        u = np.sin(Z) + 0.5 * np.cos(Y)
+        v = 0.7 * np.sin(X) + np.cos(Z)
+        w = 0.5 * np.sin(Y) + 0.7 * np.cos(X)
+        ex = -v * 0.5 * np.sin(Y) + w * np.cos(Z)
+    N = advection_term(pad_velocity(g, U), scheme, g.dx)
+    e = N[0] - ex
+    return float(np.max(np.abs(e))), float(np.mean(np.abs(e)))
+
+
+@pytest.mark.parametrize("scheme", ["centered", "upwind3"])
+@pytest.mark.parametrize("dim", [2, 3])
+def test_smooth_order_two_max_norm(scheme, dim):
+    ns = (64, 128) if dim == 2 else (16, 32)
+    e = [smooth_errors(n, scheme, dim)[0] for n in ns]
+    assert np.log2(e[0] / e[1]) > 1.9, e
+
+
+def test_koren_orders():
+    """TVD limiting clips smooth extrema: first order in max norm, second in L1."""
+    e = [smooth_errors(n, "koren", 2) for n in (64, 128)]
+    assert np.log2(e[0][0] / e[1][0]) > 0.9
+    assert np.log2(e[0][1] / e[1][1]) > 1.85
+
+
+def pulse_run(scheme, steps=200, cfl=0.4, n=64):
+    """Linear advection of a square pulse: u_y = f(x) carried by u_x = 1, forward Euler."""
+    g = Grid((n, 8), (0.0, 0.0), (1.0, 8.0 / n), ("periodic",) * 2)
+    u0 = np.ones(g.face_shape(0))
+    X1, _ = g.face_mesh(1)
+    q = ((X1 > 0.2) & (X1 < 0.45)).astype(float)
+    dt = cfl * g.dx
+    up = None
+    for _ in range(steps):
+        up = pad_velocity(g, [u0, q], up)
+        N = advection_term(up, scheme, g.dx)
+        q = q - dt * N[1]
+    return q
+
+
+def test_koren_bounded_no_new_extrema():
+    q = pulse_run("koren")
+    assert q.min() >= -1e-12 and q.max() <= 1.0 + 1e-12
+    # the pulse is still there (not smeared flat) and mass is conserved
+    assert q.max() > 0.9
+    assert q.sum() == pytest.approx(16.0 * 8, rel=1e-12)
+
+
+def test_unlimited_schemes_overshoot():
+    """The same test fails for the unlimited reconstructions (the test can discriminate)."""
+    for scheme in ("upwind3", "centered"):
+        q = pulse_run(scheme, steps=60)
+        assert q.max() > 1.01 or q.min() < -0.01
