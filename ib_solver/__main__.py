@@ -1,0 +1,62 @@
+"""Command line: ``python -m ib_solver run (--config case.yaml | --case NAME) [--set k=v ...]``.
+
+``--json`` prints exactly one JSON object (the run summary, or ``{"error": ...}``)
+on stdout; the progress bar goes to stderr.  ``python -m ib_solver cases``
+lists the shipped cases.  Exit status 0 on success, 2 on a refused
+configuration, 3 when the run blew up.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from kinematics.cli_output import emit, fail
+from kinematics.validation import ParameterError
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m ib_solver", description=__doc__)
+    sub = ap.add_subparsers(dest="command", required=True)
+    r = sub.add_parser("run", help="run a case")
+    src = r.add_mutually_exclusive_group(required=True)
+    src.add_argument("--config", help="YAML case file (sections of ib_solver.config)")
+    src.add_argument("--case", help="a shipped case name (see `cases`)")
+    r.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                   help="override a (dotted) key, e.g. resolution=32 or time.t_end=5")
+    r.add_argument("--out", default=None, help="output folder (default: no files)")
+    r.add_argument("--restart", action="store_true",
+                   help="resume from OUT/checkpoint.h5 when it exists")
+    r.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    c = sub.add_parser("cases", help="list shipped cases")
+    c.add_argument("--json", action="store_true")
+    args = ap.parse_args(argv)
+
+    from ib_solver import io
+    from ib_solver.cases import CASES, get_case
+    from ib_solver.config import DEFAULTS, apply_set, merge
+
+    if args.command == "cases":
+        emit({"cases": sorted(CASES)}, args.json, text="\n".join(sorted(CASES)))
+        return 0
+    try:
+        over = io.read_yaml(args.config) if args.config else get_case(args.case)
+        cfg = merge(DEFAULTS, over)
+        for a in args.set:
+            cfg = apply_set(cfg, a)
+        from ib_solver.integrator import SimulationBlowUp
+        from ib_solver.simulation import Simulation
+
+        sim = Simulation(cfg, outdir=args.out, restart=args.restart)
+    except (ParameterError, FileNotFoundError, ValueError) as e:
+        return fail(str(e), args.json)
+    try:
+        summary = sim.run(progress=True)
+    except SimulationBlowUp as e:
+        return fail(str(e), args.json, code=3)
+    emit(summary, args.json)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

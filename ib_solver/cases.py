@@ -1,0 +1,95 @@
+"""Validation cases shipped by name (``python -m ib_solver run --case NAME``).
+
+Each case is a set of overrides of :data:`ib_solver.config.DEFAULTS`; any value
+can be changed again with ``--set``.  Set-ups (our choices, see the report):
+
+* ``cylinder-re20/40/100/200`` -- fixed cylinder ``D = 1`` in a periodic box
+  ``[0, 32] x [0, 16]`` (blockage ``D / L_y = 1/16``) with a uniform
+  background flow ``U = 1`` maintained by a fringe band ``x in [27, 32]``
+  (Nordström et al. 1999); ``mu = U D / Re``.  References: Dennis & Chang
+  1970 (Re 20: Cd 2.05, L/D 0.94; Re 40: Cd 1.52, L/D 2.35), Liu, Zheng &
+  Sung 1998 (Re 100: Cd 1.35, Cl +-0.339, St 0.164; Re 200: Cd 1.31,
+  Cl +-0.69, St 0.192).
+* ``oscillating-cylinder`` -- Dütsch et al. 1998: in-line oscillation in fluid
+  at rest, ``Re = U_max D / nu = 100``, ``KC = U_max / (f D) = 5``.
+* ``sphere-re100`` -- fixed sphere ``D = 1`` in a periodic box with a fringe
+  (reference Cd ~= 1.09).
+* ``eel2d`` (gait G0), ``eel2d-G1``, ``eel2d-G2``, ``eel2d-Gglobal`` -- IBAMR's
+  eel2d: ``L = 1``, ``rho = 1``, ``mu = 0.785 / 5609``, periodic ``8L x 4L``,
+  ``f = 1``, tanh ramp, fluid at rest, no fringe.
+"""
+
+from __future__ import annotations
+
+import copy
+
+from kinematics.validation import require_choice
+
+
+def _cylinder(re: float, t_end: float, t_avg: float) -> dict:
+    return {
+        "case": f"cylinder-re{re:g}",
+        "domain": {"lower": [0.0, 0.0], "upper": [32.0, 16.0], "bc": ["periodic", "periodic"]},
+        "resolution": 16.0,
+        "fluid": {"rho": 1.0, "mu": 1.0 / re, "U_inf": [1.0, 0.0]},
+        "fringe": {"enabled": True, "x0": 27.0, "x1": 32.0, "sigma_max": 5.0},
+        "body": {"type": "cylinder", "centre": [8.0, 8.0], "diameter": 1.0},
+        "time": {"t_end": t_end, "dt_max": 0.05},
+        "analysis": {"U_ref": 1.0, "t_avg": t_avg},
+    }
+
+
+def _eel(gait: str) -> dict:
+    return {
+        "case": "eel2d" if gait == "G0" else f"eel2d-{gait}",
+        "domain": {"lower": [0.0, 0.0], "upper": [8.0, 4.0], "bc": ["periodic", "periodic"]},
+        "resolution": 64.0,
+        "fluid": {"rho": 1.0, "mu": 0.785 / 5609.0, "U_inf": [0.0, 0.0]},
+        "fringe": {"enabled": False},
+        "body": {"type": "eel", "centre": [5.0, 2.0], "gait": gait, "length": 1.0,
+                 "tail_beat_frequency": 1.0, "ramp": True, "profile": "ibamr"},
+        "time": {"t_end": 6.0, "dt_max": 0.01},
+        "analysis": {"U_ref": 1.0, "t_avg": 5.0},
+    }
+
+
+CASES: dict[str, dict] = {
+    "cylinder-re20": _cylinder(20, 40.0, 30.0),
+    "cylinder-re40": _cylinder(40, 50.0, 40.0),
+    "cylinder-re100": _cylinder(100, 150.0, 100.0),
+    "cylinder-re200": _cylinder(200, 120.0, 80.0),
+    "oscillating-cylinder": {
+        "case": "oscillating-cylinder",
+        "domain": {"lower": [0.0, 0.0], "upper": [24.0, 24.0], "bc": ["periodic", "periodic"]},
+        "resolution": 16.0,
+        "fluid": {"rho": 1.0, "mu": 0.01, "U_inf": [0.0, 0.0]},
+        "fringe": {"enabled": False},
+        # KC = 2 pi A / D = 5, f = U_max / (KC D) = 0.2 Hz, Re = U_max D / nu = 100.
+        "body": {"type": "oscillating_cylinder", "centre": [12.0, 12.0], "diameter": 1.0,
+                 "amplitude": 5.0 / (2.0 * 3.141592653589793), "frequency": 0.2},
+        "time": {"t_end": 25.0, "dt_max": 0.05},
+        "analysis": {"U_ref": 1.0, "t_avg": 10.0},
+    },
+    "sphere-re100": {
+        "case": "sphere-re100",
+        "dim": 3,
+        "domain": {"lower": [0.0, 0.0, 0.0], "upper": [12.0, 6.0, 6.0],
+                   "bc": ["periodic", "periodic", "periodic"]},
+        "resolution": 8.0,
+        "fluid": {"rho": 1.0, "mu": 0.01, "U_inf": [1.0, 0.0, 0.0]},
+        "fringe": {"enabled": True, "x0": 9.0, "x1": 12.0, "sigma_max": 5.0},
+        "body": {"type": "sphere", "centre": [3.0, 3.0, 3.0], "diameter": 1.0},
+        "time": {"t_end": 30.0, "dt_max": 0.05},
+        "analysis": {"U_ref": 1.0, "t_avg": 20.0},
+    },
+    "eel2d": _eel("G0"),
+    "eel2d-G1": _eel("G1"),
+    "eel2d-G2": _eel("G2"),
+    "eel2d-Gglobal": _eel("Gglobal"),
+}
+
+
+def get_case(name: str) -> dict:
+    """A deep copy of the overrides of case ``name``."""
+    require_choice("case", name, CASES)
+    return copy.deepcopy(CASES[name])

@@ -1,0 +1,193 @@
+"""Run configuration of ``python -m ib_solver``: defaults, overrides and validation.
+
+A configuration is a nested mapping (YAML) with the sections below; every key
+is checked (unknown keys, types and ranges) before anything is computed, and
+an error names the dotted key (e.g. ``fluid.mu``) and its allowed range.
+Units are SI throughout.
+
+``dim``
+    2 or 3.
+``domain``
+    ``lower``, ``upper`` (m, one entry per axis), ``bc`` (per axis: ``periodic``,
+    ``wall``, ``slip``, ``inflow-outflow`` on x only), ``inflow`` (m/s).
+``resolution``
+    Cells per metre, ``1/h``; the grid has ``round((upper - lower) * resolution)``
+    cells per axis (isotropic spacing required).
+``fluid``
+    ``rho`` (kg/m^3), ``mu`` (Pa s, >= 0), ``advection`` (fluid solver's scheme
+    name), ``cfl`` (0, 1], ``U_inf`` (m/s per axis: the initial uniform velocity
+    and the fringe's target).
+``ib``
+    ``kernel`` (``IB_4``, ``IB_3``), ``projection`` (bool: the optional projection).
+``fringe``
+    ``enabled``, ``x0``, ``x1`` (m), ``sigma_max`` (1/s).
+``body``
+    ``type`` (``cylinder``, ``sphere``, ``oscillating_cylinder``, ``free_cylinder``,
+    ``eel``, ``none``), ``centre`` (m), ``diameter`` (m), ``amplitude`` (m),
+    ``frequency`` (Hz), and for the eel ``gait`` (``G0``, ``G1``, ``G2``,
+    ``Gglobal``), ``gait_results`` (optimiser JSON for G2/Gglobal), ``length`` (m),
+    ``tail_beat_frequency`` (Hz), ``ramp`` (bool), ``profile``.
+``time``
+    ``t_end`` (s), ``dt_max`` (s), ``cfl_hard`` (hard CFL limit: the run stops above it).
+``output``
+    ``field_interval``, ``points_interval``, ``checkpoint_interval`` (s; 0 = none),
+    ``field_diag_every`` (steps).
+``analysis``
+    ``U_ref`` (m/s), ``t_avg`` (s; averages over ``t >= t_avg``).
+"""
+
+from __future__ import annotations
+
+import copy
+from typing import Any
+
+from ib_solver.kernels import KERNEL_WIDTH
+from kinematics.validation import (
+    ParameterError,
+    parse_assignment,
+    reject_unknown_keys,
+    require_choice,
+    require_finite,
+    require_int,
+    require_nonnegative,
+    require_positive,
+    require_range,
+)
+
+BODY_TYPES = ("cylinder", "sphere", "oscillating_cylinder", "free_cylinder", "eel", "none")
+
+DEFAULTS: dict[str, Any] = {
+    "case": "custom",
+    "dim": 2,
+    "domain": {"lower": [0.0, 0.0], "upper": [24.0, 12.0], "bc": ["periodic", "periodic"],
+               "inflow": 0.0},
+    "resolution": 8.0,
+    "fluid": {"rho": 1.0, "mu": 0.025, "advection": "koren", "cfl": 0.3, "U_inf": [1.0, 0.0]},
+    "ib": {"kernel": "IB_4", "projection": False},
+    "fringe": {"enabled": True, "x0": 20.0, "x1": 24.0, "sigma_max": 5.0},
+    "body": {"type": "cylinder", "centre": [6.0, 6.0], "diameter": 1.0, "amplitude": 0.0,
+             "frequency": 1.0, "gait": "G0", "gait_results": None, "length": 1.0,
+             "tail_beat_frequency": 1.0, "ramp": True, "profile": "ibamr"},
+    "time": {"t_end": 10.0, "dt_max": 0.05, "cfl_hard": 1.0},
+    "output": {"field_interval": 0.0, "points_interval": 0.0, "checkpoint_interval": 0.0,
+               "field_diag_every": 10},
+    "analysis": {"U_ref": 1.0, "t_avg": 5.0},
+}
+
+
+def merge(base: dict, over: dict, where: str = "") -> dict:
+    """Deep-merge ``over`` into a copy of ``base``; unknown keys are refused (named)."""
+    out = copy.deepcopy(base)
+    reject_unknown_keys(where or "config", over, base.keys())
+    for k, v in over.items():
+        name = f"{where}.{k}" if where else k
+        if isinstance(base[k], dict):
+            if not isinstance(v, dict):
+                raise ParameterError(f"{name} must be a mapping, got {v!r}")
+            out[k] = merge(base[k], v, name)
+        else:
+            out[k] = copy.deepcopy(v)
+    return out
+
+
+def apply_set(cfg: dict, assignment: str) -> dict:
+    """Apply one ``--set dotted.name=value`` override (value parsed as YAML)."""
+    key, value = parse_assignment(assignment)
+    parts = key.split(".")
+    over: dict = {}
+    node = over
+    for p in parts[:-1]:
+        node[p] = {}
+        node = node[p]
+    node[parts[-1]] = value
+    return merge(cfg, over)
+
+
+def _vec(name, v, dim, finite=True):
+    if not isinstance(v, list | tuple) or len(v) != dim:
+        raise ParameterError(f"{name} must be a list of {dim} numbers, got {v!r}")
+    return [require_finite(f"{name}[{i}]", x) for i, x in enumerate(v)]
+
+
+def validate(cfg: dict) -> dict:
+    """Check every value of a merged configuration; return it (raises :class:`ParameterError`).
+
+    Geometric checks that need the grid (body inside the domain, kernel
+    narrower than the grid) are made here too.
+    """
+    cfg = merge(DEFAULTS, {k: v for k, v in cfg.items() if k != "_n"})
+    dim = require_int("dim", cfg["dim"], 2, 3)
+    dom = cfg["domain"]
+    lower = _vec("domain.lower", dom["lower"], dim)
+    upper = _vec("domain.upper", dom["upper"], dim)
+    if not isinstance(dom["bc"], list | tuple) or len(dom["bc"]) != dim:
+        raise ParameterError(f"domain.bc must be a list of {dim} boundary kinds, got {dom['bc']!r}")
+    for a in range(dim):
+        require_choice(f"domain.bc[{a}]", dom["bc"][a], ("periodic", "wall", "slip",
+                                                         "inflow-outflow"))
+        if upper[a] <= lower[a]:
+            raise ParameterError(f"domain.upper[{a}] must be > domain.lower[{a}] = {lower[a]}, "
+                                 f"got {upper[a]}")
+    require_finite("domain.inflow", dom["inflow"])
+    res = require_positive("resolution", cfg["resolution"])
+    n = [round((upper[a] - lower[a]) * res) for a in range(dim)]
+    for a in range(dim):
+        require_int(f"resolution (cells along axis {a})", n[a], 4, None)
+        h = (upper[a] - lower[a]) / n[a]
+        if abs(h * res - 1.0) > 1e-9:
+            raise ParameterError(
+                f"resolution must give a whole number of cells on every axis: "
+                f"(upper-lower)[{a}] * resolution = {(upper[a] - lower[a]) * res}")
+    fl = cfg["fluid"]
+    require_positive("fluid.rho", fl["rho"])
+    require_nonnegative("fluid.mu", fl["mu"])
+    require_range("fluid.cfl", fl["cfl"], 0.0, 1.0, lo_open=True)
+    if not isinstance(fl["advection"], str):
+        raise ParameterError(f"fluid.advection must be a scheme name, got {fl['advection']!r}")
+    _vec("fluid.U_inf", fl["U_inf"], dim)
+    ib = cfg["ib"]
+    require_choice("ib.kernel", ib["kernel"], KERNEL_WIDTH)
+    if not isinstance(ib["projection"], bool):
+        raise ParameterError(f"ib.projection must be true or false, got {ib['projection']!r}")
+    w = KERNEL_WIDTH[ib["kernel"]]
+    for a in range(dim):
+        if n[a] < 2 * w:
+            raise ParameterError(
+                f"ib.kernel: {ib['kernel']} is {w} cells wide, too wide for {n[a]} cells along "
+                f"axis {a} (need at least {2 * w}); raise resolution or pick a narrower kernel")
+    fr = cfg["fringe"]
+    if not isinstance(fr["enabled"], bool):
+        raise ParameterError(f"fringe.enabled must be true or false, got {fr['enabled']!r}")
+    if fr["enabled"]:
+        x0 = require_range("fringe.x0", fr["x0"], lower[0], upper[0])
+        require_range("fringe.x1", fr["x1"], x0, upper[0], lo_open=True)
+        require_positive("fringe.sigma_max", fr["sigma_max"])
+    b = cfg["body"]
+    require_choice("body.type", b["type"], BODY_TYPES)
+    if b["type"] == "sphere" and dim != 3:
+        raise ParameterError("body.type: 'sphere' needs dim = 3")
+    if b["type"] in ("cylinder", "oscillating_cylinder", "free_cylinder") and dim != 2:
+        raise ParameterError(f"body.type: {b['type']!r} needs dim = 2")
+    _vec("body.centre", b["centre"], dim)
+    require_positive("body.diameter", b["diameter"])
+    require_nonnegative("body.amplitude", b["amplitude"])
+    require_positive("body.frequency", b["frequency"])
+    require_positive("body.length", b["length"])
+    require_positive("body.tail_beat_frequency", b["tail_beat_frequency"])
+    require_choice("body.gait", b["gait"], ("G0", "G1", "G2", "Gglobal"))
+    require_choice("body.profile", b["profile"], ("ibamr", "kk"))
+    if not isinstance(b["ramp"], bool):
+        raise ParameterError(f"body.ramp must be true or false, got {b['ramp']!r}")
+    tm = cfg["time"]
+    require_positive("time.t_end", tm["t_end"])
+    require_positive("time.dt_max", tm["dt_max"])
+    require_range("time.cfl_hard", tm["cfl_hard"], 0.0, 2.0, lo_open=True)
+    out = cfg["output"]
+    for k in ("field_interval", "points_interval", "checkpoint_interval"):
+        require_nonnegative(f"output.{k}", out[k])
+    require_int("output.field_diag_every", out["field_diag_every"], 1, None)
+    an = cfg["analysis"]
+    require_positive("analysis.U_ref", an["U_ref"])
+    require_nonnegative("analysis.t_avg", an["t_avg"])
+    cfg["_n"] = n
+    return cfg

@@ -1,0 +1,114 @@
+"""Diagnostics of an immersed-body run: time series, coefficients and run summaries.
+
+Recorded every step per body: centre of mass ``X_c`` (m), its velocity ``V``
+(m/s), the body angle (rad, 2D: the integrated rigid rotation), the angular
+velocity ``omega`` (rad/s) and the hydrodynamic force ``F_h`` and torque
+``T_h`` exerted by the fluid on the body (inertia minus constraint, see
+:mod:`ib_solver.integrator`).  Every ``field_every`` steps: the maximum
+discrete divergence ``max |D u|`` (1/s), kinetic energy and enstrophy (from
+the fluid solver's definitions).
+
+Coefficients (2D forces are per unit span):
+
+* 2D: ``C_d = F_x / (rho U^2 D / 2)``, ``C_l = F_y / (rho U^2 D / 2)``;
+* 3D: ``C_d = F_x / (rho U^2 A / 2)`` with ``A = pi D^2 / 4``.
+
+Summaries: the mean ``C_d`` over ``t >= t_avg``; ``Cl_amplitude`` the half
+peak-to-peak of ``C_l`` there; ``St = f_shed D / U`` with ``f_shed`` the peak
+of the ``C_l`` periodogram (refined by parabolic interpolation), reported only
+when ``Cl_amplitude`` exceeds 1e-3 (unsteady); the recirculation length
+``L_r / D`` from the centre-line streamwise velocity behind the body (first
+zero crossing of ``u_x`` downstream of the rear stagnation point, linear
+interpolation), reported when the flow is steady.  For a swimmer
+``U_over_Uw``: the mean swimming speed ``|mean V|`` over the last full period
+``[t_end - 1/f, t_end]`` divided by ``L f``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+class History:
+    """Append-only time series, kept as lists of floats/arrays until :meth:`arrays`."""
+
+    def __init__(self):
+        self.data: dict[str, list] = {}
+
+    def append(self, **values) -> None:
+        for k, v in values.items():
+            self.data.setdefault(k, []).append(np.array(v, dtype=float))
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        return {k: np.array(v) for k, v in self.data.items()}
+
+    def __len__(self):
+        return len(next(iter(self.data.values()))) if self.data else 0
+
+    def as_state(self) -> dict[str, np.ndarray]:
+        return self.arrays()
+
+    @classmethod
+    def from_state(cls, d) -> History:
+        h = cls()
+        h.data = {k: list(np.array(v)) for k, v in d.items()}
+        return h
+
+
+def force_coefficients(F: np.ndarray, rho: float, U: float, D: float, dim: int) -> np.ndarray:
+    """Force coefficients ``F / (rho U^2 A / 2)``; ``A = D`` (2D) or ``pi D^2/4`` (3D). F: (..., dim)."""
+    A = D if dim == 2 else math.pi * D * D / 4.0
+    return np.asarray(F) / (0.5 * rho * U * U * A)
+
+
+def strouhal(t: np.ndarray, cl: np.ndarray, D: float, U: float) -> float:
+    """Shedding Strouhal number from the periodogram peak of ``C_l(t)`` (uniformly resampled)."""
+    if t.size < 16:
+        return float("nan")
+    tu = np.linspace(t[0], t[-1], t.size)
+    y = np.interp(tu, t, cl)
+    y = (y - y.mean()) * np.hanning(y.size)
+    nfft = 8 * y.size
+    P = np.abs(np.fft.rfft(y, nfft)) ** 2
+    f = np.fft.rfftfreq(nfft, tu[1] - tu[0])
+    k = int(np.argmax(P[1:])) + 1
+    if 1 <= k < P.size - 1:
+        a, b, c = np.log(P[k - 1] + 1e-300), np.log(P[k] + 1e-300), np.log(P[k + 1] + 1e-300)
+        den = a - 2 * b + c
+        dk = 0.5 * (a - c) / den if den != 0 else 0.0
+    else:
+        dk = 0.0
+    return float((f[k] + dk * (f[1] - f[0])) * D / U)
+
+
+def recirculation_length(x: np.ndarray, ux: np.ndarray, x_rear: float, D: float) -> float:
+    """Length of the closed wake ``L_r / D`` from the centre-line velocity ``ux(x)``.
+
+    ``x`` sorted (m); ``x_rear`` the rear of the body (m).  Returns 0 when no
+    reversed flow is found behind the body, NaN when it never closes.
+    """
+    m = x > x_rear
+    xs, us = x[m], ux[m]
+    neg = np.nonzero(us < 0)[0]
+    if neg.size == 0:
+        return 0.0
+    i = neg[0]
+    while i + 1 < us.size and us[i + 1] < 0:
+        i += 1
+    if i + 1 >= us.size:
+        return float("nan")
+    xz = xs[i] - us[i] * (xs[i + 1] - xs[i]) / (us[i + 1] - us[i])
+    return float((xz - x_rear) / D)
+
+
+def swimming_speed(t: np.ndarray, V: np.ndarray, period: float) -> float:
+    """Mean speed ``|mean V|`` (m/s) over the last full period ``[t_end - period, t_end]``."""
+    m = t >= t[-1] - period * (1.0 + 1e-9)
+    if t[-1] - t[0] < period * (1 - 1e-9) or m.sum() < 2:
+        return float("nan")
+    tt, VV = t[m], V[m]
+    w = np.gradient(tt)
+    mean = (VV * w[:, None]).sum(axis=0) / w.sum()
+    return float(np.linalg.norm(mean))

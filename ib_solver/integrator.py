@@ -1,0 +1,308 @@
+"""Time loop of the constraint-based immersed body method (IBAMR ``IBHierarchyIntegrator``-like).
+
+The Navier-Stokes solver and the Lagrangian coupling meet through one narrow
+interface: the fluid object's ``advance(u, p, dt, force) -> (u, p)``,
+``stable_dt(u)`` and ``project(u)``.  One step ``t^n -> t^{n+1}`` follows
+IBAMR's ``ConstraintIBMethod`` (Bhalla, Bale, Griffith & Patankar 2013, JCP
+250:446, Sec. 3.2; Shirgaonkar, MacIver & Patankar 2009, JCP 228:2366):
+
+1. predicted midpoint placement of each body: free DOFs by a half Euler step
+   ``X_c^{n+1/2} = X_c^n + dt/2 V^n``, ``theta^{n+1/2} = theta^n + dt/2 omega^n``
+   (3D: ``R^{n+1/2} = exp(dt/2 [omega^n]_x) R^n``), locked DOFs at their
+   prescribed values at ``t^{n+1/2}``; points ``X^{n+1/2} = X_c + R q(t^{n+1/2})``;
+2. the fluid, with the body treated as fluid, ``u* = NS(u^n, p^n, dt, f_ext)``
+   (``f_ext`` is the optional fringe forcing, below);
+3. ``U* = J[X^{n+1/2}] u*``;
+4. rigid velocities from the momentum of ``U*`` (free DOFs) or prescribed
+   (locked DOFs); the deformation velocity ``R q_t`` with its net linear and
+   angular momentum removed; target ``U_b`` and ``dU = U_b - U*``
+   (:func:`ib_solver.constraint.solve_constraint`);
+5. ``u^{n+1} = u* + S[X^{n+1/2}] dU``;
+6. optionally ``u^{n+1} <- P u^{n+1}`` (discrete divergence-free projection);
+7. positions by the midpoint rule on the rigid motion,
+   ``X_c^{n+1} = X_c^n + dt (V^n + V^{n+1}) / 2`` (same for the angle; in 3D
+   ``R^{n+1} = exp(dt [(omega^n + omega^{n+1})/2]_x) R^n``), and
+   ``X^{n+1} = X_c^{n+1} + R^{n+1} q(t^{n+1})`` so that the body keeps its
+   prescribed shape exactly.
+
+Hydrodynamic force and torque on a body (our sign convention: force exerted
+by the fluid on the body).  The constraint force density applied to the
+fluid-body continuum is ``f_c = rho dU / dt`` per unit volume; the body's
+momentum balance ``rho d/dt int u_b dV = F_h + F_c`` gives::
+
+    F_h = rho vol (V^{n+1} - V^n) / dt - rho sum_l dU_l dV_l / dt
+    T_h = rho (I^{n+1} omega^{n+1} - I^n omega^n) / dt - rho sum_l r_l x dU_l dV_l / dt
+
+("inertia minus constraint"; the momentum-free deformation carries no net
+momentum).  For a fixed body ``F_h = -F_c``.
+
+Fringe forcing (our choice for uniform flow past a body in a periodic box,
+Nordström, Nordin & Henningson 1999, SIAM J. Sci. Comput. 20:1365): in a
+band ``x in [x_0, x_1]`` the force density ``rho sigma(x) (U_inf - u)`` with
+``sigma = sigma_max sin^2(pi (x - x_0) / (x_1 - x_0))`` relaxes the wake back
+to the free stream before it re-enters the box.  It is evaluated from
+``u^n`` (explicit).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ib_solver.bodies import Body
+from ib_solver.constraint import solve_constraint
+from ib_solver.lagrangian import centre_of_mass, cross, inertia, rodrigues, rotation_matrix
+from ib_solver.transfer import Transfer
+
+
+class SimulationBlowUp(RuntimeError):
+    """The run became unstable (NaN or CFL above the hard limit); the message says when/where."""
+
+
+@dataclass
+class BodyState:
+    """Mutable state of one body between steps (all lab frame, SI).
+
+    centre : (dim,) m; V : (dim,) m/s; angle : rad (2D rotation angle);
+    R : (dim, dim) rotation matrix; omega : (1,) or (3,) rad/s;
+    F : (dim,) hydrodynamic force (N, per unit span in 2D); T : (1,) or (3,) torque (N m).
+    """
+
+    centre: np.ndarray
+    V: np.ndarray
+    angle: float
+    R: np.ndarray
+    omega: np.ndarray
+    F: np.ndarray
+    T: np.ndarray
+
+    def as_dict(self) -> dict:
+        return {k: np.array(getattr(self, k), dtype=float) for k in
+                ("centre", "V", "angle", "R", "omega", "F", "T")}
+
+    @classmethod
+    def from_dict(cls, d) -> BodyState:
+        return cls(centre=np.array(d["centre"]), V=np.array(d["V"]), angle=float(d["angle"]),
+                   R=np.array(d["R"]), omega=np.array(d["omega"]), F=np.array(d["F"]),
+                   T=np.array(d["T"]))
+
+
+@dataclass(frozen=True)
+class Fringe:
+    """Fringe (sponge) band relaxing the flow to the free stream ``U_inf``.
+
+    x0, x1 : band limits along x (m); sigma_max : peak relaxation rate (1/s);
+    U_inf : (dim,) free-stream velocity (m/s).
+    """
+
+    x0: float
+    x1: float
+    sigma_max: float
+    U_inf: tuple
+
+
+class IBIntegrator:
+    """Couple a Navier-Stokes solver with immersed bodies by the constraint method.
+
+    Parameters
+    ----------
+    fluid : solver with ``advance``, ``stable_dt``, ``project`` (e.g. ``INSSolver``).
+    grid : its :class:`~ib_solver.grid.Grid`.
+    bodies : list of :class:`~ib_solver.bodies.Body`.
+    rho : fluid (and body) density (kg/m^dim).
+    kernel : delta kernel name.
+    projection : apply the optional divergence-free projection after the correction.
+    fringe : optional :class:`Fringe`.
+    cfl_hard : hard CFL limit; above it (or on a NaN) the step raises :class:`SimulationBlowUp`.
+    """
+
+    def __init__(self, fluid, grid, bodies: list[Body], rho: float, kernel: str = "IB_4",
+                 projection: bool = False, fringe: Fringe | None = None, cfl_hard: float = 1.0):
+        self.fluid = fluid
+        self.grid = grid
+        self.bodies = list(bodies)
+        self.rho = float(rho)
+        self.transfer = Transfer(grid, kernel)
+        self.projection = bool(projection)
+        self.fringe = fringe
+        self.cfl_hard = float(cfl_hard)
+        self._sigma = self._fringe_rates() if fringe is not None else None
+        self.t = 0.0
+        self.step_index = 0
+        self.u = None
+        self.p = None
+        self.states: list[BodyState] = []
+
+    # ------------------------------------------------------------------ set-up
+    def _fringe_rates(self):
+        fr = self.fringe
+        out = []
+        for d in range(self.grid.dim):
+            o = self.grid.face_origin(d)
+            mx = self.grid.face_shape(d)[0]
+            x = o[0] + self.grid.dx * np.arange(mx)
+            xi = (x - fr.x0) / (fr.x1 - fr.x0)
+            s = np.where((xi >= 0) & (xi <= 1), fr.sigma_max * np.sin(np.pi * xi) ** 2, 0.0)
+            out.append(s.reshape((mx,) + (1,) * (self.grid.dim - 1)))
+        return out
+
+    def initialize(self, u0, t0: float = 0.0) -> None:
+        """Set the initial velocity ``u0`` (list of face arrays), zero pressure, and body states.
+
+        Free DOFs start with the rigid motion carried by ``u0`` at the body's
+        points (so a neutrally buoyant body starts with the flow); locked DOFs
+        with their prescribed values.
+        """
+        self.u = [np.array(c, dtype=float) for c in u0]
+        self.p = np.zeros(self.grid.n)
+        self.t = float(t0)
+        self.step_index = 0
+        self.states = []
+        for b in self.bodies:
+            c, v, ang, w = b.prescribed(self.t)
+            R = rotation_matrix(ang) if b.dim == 2 else np.eye(3)
+            st = BodyState(centre=c, V=v, angle=ang, R=R, omega=w, F=np.zeros(b.dim),
+                           T=np.zeros(1 if b.dim == 2 else 3))
+            X = self.points(b, st, self.t)
+            U = self.transfer.interpolate(self.u, X)
+            res = solve_constraint(X, b.dV, U, None, b.free_translation, b.free_rotation, v, w)
+            st.V = np.where(b.free_translation, res.V, v)
+            st.omega = np.where(b.free_rotation, res.omega, w)
+            self.states.append(st)
+
+    # ------------------------------------------------------------------ kinematics
+    @staticmethod
+    def points(body: Body, st: BodyState, t: float) -> np.ndarray:
+        """Lab-frame points ``X_c + R q(t)``, shape (n, dim)."""
+        q, _ = body.shape(t)
+        return st.centre + q @ st.R.T
+
+    def _placement(self, body: Body, st: BodyState, t_new: float, V_mid, W_mid, dt: float):
+        """Centre, angle, R for time ``t_new`` from state ``st`` and rates ``V_mid, W_mid``."""
+        c_p, _, ang_p, _ = body.prescribed(t_new)
+        centre = np.where(body.free_translation, st.centre + dt * V_mid, c_p)
+        if body.dim == 2:
+            angle = st.angle + dt * float(W_mid[0]) if body.free_rotation[0] else float(ang_p)
+            R = rotation_matrix(angle)
+        else:
+            angle = 0.0
+            Wm = np.where(body.free_rotation, W_mid, 0.0)
+            R = rodrigues(dt * Wm) @ st.R if body.free_rotation.any() else np.eye(3)
+        return centre, angle, R
+
+    # ------------------------------------------------------------------ step
+    def external_force(self, u):
+        """Fringe force density (list of face arrays, N/m^3) from ``u``, or None."""
+        if self._sigma is None:
+            return None
+        U = self.fringe.U_inf
+        return [self.rho * self._sigma[d] * (U[d] - u[d]) for d in range(self.grid.dim)]
+
+    def stable_dt(self) -> float:
+        """The fluid solver's stable time step for the current velocity (s)."""
+        return float(self.fluid.stable_dt(self.u))
+
+    def step(self, dt: float) -> None:
+        """Advance the coupled system by ``dt`` (s)."""
+        t_half = self.t + 0.5 * dt
+        t_new = self.t + dt
+        mids = []
+        for b, st in zip(self.bodies, self.states, strict=True):
+            c, ang, R = self._placement(b, st, t_half, st.V, st.omega, 0.5 * dt)
+            q, q_t = b.shape(t_half)
+            mids.append((c + q @ R.T, q_t @ R.T))
+        u_star, p_new = self.fluid.advance(self.u, self.p, dt, force=self.external_force(self.u))
+        u_new = [np.array(c) for c in u_star]
+        results = []
+        for b, (X, Udef) in zip(self.bodies, mids, strict=True):
+            U_star = self.transfer.interpolate(u_star, X)
+            _, v_p, _, w_p = b.prescribed(t_half)
+            has_def = b.kind == "eel"
+            res = solve_constraint(X, b.dV, U_star, Udef if has_def else None,
+                                   b.free_translation, b.free_rotation, v_p, w_p)
+            self.transfer.spread(res.dU, X, b.dV, out=u_new)
+            results.append((X, res))
+        if self.projection:
+            u_new, _ = self.fluid.project(u_new)
+        # Positions (midpoint rule on the rigid motion) and forces.
+        for b, st, (X, res) in zip(self.bodies, self.states, results, strict=True):
+            _, v_p1, _, w_p1 = b.prescribed(t_new)
+            V_new = np.where(b.free_translation, res.V, v_p1)
+            W_new = np.where(b.free_rotation, res.omega, w_p1)
+            vol = b.dV.sum()
+            r = X - res.centre
+            Fc = (res.dU * b.dV[:, None]).sum(axis=0)
+            if b.dim == 2:
+                Tc = np.array([(cross(r, res.dU) * b.dV).sum()])
+            else:
+                Tc = (cross(r, res.dU) * b.dV[:, None]).sum(axis=0)
+            c, ang, R = self._placement(b, st, t_new, 0.5 * (st.V + V_new),
+                                        0.5 * (st.omega + W_new), dt)
+            I_old = self._inertia(b, st)
+            st_new = BodyState(centre=c, V=V_new, angle=ang, R=R, omega=W_new,
+                               F=np.zeros(b.dim), T=np.zeros_like(W_new))
+            I_new = self._inertia(b, st_new, t_new)
+            L_old = I_old * st.omega if b.dim == 2 else I_old @ st.omega
+            L_new = I_new * W_new if b.dim == 2 else I_new @ W_new
+            st_new.F = self.rho * (vol * (V_new - st.V) - Fc) / dt
+            st_new.T = self.rho * ((L_new - L_old) - Tc) / dt
+            st.__dict__.update(st_new.__dict__)
+        self.u, self.p = u_new, p_new
+        self.t = t_new
+        self.step_index += 1
+        self._check(dt)
+
+    def _inertia(self, b: Body, st: BodyState, t: float | None = None):
+        X = self.points(b, st, self.t if t is None else t)
+        return inertia(X - centre_of_mass(X, b.dV), b.dV)
+
+    def _check(self, dt: float) -> None:
+        h = self.grid.dx
+        worst, where = 0.0, None
+        for d, c in enumerate(self.u):
+            if not np.all(np.isfinite(c)):
+                idx = np.unravel_index(int(np.argmax(~np.isfinite(c))), c.shape)
+                worst, where = math.inf, (d, idx)
+                break
+            k = int(np.argmax(np.abs(c)))
+            v = float(np.abs(c.ravel()[k]))
+            if v * dt / h > worst:
+                worst, where = v * dt / h, (d, np.unravel_index(k, c.shape))
+        if not worst <= self.cfl_hard:
+            d, idx = where
+            o = self.grid.face_origin(d)
+            x = tuple(round(o[a] + h * idx[a], 6) for a in range(self.grid.dim))
+            raise SimulationBlowUp(
+                f"blow-up at step {self.step_index}, t = {self.t:.6g} s: "
+                f"{'NaN velocity' if math.isinf(worst) else f'CFL {worst:.3g} > {self.cfl_hard}'}"
+                f" in u[{d}] at x = {x} m")
+
+    # ------------------------------------------------------------------ state
+    def state_dict(self) -> dict:
+        """Everything the next step uses (for a bit-for-bit restart)."""
+        d = {"t": self.t, "step": self.step_index, "p": self.p}
+        for k, c in enumerate(self.u):
+            d[f"u{k}"] = c
+        for i, st in enumerate(self.states):
+            for k, v in st.as_dict().items():
+                d[f"body{i}/{k}"] = v
+        fs = self.fluid.state_dict() if hasattr(self.fluid, "state_dict") else {}
+        for k, v in (fs or {}).items():
+            d[f"fluid/{k}"] = v
+        return d
+
+    def load_state_dict(self, d: dict) -> None:
+        """Restore :meth:`state_dict` output exactly."""
+        self.t = float(d["t"])
+        self.step_index = int(d["step"])
+        self.p = np.array(d["p"])
+        self.u = [np.array(d[f"u{k}"]) for k in range(self.grid.dim)]
+        self.states = []
+        for i in range(len(self.bodies)):
+            sub = {k.split("/", 1)[1]: v for k, v in d.items() if k.startswith(f"body{i}/")}
+            self.states.append(BodyState.from_dict(sub))
+        fs = {k.split("/", 1)[1]: v for k, v in d.items() if k.startswith("fluid/")}
+        if fs and hasattr(self.fluid, "from_state_dict"):
+            self.fluid.from_state_dict(fs)

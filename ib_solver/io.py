@@ -1,0 +1,228 @@
+"""All file input and output of :mod:`ib_solver` (the only module that opens files).
+
+* Case configuration: YAML (:func:`read_yaml`).
+* Fields (velocity and vorticity at cell centres, pressure): a VTKHDF
+  ImageData time series written by :class:`FieldSeriesWriter`, which appends
+  one step at a time (long runs do not hold the series in memory) in the same
+  layout as :func:`kinematics.vtkhdf.write_imagedata_series` (arrays in VTK's
+  ``[z, y, x]`` order, 2-vectors padded to 3, the size-1 z axis dropped in 2D).
+* Lagrangian points: a VTKHDF PolyData series of vertices
+  (:func:`write_points`, via :func:`kinematics.vtkhdf.write_polydata_series`).
+* Diagnostics time series and the run summary: HDF5 (:func:`write_diagnostics`).
+* Checkpoints: HDF5 holding a nested tree of arrays/scalars/None/lists
+  (:func:`write_checkpoint`, :func:`read_checkpoint`); values are stored at
+  full precision, so a restart reproduces the run bit for bit.
+
+Every output is written to ``<name>.part`` and renamed when complete, so an
+aborted run leaves nothing that looks complete.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+from kinematics.vtkhdf import _set_header, write_polydata_series
+
+
+def read_yaml(path) -> dict:
+    """Read a YAML mapping from ``path``."""
+    import yaml
+
+    with open(path) as fh:
+        data = yaml.safe_load(fh)
+    return data or {}
+
+
+def part(path) -> Path:
+    """The in-progress name ``<path>.part``."""
+    path = Path(path)
+    return path.with_name(path.name + ".part")
+
+
+def finish(path) -> Path:
+    """Rename ``<path>.part`` to ``path``."""
+    part(path).replace(path)
+    return Path(path)
+
+
+class FieldSeriesWriter:
+    """Append-only VTKHDF ImageData time series (written to ``path.part``).
+
+    Parameters
+    ----------
+    path : final file name. origin, spacing : length dim (m).
+    shape : grid shape (nx, ny[, nz]). names : {name: n_components (1 or dim)}.
+    resume_steps : when not None, reopen an existing ``path.part`` and keep its
+        first ``resume_steps`` steps (restart from a checkpoint).
+    """
+
+    def __init__(self, path, origin, spacing, shape, names, resume_steps=None):
+        self.path = Path(path)
+        self.dim = len(shape)
+        self.names = dict(names)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = part(self.path)
+        vshape = tuple(reversed(shape))
+        if resume_steps is not None and tmp.exists():
+            self.f = h5py.File(tmp, "a")
+            root = self.f["VTKHDF"]
+            for name in self.names:
+                root["PointData"][name].resize(resume_steps, axis=0)
+                root["Steps"]["PointDataOffsets"][name].resize(resume_steps, axis=0)
+            root["Steps"]["Values"].resize(resume_steps, axis=0)
+            root["Steps"].attrs["NSteps"] = resume_steps
+            self.n = resume_steps
+            return
+        self.f = h5py.File(tmp, "w")
+        root = self.f.create_group("VTKHDF")
+        _set_header(root, "ImageData")
+        ext = []
+        for n in shape:
+            ext += [0, n - 1]
+        if self.dim == 2:
+            ext += [0, 0]
+        root.attrs["WholeExtent"] = np.array(ext, dtype="i8")
+        root.attrs["Origin"] = np.array(list(origin) + [0.0] * (3 - self.dim), dtype=float)
+        root.attrs["Spacing"] = np.array(list(spacing) + [1.0] * (3 - self.dim), dtype=float)
+        root.attrs["Direction"] = np.eye(3).ravel()
+        pd = root.create_group("PointData")
+        steps = root.create_group("Steps")
+        steps.attrs["NSteps"] = 0
+        steps.create_dataset("Values", shape=(0,), maxshape=(None,), dtype=float)
+        pdo = steps.create_group("PointDataOffsets")
+        for name, nc in self.names.items():
+            tail = (3,) if nc > 1 else ()
+            pd.create_dataset(name, shape=(0,) + vshape + tail, maxshape=(None,) + vshape + tail,
+                              dtype=float, chunks=(1,) + vshape + tail)
+            pdo.create_dataset(name, shape=(0,), maxshape=(None,), dtype="i8")
+        self.n = 0
+
+    def append(self, t: float, fields: dict) -> None:
+        """Append one step: ``fields[name]`` of shape (nx, ny[, nz]) or (nx, ny[, nz], dim)."""
+        root = self.f["VTKHDF"]
+        k = self.n
+        for name in self.names:
+            a = np.asarray(fields[name], dtype=float)
+            if a.ndim == self.dim + 1:
+                if a.shape[-1] == 2:
+                    a = np.concatenate([a, np.zeros(a.shape[:-1] + (1,))], axis=-1)
+                a = np.transpose(a, tuple(range(self.dim - 1, -1, -1)) + (self.dim,))
+            else:
+                a = np.transpose(a)
+            ds = root["PointData"][name]
+            ds.resize(k + 1, axis=0)
+            ds[k] = a
+            off = root["Steps"]["PointDataOffsets"][name]
+            off.resize(k + 1, axis=0)
+            off[k] = k
+        v = root["Steps"]["Values"]
+        v.resize(k + 1, axis=0)
+        v[k] = t
+        self.n = k + 1
+        root["Steps"].attrs["NSteps"] = self.n
+        self.f.flush()
+
+    def close(self, complete: bool = True) -> None:
+        """Close the file; rename it to its final name when ``complete``."""
+        self.f.close()
+        if complete:
+            finish(self.path)
+
+
+def write_points(path, times, points, point_data=None) -> Path:
+    """Lagrangian points (n_steps, n_pts, dim) as a VTKHDF PolyData series of vertices."""
+    return write_polydata_series(path, times, points, point_data, connect="vertex")
+
+
+def _write_tree(g: h5py.Group, obj) -> None:
+    for k, v in obj.items():
+        k = str(k)
+        if v is None:
+            sub = g.create_group(k)
+            sub.attrs["__kind__"] = "none"
+        elif isinstance(v, dict):
+            sub = g.create_group(k)
+            sub.attrs["__kind__"] = "dict"
+            _write_tree(sub, v)
+        elif isinstance(v, list | tuple):
+            sub = g.create_group(k)
+            sub.attrs["__kind__"] = "list"
+            sub.attrs["__len__"] = len(v)
+            _write_tree(sub, {str(i): x for i, x in enumerate(v)})
+        elif isinstance(v, str):
+            g.attrs[k] = v
+        else:
+            g.create_dataset(k, data=np.asarray(v))
+
+
+def _read_tree(g: h5py.Group):
+    kind = g.attrs.get("__kind__", "dict")
+    if kind == "none":
+        return None
+    out = {k: (_read_tree(v) if isinstance(v, h5py.Group) else _read_value(v))
+           for k, v in g.items()}
+    for k, v in g.attrs.items():
+        if not k.startswith("__"):
+            out[k] = v if not isinstance(v, bytes) else v.decode()
+    if kind == "list":
+        return [out[str(i)] for i in range(int(g.attrs["__len__"]))]
+    return out
+
+
+def _read_value(ds: h5py.Dataset):
+    a = ds[()]
+    if isinstance(a, np.ndarray):
+        return a
+    return a.item() if hasattr(a, "item") else a
+
+
+def write_checkpoint(path, tree: dict) -> Path:
+    """Write a checkpoint tree (nested dict of arrays/scalars/str/None/lists) atomically."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with h5py.File(part(path), "w") as f:
+        _write_tree(f, tree)
+    return finish(path)
+
+
+def read_checkpoint(path) -> dict:
+    """Read a checkpoint written by :func:`write_checkpoint`."""
+    with h5py.File(path, "r") as f:
+        return _read_tree(f)
+
+
+def write_diagnostics(path, series: dict, summary: dict, config: dict) -> Path:
+    """Diagnostics HDF5: ``/series/<name>`` arrays, ``summary`` and ``config`` as JSON attributes."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with h5py.File(part(path), "w") as f:
+        g = f.create_group("series")
+        for k, v in series.items():
+            g.create_dataset(k, data=np.asarray(v, dtype=float))
+        from kinematics.cli_output import _jsonable
+
+        f.attrs["summary"] = json.dumps(_jsonable(summary))
+        f.attrs["config"] = json.dumps(_jsonable(config))
+    return finish(path)
+
+
+def read_diagnostics(path) -> tuple[dict, dict]:
+    """Read :func:`write_diagnostics` output: (series, summary)."""
+    with h5py.File(path, "r") as f:
+        series = {k: f["series"][k][()] for k in f["series"]}
+        summary = json.loads(f.attrs["summary"])
+    return series, summary
+
+
+def write_json(path, obj: dict) -> Path:
+    """Write ``obj`` as JSON (atomically)."""
+    from kinematics.cli_output import _jsonable
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    part(path).write_text(json.dumps(_jsonable(obj), indent=1))
+    return finish(path)

@@ -1,0 +1,323 @@
+"""A run of the immersed-body solver: build from a configuration, step, record, write.
+
+:class:`Simulation` owns the :class:`~ib_solver.integrator.IBIntegrator`, the
+diagnostics, the output writers and the checkpoints (the solver itself knows
+nothing of files).  The time step is
+``dt = min(fluid.stable_dt(u), cfl * h / max|U_body|, dt_max, t_end - t)``,
+a function of the state only, so restarts are exact.
+
+Outputs in ``outdir`` (each written as ``*.part`` and renamed when the run
+completes, so a run that blows up or is killed leaves nothing that looks
+complete): ``fields.vtkhdf`` (velocity, vorticity, pressure at cell centres),
+``points.vtkhdf`` (Lagrangian points and their velocities), ``diagnostics.h5``
+(time series and the summary), ``summary.json``, and ``checkpoint.h5``
+(the last checkpoint; removed when the run completes).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from ib_solver import checkpoint, io
+from ib_solver.bodies import EelBody, OscillatingCylinder, check_inside, cylinder, free_cylinder
+from ib_solver.bodies import sphere as make_sphere
+from ib_solver.config import validate
+from ib_solver.diagnostics import (
+    History,
+    force_coefficients,
+    recirculation_length,
+    strouhal,
+    swimming_speed,
+)
+from ib_solver.grid import Grid
+from ib_solver.integrator import Fringe, IBIntegrator
+from ib_solver.kernels import KERNEL_WIDTH
+from ib_solver.navier_stokes import INSSolver
+
+
+def build_body(cfg: dict, h: float):
+    """The body described by ``cfg['body']`` on a lattice of spacing ``h`` (or None)."""
+    b = cfg["body"]
+    c = [float(x) for x in b["centre"]]
+    kind = b["type"]
+    if kind == "none":
+        return None
+    if kind == "cylinder":
+        return cylinder(c, b["diameter"], h)
+    if kind == "sphere":
+        return make_sphere(c, b["diameter"], h)
+    if kind == "free_cylinder":
+        return free_cylinder(c, b["diameter"], h)
+    if kind == "oscillating_cylinder":
+        return OscillatingCylinder(c, b["diameter"], h, b["amplitude"], b["frequency"])
+    from kinematics.curvature_law import CurvatureLaw, get_gait
+
+    gait = get_gait(b["gait"], results=b["gait_results"])
+    law = CurvatureLaw(gait, L=b["length"], f=b["tail_beat_frequency"], ramp=b["ramp"])
+    return EelBody(law, h, cfg["dim"], c, profile=b["profile"])
+
+
+class Simulation:
+    """One configured run.
+
+    Parameters
+    ----------
+    config : nested mapping (validated here; see :mod:`ib_solver.config`).
+    outdir : output folder, or None for no files at all (tests).
+    restart : resume from ``outdir/checkpoint.h5`` if it exists.
+    """
+
+    def __init__(self, config: dict, outdir=None, restart: bool = False):
+        self.cfg = cfg = validate(config)
+        self.dim = cfg["dim"]
+        dom, fl = cfg["domain"], cfg["fluid"]
+        self.grid = Grid(n=tuple(cfg["_n"]), lower=tuple(map(float, dom["lower"])),
+                         upper=tuple(map(float, dom["upper"])), bc=tuple(dom["bc"]),
+                         inflow=float(dom["inflow"]))
+        self.fluid = INSSolver(self.grid, fl["rho"], fl["mu"], advection=fl["advection"],
+                               cfl=fl["cfl"])
+        body = build_body(cfg, self.grid.dx)
+        self.bodies = [] if body is None else [body]
+        for b in self.bodies:
+            check_inside(b, self.grid, KERNEL_WIDTH[cfg["ib"]["kernel"]])
+        fr = cfg["fringe"]
+        fringe = (Fringe(float(fr["x0"]), float(fr["x1"]), float(fr["sigma_max"]),
+                         tuple(map(float, fl["U_inf"]))) if fr["enabled"] else None)
+        self.ib = IBIntegrator(self.fluid, self.grid, self.bodies, fl["rho"],
+                               kernel=cfg["ib"]["kernel"], projection=cfg["ib"]["projection"],
+                               fringe=fringe, cfl_hard=cfg["time"]["cfl_hard"])
+        U = fl["U_inf"]
+        self.ib.initialize([np.full(self.grid.face_shape(d), float(U[d]))
+                            for d in range(self.dim)])
+        self.history = History()
+        self.field_history = History()
+        self.points_t: list[float] = []
+        self.points_X: list[np.ndarray] = []
+        out = cfg["output"]
+        self.next_field = 0.0 if out["field_interval"] > 0 else math.inf
+        self.next_points = 0.0 if out["points_interval"] > 0 else math.inf
+        self.next_ckpt = out["checkpoint_interval"] if out["checkpoint_interval"] > 0 else math.inf
+        self.outdir = None if outdir is None else Path(outdir)
+        self.fields = None
+        n_frames = None
+        if self.outdir is not None:
+            self.outdir.mkdir(parents=True, exist_ok=True)
+            ck = self.outdir / "checkpoint.h5"
+            if restart and ck.exists():
+                n_frames = checkpoint.restore(self, ck)
+            if out["field_interval"] > 0:
+                h = self.grid.dx
+                origin = [self.grid.lower[a] + 0.5 * h for a in range(self.dim)]
+                self.fields = io.FieldSeriesWriter(
+                    self.outdir / "fields.vtkhdf", origin, [h] * self.dim, self.grid.n,
+                    {"velocity": self.dim, "vorticity": 1 if self.dim == 2 else 3,
+                     "pressure": 1}, resume_steps=n_frames)
+
+    def config_for_record(self) -> dict:
+        """The validated configuration minus run-control keys (compared on restart)."""
+        c = {k: v for k, v in self.cfg.items() if k != "_n"}
+        c = json.loads(json.dumps(c))
+        c["time"].pop("t_end", None)
+        return c
+
+    # ------------------------------------------------------------------ stepping
+    def choose_dt(self) -> float:
+        ib, tm = self.ib, self.cfg["time"]
+        dt = min(ib.stable_dt(), float(tm["dt_max"]))
+        h, cfl = self.grid.dx, float(self.cfg["fluid"]["cfl"])
+        for b, st in zip(self.bodies, ib.states, strict=True):
+            q, q_t = b.shape(ib.t)
+            rmax = float(np.sqrt((q**2).sum(axis=1)).max())
+            umax = (float(np.abs(q_t).max()) + float(np.linalg.norm(st.V))
+                    + float(np.linalg.norm(st.omega)) * rmax)
+            if umax > 0:
+                dt = min(dt, cfl * h / umax)
+        rem = float(tm["t_end"]) - ib.t
+        if rem < dt * (1 + 1e-9):
+            dt = rem
+        return dt
+
+    def record(self) -> None:
+        ib = self.ib
+        rec = {"t": ib.t}
+        for i, st in enumerate(ib.states):
+            rec.update({f"b{i}_centre": st.centre, f"b{i}_V": st.V, f"b{i}_angle": st.angle,
+                        f"b{i}_omega": st.omega, f"b{i}_F": st.F, f"b{i}_T": st.T})
+        self.history.append(**rec)
+        if ib.step_index % int(self.cfg["output"]["field_diag_every"]) == 0:
+            f = self.fluid
+            self.field_history.append(
+                t=ib.t, div_max=float(np.abs(f.divergence(ib.u)).max()),
+                kinetic_energy=f.kinetic_energy(ib.u), enstrophy=f.enstrophy(ib.u))
+
+    def cell_velocity(self) -> np.ndarray:
+        """Velocity averaged to cell centres, shape (*n, dim)."""
+        out = []
+        for d, c in enumerate(self.ib.u):
+            if self.grid.bc[d] == "periodic":
+                out.append(0.5 * (c + np.roll(c, -1, axis=d)))
+            else:
+                sl0 = [slice(None)] * self.dim
+                sl1 = [slice(None)] * self.dim
+                sl0[d], sl1[d] = slice(0, -1), slice(1, None)
+                out.append(0.5 * (c[tuple(sl0)] + c[tuple(sl1)]))
+        return np.stack(out, axis=-1)
+
+    def _outputs(self, force: bool = False) -> None:
+        ib, out = self.ib, self.cfg["output"]
+        if self.fields is not None and (ib.t >= self.next_field - 1e-12 or force):
+            w = self.fluid.vorticity(ib.u)
+            w = np.stack(w, axis=-1) if isinstance(w, tuple | list) else w
+            self.fields.append(ib.t, {"velocity": self.cell_velocity(), "vorticity": w,
+                                      "pressure": ib.p})
+            while self.next_field <= ib.t + 1e-12:
+                self.next_field += out["field_interval"]
+        if ib.t >= self.next_points - 1e-12 and self.bodies:
+            self.points_t.append(ib.t)
+            self.points_X.append(np.concatenate(
+                [ib.points(b, st, ib.t) for b, st in zip(self.bodies, ib.states, strict=True)]))
+            while self.next_points <= ib.t + 1e-12:
+                self.next_points += out["points_interval"]
+
+    def run(self, progress: bool = True, max_steps: int | None = None) -> dict | None:
+        """Step to ``time.t_end``; return the summary (None if stopped by ``max_steps``).
+
+        ``max_steps`` stops the loop early without finishing any output (it
+        stands for a killed run in the restart tests).
+        """
+        from tqdm import tqdm
+
+        t_end = float(self.cfg["time"]["t_end"])
+        bar = tqdm(total=t_end, initial=self.ib.t, unit="s(sim)", disable=None if progress
+                   else True, file=sys.stderr, bar_format="{l_bar}{bar}| {n:.3g}/{total:.3g} "
+                   "[{elapsed}<{remaining}]")
+        if self.ib.step_index == 0 and not self.history.data:
+            self.record()
+            self._outputs()
+        steps = 0
+        try:
+            while self.ib.t < t_end * (1 - 1e-12):
+                if max_steps is not None and steps >= max_steps:
+                    if self.fields is not None:
+                        self.fields.close(complete=False)
+                        self.fields = None
+                    return None
+                t0 = self.ib.t
+                self.ib.step(self.choose_dt())
+                steps += 1
+                self.record()
+                self._outputs()
+                bar.update(self.ib.t - t0)
+                if self.outdir is not None and self.ib.t >= self.next_ckpt - 1e-12:
+                    while self.next_ckpt <= self.ib.t + 1e-12:
+                        self.next_ckpt += self.cfg["output"]["checkpoint_interval"]
+                    if self.fields is not None:
+                        self.fields.f.flush()
+                    checkpoint.save(self, self.outdir / "checkpoint.h5")
+        except BaseException:
+            if self.fields is not None:
+                self.fields.close(complete=False)
+                self.fields = None
+            raise
+        finally:
+            bar.close()
+        summary = self.summary()
+        self._finish(summary)
+        return summary
+
+    def _finish(self, summary: dict) -> None:
+        if self.outdir is None:
+            return
+        if self.fields is not None:
+            self.fields.close(complete=True)
+            self.fields = None
+        if self.points_X:
+            pX = np.array(self.points_X)
+            io.write_points(self.outdir / "points.vtkhdf", self.points_t, pX)
+        series = {k: v for k, v in self.history.arrays().items()}
+        series.update({f"field_{k}": v for k, v in self.field_history.arrays().items()})
+        io.write_diagnostics(self.outdir / "diagnostics.h5", series, summary,
+                             self.config_for_record())
+        io.write_json(self.outdir / "summary.json", summary)
+        ck = self.outdir / "checkpoint.h5"
+        if ck.exists():
+            ck.unlink()
+
+    # ------------------------------------------------------------------ summary
+    def summary(self) -> dict:
+        """Run summary (see :mod:`ib_solver.diagnostics`)."""
+        cfg = self.cfg
+        H = self.history.arrays()
+        FH = self.field_history.arrays()
+        t = H["t"]
+        s = {"case": cfg["case"], "t_end": float(self.ib.t), "steps": int(self.ib.step_index),
+             "grid": list(self.grid.n), "h": self.grid.dx, "kernel": cfg["ib"]["kernel"]}
+        if FH:
+            s["div_max_final"] = float(FH["div_max"][-1])
+            s["kinetic_energy_final"] = float(FH["kinetic_energy"][-1])
+            s["enstrophy_final"] = float(FH["enstrophy"][-1])
+        if not self.bodies:
+            return s
+        b = self.bodies[0]
+        rho, U = float(cfg["fluid"]["rho"]), float(cfg["analysis"]["U_ref"])
+        s["n_points"] = b.n_points
+        s["centre_final"] = H["b0_centre"][-1]
+        s["velocity_final"] = H["b0_V"][-1]
+        if b.kind == "eel":
+            f = float(cfg["body"]["tail_beat_frequency"])
+            L = float(cfg["body"]["length"])
+            spd = swimming_speed(t, H["b0_V"], 1.0 / f)
+            s["U_over_Uw"] = spd / (L * f)
+            m = t >= t[-1] - 1.0 / f
+            s["V_mean_last_period"] = H["b0_V"][m].mean(axis=0)
+            s["angle_final"] = float(H["b0_angle"][-1])
+            return s
+        m = t >= float(cfg["analysis"]["t_avg"])
+        C = force_coefficients(H["b0_F"], rho, U, b.length, self.dim)
+        if m.sum() < 2:
+            m = t >= t[len(t) // 2]
+        cd = C[m, 0]
+        s["Cd"] = float(cd.mean())
+        if self.dim == 2:
+            cl = C[m, 1]
+            s["Cl_amplitude"] = float(0.5 * (cl.max() - cl.min()))
+            s["Cl_mean"] = float(cl.mean())
+            unsteady = s["Cl_amplitude"] > 1e-2
+            if isinstance(b, OscillatingCylinder):
+                s.update(morison_fit(t[m], H["b0_V"][m, 0], H["b0_F"][m, 0], rho, b.length))
+                return s
+            if unsteady:
+                s["St"] = strouhal(t[m], cl, b.length, U)
+            else:
+                s["recirculation_length"] = self.recirculation_length()
+        return s
+
+    def recirculation_length(self) -> float:
+        """``L_r / D`` behind the first body from the centre-line u_x (linear in y)."""
+        b, st = self.bodies[0], self.ib.states[0]
+        g = self.grid
+        o = g.face_origin(0)
+        ux = self.ib.u[0]
+        yc = float(st.centre[1])
+        jf = (yc - o[1]) / g.dx
+        j0 = int(math.floor(jf))
+        w = jf - j0
+        line = (1 - w) * ux[:, j0 % ux.shape[1]] + w * ux[:, (j0 + 1) % ux.shape[1]]
+        x = o[0] + g.dx * np.arange(ux.shape[0])
+        return recirculation_length(x, line, float(st.centre[0]) + 0.5 * b.length, b.length)
+
+
+def morison_fit(t, V, F, rho, D) -> dict:
+    """Least-squares Morison coefficients of the in-line force on a body moving with ``V(t)``.
+
+    ``F = -(rho pi D^2 / 4) C_i dV/dt - (rho D / 2) C_d V |V|`` (per unit span).
+    """
+    a = np.gradient(V, t)
+    A = np.stack([-(rho * math.pi * D * D / 4) * a, -(0.5 * rho * D) * V * np.abs(V)], axis=1)
+    coef, *_ = np.linalg.lstsq(A, F, rcond=None)
+    return {"Ci_morison": float(coef[0]), "Cd_morison": float(coef[1])}
