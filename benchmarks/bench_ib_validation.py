@@ -1,0 +1,62 @@
+"""Validation runs of the immersed-body solver with grid-convergence tables.
+
+Usage::
+
+    python benchmarks/bench_ib_validation.py CASE RES [RES ...] [--set k=v ...] [--out FILE]
+
+Runs the shipped case ``CASE`` (see ``python -m ib_solver cases``) at each
+resolution (cells per unit length), prints one line per run with the summary
+numbers and the reference values, and appends the rows as JSON lines to
+``--out``.  Expensive: minutes to hours on 2 cores depending on the case.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+
+from ib_solver.cases import get_case
+from ib_solver.config import DEFAULTS, apply_set, merge
+from ib_solver.simulation import Simulation
+
+REFERENCE = {
+    "cylinder-re20": {"Cd": 2.05, "recirculation_length": 0.94},   # Dennis & Chang 1970
+    "cylinder-re40": {"Cd": 1.52, "recirculation_length": 2.35},   # Dennis & Chang 1970
+    "cylinder-re100": {"Cd": 1.35, "Cl_amplitude": 0.339, "St": 0.164},  # Liu et al. 1998
+    "cylinder-re200": {"Cd": 1.31, "Cl_amplitude": 0.69, "St": 0.192},   # Liu et al. 1998
+    "sphere-re100": {"Cd": 1.09},
+    "oscillating-cylinder": {"Cd_morison": 2.09, "Ci_morison": 1.45},  # Dütsch et al. 1998
+}
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("case")
+    ap.add_argument("res", nargs="+", type=float)
+    ap.add_argument("--set", action="append", default=[])
+    ap.add_argument("--out", default=None)
+    a = ap.parse_args()
+    ref = REFERENCE.get(a.case, {})
+    for r in a.res:
+        cfg = merge(DEFAULTS, get_case(a.case))
+        cfg = apply_set(cfg, f"resolution={r}")
+        for s in a.set:
+            cfg = apply_set(cfg, s)
+        t0 = time.perf_counter()
+        s = Simulation(cfg).run(progress=False)
+        wall = time.perf_counter() - t0
+        keys = [k for k in ("Cd", "Cl_amplitude", "St", "recirculation_length", "Cd_morison",
+                            "Ci_morison", "U_over_Uw") if k in s]
+        row = {"case": a.case, "resolution": r, "grid": s["grid"], "steps": s["steps"],
+               "wall_s": wall, **{k: s[k] for k in keys}, "sets": a.set}
+        errs = {k: (s[k] - ref[k]) / ref[k] for k in keys if k in ref and ref[k]}
+        row["rel_err"] = errs
+        print(json.dumps(row), flush=True)
+        if a.out:
+            with open(a.out, "a") as fh:
+                fh.write(json.dumps(row) + "\n")
+
+
+if __name__ == "__main__":
+    main()

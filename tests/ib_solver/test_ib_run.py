@@ -1,0 +1,168 @@
+"""Checkpoint/restart bit for bit, outputs read back with VTK, the CLI and refused configurations."""
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from ib_solver.config import DEFAULTS, merge, validate
+from ib_solver.integrator import SimulationBlowUp
+from ib_solver.io import read_diagnostics
+from ib_solver.simulation import Simulation
+from kinematics.validation import ParameterError
+
+
+def _eel_cfg(**over):
+    base = {
+        "domain": {"lower": [0.0, 0.0], "upper": [4.0, 2.0], "bc": ["periodic", "periodic"]},
+        "resolution": 16.0,
+        "fluid": {"rho": 1.0, "mu": 0.785 / 5609.0, "U_inf": [0.0, 0.0]},
+        "fringe": {"enabled": False},
+        "body": {"type": "eel", "centre": [2.2, 1.0], "gait": "G1"},
+        "time": {"t_end": 0.4, "dt_max": 0.01},
+        "output": {"field_interval": 0.1, "points_interval": 0.05, "checkpoint_interval": 0.15},
+        "analysis": {"t_avg": 0.0},
+    }
+    return merge(merge(DEFAULTS, base), over)
+
+
+def test_checkpoint_restart_is_bit_for_bit(tmp_path):
+    full = Simulation(_eel_cfg(), outdir=tmp_path / "full")
+    full.run(progress=False)
+    killed = Simulation(_eel_cfg(), outdir=tmp_path / "cut")
+    assert killed.run(progress=False, max_steps=27) is None  # "killed" after 27 steps
+    assert (tmp_path / "cut" / "checkpoint.h5").exists()
+    assert not (tmp_path / "cut" / "diagnostics.h5").exists()   # nothing looks complete
+    assert not (tmp_path / "cut" / "fields.vtkhdf").exists()
+    resumed = Simulation(_eel_cfg(), outdir=tmp_path / "cut", restart=True)
+    assert 0 < resumed.ib.step_index < 27                      # it really restarted mid-run
+    resumed.run(progress=False)
+    assert resumed.ib.step_index == full.ib.step_index
+    for d in range(2):
+        assert np.array_equal(resumed.ib.u[d], full.ib.u[d])
+    assert np.array_equal(resumed.ib.p, full.ib.p)
+    for k in ("centre", "V", "R", "omega", "F", "T"):
+        assert np.array_equal(getattr(resumed.ib.states[0], k), getattr(full.ib.states[0], k))
+    s_full, _ = read_diagnostics(tmp_path / "full" / "diagnostics.h5")
+    s_cut, _ = read_diagnostics(tmp_path / "cut" / "diagnostics.h5")
+    assert s_full.keys() == s_cut.keys()
+    for k in s_full:
+        assert np.array_equal(s_full[k], s_cut[k]), k
+    # the restarted field series equals the uninterrupted one, read back with VTK
+    a = _read_image(tmp_path / "full" / "fields.vtkhdf")
+    b = _read_image(tmp_path / "cut" / "fields.vtkhdf")
+    assert len(a) == len(b) == 5
+    for x, y in zip(a, b, strict=True):
+        assert np.array_equal(x, y)
+    assert not (tmp_path / "cut" / "checkpoint.h5").exists()
+
+
+def _read_image(path):
+    import vtk
+    from vtk.util.numpy_support import vtk_to_numpy
+
+    r = vtk.vtkHDFReader()
+    r.SetFileName(str(path))
+    r.UpdateInformation()
+    n = r.GetNumberOfSteps()
+    out = []
+    for k in range(n):
+        r.SetStep(k)
+        r.Update()
+        img = r.GetOutput()
+        out.append(vtk_to_numpy(img.GetPointData().GetArray("pressure")).copy())
+    return out
+
+
+def test_outputs_read_back_with_vtk(tmp_path):
+    import vtk
+    from vtk.util.numpy_support import vtk_to_numpy
+
+    sim = Simulation(_eel_cfg(time={"t_end": 0.2}), outdir=tmp_path)
+    sim.run(progress=False)
+    r = vtk.vtkHDFReader()
+    r.SetFileName(str(tmp_path / "fields.vtkhdf"))
+    r.UpdateInformation()
+    assert r.GetNumberOfSteps() == 3
+    r.SetStep(2)
+    r.Update()
+    img = r.GetOutput()
+    assert img.GetDimensions()[:2] == (64, 32)
+    vel = vtk_to_numpy(img.GetPointData().GetArray("velocity"))
+    ref = sim.cell_velocity()  # last frame is the final state
+    assert np.allclose(vel[:, 0], ref[..., 0].T.ravel())
+    p = vtk.vtkHDFReader()
+    p.SetFileName(str(tmp_path / "points.vtkhdf"))
+    p.UpdateInformation()
+    assert p.GetNumberOfSteps() == len(sim.points_t)
+    p.SetStep(p.GetNumberOfSteps() - 1)
+    p.Update()
+    pts = vtk_to_numpy(p.GetOutput().GetPoints().GetData())
+    X = sim.ib.points(sim.bodies[0], sim.ib.states[0], sim.ib.t)
+    assert np.allclose(pts[:, :2], X)
+    assert p.GetOutput().GetNumberOfCells() == X.shape[0]   # one vertex per point
+
+
+def test_blow_up_stops_with_when_and_where_and_leaves_nothing_complete(tmp_path):
+    cfg = _eel_cfg(time={"t_end": 0.4, "cfl_hard": 0.02})
+    sim = Simulation(cfg, outdir=tmp_path)
+    with pytest.raises(SimulationBlowUp, match=r"step \d+, t = .* at x = \("):
+        sim.run(progress=False)
+    assert not (tmp_path / "fields.vtkhdf").exists()
+    assert not (tmp_path / "diagnostics.h5").exists()
+    assert (tmp_path / "fields.vtkhdf.part").exists()
+
+
+@pytest.mark.parametrize("over,key", [
+    ({"fluid": {"mu": -1.0}}, "fluid.mu"),
+    ({"body": {"centre": [0.1, 1.0]}}, "body.centre"),
+    ({"body": {"centre": [9.0, 1.0]}}, "body.centre"),
+    ({"resolution": 2.0}, "ib.kernel"),
+    ({"ib": {"kernel": "IB_9"}}, "ib.kernel"),
+    ({"time": {"t_end": -1}}, "time.t_end"),
+])
+def test_bad_config_refused_naming_the_key(over, key):
+    cfg = merge(_eel_cfg(), over) if "body" not in over else merge(
+        _eel_cfg(body={"type": "cylinder", "diameter": 0.5}), over)
+    with pytest.raises(ParameterError, match=key.replace(".", r"\.")):
+        Simulation(cfg)
+
+
+def test_unknown_key_refused():
+    with pytest.raises(ParameterError, match="viscosity"):
+        validate({"fluid": {"viscosity": 1.0}})
+
+
+def _cli(*args):
+    env = dict(os.environ, NUMBA_THREADING_LAYER="workqueue")
+    return subprocess.run([sys.executable, "-m", "ib_solver", *args], capture_output=True,
+                          text=True, env=env, timeout=300)
+
+
+def test_cli_json_summary_fixed_body():
+    p = _cli("run", "--case", "cylinder-re40", "--set", "resolution=4", "--set",
+             "time.t_end=2", "--set", "analysis.t_avg=1", "--json")
+    assert p.returncode == 0, p.stderr
+    lines = [ln for ln in p.stdout.splitlines() if ln.strip()]
+    assert len(lines) == 1
+    s = json.loads(lines[0])
+    assert {"Cd", "Cl_amplitude", "recirculation_length"} <= s.keys()
+    assert s["grid"] == [128, 64] and s["Cd"] > 0
+
+
+def test_cli_json_summary_swimmer_and_refusal(tmp_path):
+    cfg = tmp_path / "eel.yaml"
+    cfg.write_text(
+        "domain: {lower: [0, 0], upper: [4, 2], bc: [periodic, periodic]}\n"
+        "resolution: 16\nfluid: {mu: 0.00014, U_inf: [0, 0]}\nfringe: {enabled: false}\n"
+        "body: {type: eel, centre: [2.2, 1.0]}\ntime: {t_end: 1.2, dt_max: 0.01}\n")
+    p = _cli("run", "--config", str(cfg), "--json")
+    assert p.returncode == 0, p.stderr
+    s = json.loads(p.stdout)
+    assert np.isfinite(s["U_over_Uw"]) and s["U_over_Uw"] > 0
+    bad = _cli("run", "--config", str(cfg), "--set", "fluid.mu=-0.1", "--json")
+    assert bad.returncode == 2
+    assert "fluid.mu" in json.loads(bad.stdout)["error"]
