@@ -1,0 +1,368 @@
+"""Geometric multigrid for ``(alpha - beta L) u = f`` on a box with one halo layer.
+
+The unknowns live on a logically rectangular box; along each axis they are either
+
+* **cell-centred** (``"cell"``): ``m`` cell values, boundary half-way between the last unknown
+  and the halo.  Halo rules: ``"periodic"`` (wrap), ``"dirichlet"`` (``u = 0`` at the face:
+  halo ``= -`` adjacent value), ``"neumann"`` (zero normal derivative: halo ``=`` adjacent);
+* **node-centred** (``"node"``): ``n - 1`` interior node values of an axis with ``n`` intervals,
+  the boundary nodes (halo) held at 0 (``"dirichlet"`` only).  This is the layout of the
+  normal velocity component along a non-periodic axis.
+
+Only homogeneous boundary conditions are solved; callers fold inhomogeneous boundary values
+into the right-hand side (defect correction with their own boundary-aware operator, see
+:mod:`ib_solver.projection`).  The operator is the standard second-order ``2 dim + 1``-point
+stencil with isotropic spacing ``h``, rediscretised on every level (spacing ``2h``, ``4h``...).
+
+Cycle (our choices): V(2,2) with red–black Gauss–Seidel smoothing; restriction by averaging
+(cell axes, 2 children) or full weighting ``(1/4, 1/2, 1/4)`` (node axes); prolongation linear
+(cell axes: weights 3/4, 1/4 using the boundary-consistent halo; node axes: injection at
+coincident nodes, mean of the two neighbours in between).  All axes are coarsened together
+(isotropic spacing stays isotropic) while every axis can be halved and keeps at least 2
+unknowns; the coarsest level is solved directly (pseudo-inverse, which also handles the
+singular all-Neumann/periodic Poisson problem) when it has at most 1024 unknowns, otherwise
+by 100 smoothing sweeps.  A singular problem (``alpha == 0`` and no Dirichlet side) is made
+solvable by removing the mean of ``f``; the zero-mean solution is returned.
+
+References: Trottenberg, Oosterlee & Schüller, *Multigrid* (2001), ch. 2 and 5 (cell-centred
+transfers); Briggs, Henson & McCormick, *A Multigrid Tutorial* (2000).
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+from kinematics.validation import ParameterError, require_nonnegative, require_positive
+
+PERIODIC, DIRICHLET, NEUMANN, NODE = 0, 1, 2, 3
+_KIND = {"periodic": PERIODIC, "dirichlet": DIRICHLET, "neumann": NEUMANN}
+
+
+# ---------------------------------------------------------------------------- kernels
+@numba.njit(cache=True)
+def fill_halo(u, lo, hi, dim):
+    """Fill the 1-cell halo of the padded 3-D array ``u`` in place.
+
+    ``lo[a]``, ``hi[a]``: PERIODIC (0), DIRICHLET (1, cell), NEUMANN (2), NODE (3, halo = 0).
+    In 2-D (``dim == 2``) axis 2 has length 1 and no halo.
+    """
+    nx, ny, nz = u.shape
+    for a in range(dim):
+        if a == 0:
+            m = nx
+        elif a == 1:
+            m = ny
+        else:
+            m = nz
+        for s in range(2):
+            kind = lo[a] if s == 0 else hi[a]
+            g = 0 if s == 0 else m - 1          # halo index
+            adj = 1 if s == 0 else m - 2        # adjacent unknown
+            src = m - 2 if s == 0 else 1        # periodic source
+            if kind == PERIODIC:
+                idx, sgn = src, 1.0
+            elif kind == DIRICHLET:
+                idx, sgn = adj, -1.0
+            elif kind == NEUMANN:
+                idx, sgn = adj, 1.0
+            else:
+                idx, sgn = adj, 0.0
+            if a == 0:
+                for j in range(ny):
+                    for k in range(nz):
+                        u[g, j, k] = sgn * u[idx, j, k]
+            elif a == 1:
+                for i in range(nx):
+                    for k in range(nz):
+                        u[i, g, k] = sgn * u[i, idx, k]
+            else:
+                for i in range(nx):
+                    for j in range(ny):
+                        u[i, j, g] = sgn * u[i, j, idx]
+
+
+@numba.njit(cache=True)
+def rbgs_sweeps(u, f, alpha, beta, h, lo, hi, dim, sweeps):
+    """``sweeps`` red–black Gauss–Seidel sweeps on the padded ``u`` (halo refilled per colour).
+
+    ``f`` is unpadded (interior shape).
+    """
+    nx, ny, nz = f.shape
+    gz = 1 if dim == 3 else 0
+    c = beta / (h * h)
+    diag = alpha + 2.0 * dim * c
+    inv = 1.0 / diag
+    for _ in range(sweeps):
+        for color in range(2):
+            fill_halo(u, lo, hi, dim)
+            for i in range(nx):
+                for j in range(ny):
+                    k0 = (i + j + color) % 2 if dim == 3 else 0
+                    if dim == 2 and (i + j + color) % 2 == 1:
+                        continue
+                    for k in range(k0, nz, 2 if dim == 3 else 1):
+                        I, J, K = i + 1, j + 1, k + gz
+                        s = u[I + 1, J, K] + u[I - 1, J, K] + u[I, J + 1, K] + u[I, J - 1, K]
+                        if dim == 3:
+                            s += u[I, J, K + 1] + u[I, J, K - 1]
+                        u[I, J, K] = (f[i, j, k] + c * s) * inv
+    fill_halo(u, lo, hi, dim)
+
+
+@numba.njit(cache=True)
+def residual(u, f, alpha, beta, h, lo, hi, dim, out):
+    """``out = f - (alpha u - beta L u)`` on the interior; returns ``sum(out**2)``."""
+    fill_halo(u, lo, hi, dim)
+    nx, ny, nz = f.shape
+    gz = 1 if dim == 3 else 0
+    c = beta / (h * h)
+    diag = alpha + 2.0 * dim * c
+    ss = 0.0
+    for i in range(nx):
+        for j in range(ny):
+            for k in range(nz):
+                I, J, K = i + 1, j + 1, k + gz
+                s = u[I + 1, J, K] + u[I - 1, J, K] + u[I, J + 1, K] + u[I, J - 1, K]
+                if dim == 3:
+                    s += u[I, J, K + 1] + u[I, J, K - 1]
+                r = f[i, j, k] - (diag * u[I, J, K] - c * s)
+                out[i, j, k] = r
+                ss += r * r
+    return ss
+
+
+# ---------------------------------------------------------------------------- transfers
+def _restrict_axis(r, axis, centring):
+    r = np.moveaxis(r, axis, 0)
+    if centring == "cell":
+        c = 0.5 * (r[0::2] + r[1::2])
+    else:
+        c = 0.25 * r[0:-2:2] + 0.5 * r[1:-1:2] + 0.25 * r[2::2]
+    return np.moveaxis(c, 0, axis)
+
+
+def _prolong_axis(c, axis, centring, lo, hi):
+    c = np.moveaxis(c, axis, 0)
+    if centring == "cell":
+        if lo == PERIODIC:
+            glo, ghi = c[-1:], c[:1]
+        else:
+            glo = (-1.0 if lo == DIRICHLET else 1.0) * c[:1]
+            ghi = (-1.0 if hi == DIRICHLET else 1.0) * c[-1:]
+        cp = np.concatenate([glo, c, ghi])
+        f = np.empty((2 * c.shape[0],) + c.shape[1:])
+        f[0::2] = 0.75 * cp[1:-1] + 0.25 * cp[:-2]
+        f[1::2] = 0.75 * cp[1:-1] + 0.25 * cp[2:]
+    else:
+        z = np.zeros((1,) + c.shape[1:])
+        cp = np.concatenate([z, c, z])  # nodes 0 .. nc
+        nf = 2 * (cp.shape[0] - 1)
+        full = np.empty((nf + 1,) + c.shape[1:])
+        full[0::2] = cp
+        full[1::2] = 0.5 * (cp[:-1] + cp[1:])
+        f = full[1:-1]
+    return np.moveaxis(f, 0, axis)
+
+
+class _Level:
+    def __init__(self, m, h, dim):
+        self.m = tuple(m)
+        self.h = h
+        pshape = tuple(x + 2 for x in m) if dim == 3 else (m[0] + 2, m[1] + 2, 1)
+        self.u = np.zeros(pshape)
+        self.f = np.zeros(self.m3(m, dim))
+        self.r = np.zeros(self.m3(m, dim))
+
+    @staticmethod
+    def m3(m, dim):
+        return tuple(m) if dim == 3 else (m[0], m[1], 1)
+
+    def interior(self, a):
+        if a.ndim == 3 and len(self.m) == 2:
+            return a[1:-1, 1:-1, 0]
+        return a[1:-1, 1:-1, 1:-1]
+
+
+class Multigrid:
+    """Geometric multigrid solver of ``(alpha - beta L) u = f`` with homogeneous BCs.
+
+    Parameters
+    ----------
+    shape : tuple of int
+        Unknowns per axis (cell axis: ``n`` cells; node axis: ``n - 1`` interior nodes).
+    h : float
+        Grid spacing [m].
+    centring : tuple of str
+        ``"cell"`` or ``"node"`` per axis.
+    bc_lo, bc_hi : tuple of str
+        Per axis ``"periodic"``, ``"dirichlet"`` or ``"neumann"`` (node axes: ``"dirichlet"``).
+    alpha : float
+        Non-negative shift [units of f / u].
+    beta : float
+        Positive diffusion coefficient.
+    nu1, nu2 : int
+        Pre- and post-smoothing sweeps.
+    tol : float
+        Relative residual (2-norm) at which :meth:`solve` stops.
+    max_cycles : int
+        Maximum number of V-cycles per solve.
+    """
+
+    def __init__(self, shape, h, centring, bc_lo, bc_hi, alpha=0.0, beta=1.0, nu1=2, nu2=2,
+                 tol=1e-10, max_cycles=50):
+        self.dim = len(shape)
+        if self.dim not in (2, 3):
+            raise ParameterError(f"shape must have 2 or 3 entries, got {shape!r}")
+        self.shape = tuple(int(s) for s in shape)
+        self.h = require_positive("h", h)
+        self.alpha = require_nonnegative("alpha", alpha)
+        self.beta = require_positive("beta", beta)
+        self.centring = tuple(centring)
+        self.tol = tol
+        self.max_cycles = max_cycles
+        self.nu1, self.nu2 = nu1, nu2
+        lo, hi = [], []
+        for a in range(self.dim):
+            if self.centring[a] not in ("cell", "node"):
+                raise ParameterError(f"centring[{a}] must be 'cell' or 'node'")
+            for side, lst, b in (("bc_lo", lo, bc_lo[a]), ("bc_hi", hi, bc_hi[a])):
+                if b not in _KIND:
+                    raise ParameterError(f"{side}[{a}] must be one of {tuple(_KIND)}, got {b!r}")
+                if self.centring[a] == "node":
+                    if b != "dirichlet":
+                        raise ParameterError(f"{side}[{a}]: node-centred axes need 'dirichlet'")
+                    lst.append(NODE)
+                else:
+                    lst.append(_KIND[b])
+            if (lo[a] == PERIODIC) != (hi[a] == PERIODIC):
+                raise ParameterError(f"axis {a}: periodic must be on both sides")
+        pad = [0] * (3 - self.dim)
+        self.lo = np.array(lo + pad, dtype=np.int64)
+        self.hi = np.array(hi + pad, dtype=np.int64)
+        self.singular = self.alpha == 0.0 and all(
+            k in (PERIODIC, NEUMANN) for k in lo + hi)
+        # hierarchy
+        self.levels = []
+        m, hh = self.shape, self.h
+        while True:
+            self.levels.append(_Level(m, hh, self.dim))
+            nxt = []
+            ok = True
+            for a in range(self.dim):
+                if self.centring[a] == "cell":
+                    ok &= m[a] % 2 == 0 and m[a] // 2 >= 2
+                    nxt.append(m[a] // 2)
+                else:
+                    ok &= (m[a] + 1) % 2 == 0 and (m[a] + 1) // 2 - 1 >= 1
+                    nxt.append((m[a] + 1) // 2 - 1)
+            if not ok or len(self.levels) > 20:
+                break
+            m, hh = tuple(nxt), 2 * hh
+        self._bottom_pinv = None
+        bot = self.levels[-1]
+        nb = int(np.prod(bot.m))
+        if nb <= 1024:
+            A = np.empty((nb, nb))
+            e = np.zeros(bot.m)
+            zero = np.zeros(_Level.m3(bot.m, self.dim))
+            for col in range(nb):
+                e.flat[:] = 0.0
+                e.flat[col] = 1.0
+                bot.u[...] = 0.0
+                self._interior(bot, bot.u)[...] = e
+                residual(bot.u, zero, self.alpha, self.beta, bot.h, self.lo, self.hi, self.dim,
+                         bot.r)
+                A[:, col] = -bot.r.ravel()
+            self._bottom_pinv = np.linalg.pinv(A)
+
+    def _interior(self, lev, a):
+        return lev.interior(a)
+
+    @property
+    def n_levels(self) -> int:
+        """Number of grid levels in the hierarchy."""
+        return len(self.levels)
+
+    def _smooth(self, lev, sweeps):
+        rbgs_sweeps(lev.u, lev.f, self.alpha, self.beta, lev.h, self.lo, self.hi, self.dim,
+                    sweeps)
+
+    def _vcycle(self, k):
+        lev = self.levels[k]
+        if k == len(self.levels) - 1:
+            if self._bottom_pinv is not None:
+                sol = self._bottom_pinv @ lev.f.ravel()
+                self._interior(lev, lev.u)[...] = sol.reshape(lev.m)
+                fill_halo(lev.u, self.lo, self.hi, self.dim)
+            else:
+                self._smooth(lev, 100)
+            return
+        self._smooth(lev, self.nu1)
+        residual(lev.u, lev.f, self.alpha, self.beta, lev.h, self.lo, self.hi, self.dim, lev.r)
+        r = lev.r if self.dim == 3 else lev.r[:, :, 0]
+        for a in range(self.dim):
+            r = _restrict_axis(r, a, self.centring[a])
+        co = self.levels[k + 1]
+        co.f[...] = r if self.dim == 3 else r[:, :, None]
+        co.u[...] = 0.0
+        self._vcycle(k + 1)
+        e = self._interior(co, co.u)
+        for a in range(self.dim):
+            e = _prolong_axis(e, a, self.centring[a], self.lo[a], self.hi[a])
+        self._interior(lev, lev.u)[...] += e
+        self._smooth(lev, self.nu2)
+
+    def residual_norm(self) -> float:
+        """2-norm of the current fine-level residual."""
+        lev = self.levels[0]
+        return float(np.sqrt(residual(lev.u, lev.f, self.alpha, self.beta, lev.h, self.lo,
+                                      self.hi, self.dim, lev.r)))
+
+    def set_problem(self, f, u0=None):
+        """Load right-hand side ``f`` (shape ``shape``) and initial guess (default 0)."""
+        if tuple(f.shape) != self.shape:
+            raise ParameterError(f"f must have shape {self.shape}, got {tuple(f.shape)}")
+        lev = self.levels[0]
+        fi = lev.f if self.dim == 3 else lev.f[:, :, 0]
+        fi[...] = f
+        if self.singular:
+            lev.f -= lev.f.mean()
+        lev.u[...] = 0.0
+        if u0 is not None:
+            self._interior(lev, lev.u)[...] = u0
+
+    def cycle(self):
+        """One V-cycle on the loaded problem."""
+        self._vcycle(0)
+        if self.singular:
+            lev = self.levels[0]
+            self._interior(lev, lev.u)[...] -= self._interior(lev, lev.u).mean()
+
+    def solution(self) -> np.ndarray:
+        """Copy of the current fine-level iterate, shape ``shape``."""
+        return self._interior(self.levels[0], self.levels[0].u).copy()
+
+    def solve(self, f, u0=None, tol=None):
+        """Solve ``(alpha - beta L) u = f``; returns ``(u, info)``.
+
+        ``info = {"cycles": int, "rel_residual": float}``.  Raises ``RuntimeError`` if the
+        tolerance is not reached in ``max_cycles`` cycles.
+        """
+        tol = self.tol if tol is None else tol
+        self.set_problem(f, u0)
+        lev = self.levels[0]
+        fn = float(np.sqrt(np.sum(lev.f**2)))
+        if fn == 0.0:
+            return np.zeros(self.shape), {"cycles": 0, "rel_residual": 0.0}
+        rel = self.residual_norm() / fn
+        cycles = 0
+        while rel > tol:
+            if cycles >= self.max_cycles:
+                raise RuntimeError(
+                    f"multigrid did not converge: relative residual {rel:.3e} > {tol:.1e} after "
+                    f"{cycles} V-cycles (shape {self.shape}, alpha {self.alpha}, beta {self.beta})")
+            self.cycle()
+            cycles += 1
+            rel = self.residual_norm() / fn
+        return self.solution(), {"cycles": cycles, "rel_residual": rel}
