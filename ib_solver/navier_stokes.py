@@ -24,7 +24,7 @@ body force ``f`` is taken as given by the caller (it should be centred at ``t^{n
   and the velocity boundary values, a Poisson solve ``L phi = (rho/dt) D u*`` (homogeneous
   Neumann at walls and inflow, ``phi = 0`` at the outflow), ``u^{n+1} = u* - (dt/rho) G phi``
   and ``p^{n+1/2} = p^{n-1/2} + phi - (mu dt / (2 rho)) L phi``; both solves by the geometric
-  multigrid of :mod:`ib_solver.multigrid`.
+  multigrid of :mod:`ib_solver.multigrid` (see :mod:`ib_solver.projection`).
 
 Conventions: velocity ``u[d]`` on faces (shape ``grid.face_shape(d)``), pressure ``p`` at
 cell centres (shape ``grid.n``), both float64; ``p`` returned by :meth:`INSSolver.advance` is
@@ -42,6 +42,7 @@ from ib_solver.boundary import pad_velocity
 from ib_solver.grid import Grid
 from ib_solver.operators import G, as3d, divergence, ghost_offsets, momentum_rhs_kernel
 from ib_solver.poisson_fft import FourierSymbols
+from ib_solver.projection import BoundedStokes
 from kinematics.validation import (
     ParameterError,
     require_choice,
@@ -102,9 +103,7 @@ class INSSolver:
         if grid.all_periodic:
             self._sym = FourierSymbols(grid)
         else:
-            from ib_solver.multigrid import StokesMultigrid  # non-periodic path
-
-            self._mg = StokesMultigrid(grid, tol=self.mg_tol)
+            self._mg = BoundedStokes(grid, tol=self.mg_tol)
 
     # ------------------------------------------------------------------ state
     def state_dict(self) -> dict:
@@ -224,7 +223,7 @@ class INSSolver:
         if self.grid.all_periodic:
             u_new, p_new = self._solve_periodic(rhs, dt)
         else:
-            u_new, p_new = self._mg.solve_step(rhs, p, dt, rho, mu)
+            u_new, p_new = self._mg.solve_step(rhs, p, u, dt, rho, mu)
         # rotate history buffers
         if self._n_prev is None:
             self._n_prev = [np.empty_like(a) for a in self._n_now]
@@ -277,7 +276,8 @@ class INSSolver:
             out = [scipy.fft.irfftn(uh[d] - sym.grad[d] * ph, s=sym.shape, workers=w)
                    for d in range(self.dim)]
             return out, scipy.fft.irfftn(ph, s=sym.shape, workers=w)
-        return self._mg.project(u)
+        out, phi, _ = self._mg.project(u)
+        return out, phi
 
     # ------------------------------------------------------------------ diagnostics
     def divergence(self, u) -> np.ndarray:

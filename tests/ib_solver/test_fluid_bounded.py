@@ -1,0 +1,120 @@
+"""Non-periodic boundaries (walls, slip walls, inflow/outflow) with the multigrid projection."""
+
+import numpy as np
+import pytest
+
+from ib_solver.grid import Grid
+from ib_solver.navier_stokes import INSSolver
+
+
+def poiseuille_error(ny, dim, steps=250, dt=0.02):
+    """Body-force-driven flow between walls y = 0, 1, periodic x (and z): steady
+    u = f y (1 - y) / (2 mu)."""
+    h = 1.0 / ny
+    n = (4, ny) if dim == 2 else (4, ny, 4)
+    g = Grid(n, (0.0,) * dim, (4 * h, 1.0) + ((4 * h,) if dim == 3 else ()),
+             ("periodic", "wall") + (("periodic",) if dim == 3 else ()))
+    mu, fx = 1.0, 8.0
+    s = INSSolver(g, 1.0, mu)
+    u = g.zeros_velocity()
+    p = g.zeros_cell()
+    f = g.zeros_velocity()
+    f[0][...] = fx
+    for _ in range(steps):
+        u, p = s.advance(u, p, dt, force=f)
+    y = g.face_coords(0, 1)
+    ex = fx / (2 * mu) * y * (1 - y)
+    ex = ex[None, :, None] if dim == 3 else ex[None, :]
+    others = max(float(np.max(np.abs(u[d]))) for d in range(1, dim))
+    return float(np.max(np.abs(u[0] - ex))), others, float(np.max(np.abs(s.divergence(u))))
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_channel_converges_to_poiseuille_second_order(dim):
+    res = [poiseuille_error(ny, dim) for ny in (8, 16)]
+    e = [r[0] for r in res]
+    assert abs(np.log2(e[0] / e[1]) - 2.0) < 0.05, e
+    assert e[1] < 5e-3
+    assert all(r[1] < 1e-10 and r[2] < 1e-10 for r in res)
+
+
+def test_uniform_inflow_outflow_with_slip_walls_is_steady():
+    g = Grid((32, 8), (0.0, 0.0), (4.0, 1.0), ("inflow-outflow", "slip"), inflow=1.5)
+    s = INSSolver(g, 1.0, 0.01)
+    u = g.zeros_velocity()
+    u[0][...] = 1.5
+    p = g.zeros_cell()
+    for _ in range(20):
+        u, p = s.advance(u, p, s.stable_dt(u))
+    assert np.max(np.abs(u[0] - 1.5)) < 1e-10
+    assert np.max(np.abs(u[1])) < 1e-10
+    assert np.max(np.abs(p)) < 1e-8
+
+
+def test_impulsive_inflow_3d_mass_conserving():
+    """Start from rest with inflow U through x, slip y, wall z: the projection sets the flux."""
+    g = Grid((16, 8, 8), (0.0,) * 3, (2.0, 1.0, 1.0), ("inflow-outflow", "slip", "wall"),
+             inflow=1.0)
+    s = INSSolver(g, 1.0, 0.05)
+    u = g.zeros_velocity()
+    p = g.zeros_cell()
+    for _ in range(5):
+        u, p = s.advance(u, p, 0.02)
+    assert np.max(np.abs(s.divergence(u))) < 1e-9
+    flux = u[0].sum(axis=(1, 2)) * g.dx**2  # volume flux through every x-face plane
+    np.testing.assert_allclose(flux, 1.0, rtol=1e-9)
+    assert np.max(np.abs(u[2][:, :, [0, -1]])) == 0.0  # no penetration at the z walls
+
+
+def test_projection_bounded_divergence_free_keeps_wall_flux():
+    rng = np.random.default_rng(7)
+    g = Grid((16, 12), (0.0, 0.0), (4.0 / 3.0, 1.0), ("periodic", "wall"))
+    s = INSSolver(g, 1.0, 0.1)
+    u = [rng.standard_normal(g.face_shape(d)) for d in range(2)]
+    u[1][:, [0, -1]] = 0.0
+    w, phi = s.project(u)
+    assert np.max(np.abs(s.divergence(w))) < 1e-9 * np.max(np.abs(s.divergence(u)))
+    assert np.array_equal(w[1][:, [0, -1]], u[1][:, [0, -1]])
+    w2, _ = s.project(w)
+    assert max(np.max(np.abs(w2[d] - w[d])) for d in range(2)) < 1e-9
+
+
+def test_wall_bounded_time_order():
+    """Start-up of a forced channel flow plus a decaying perturbation: dt halved on a fixed
+    grid, successive differences shrink by ~4 (second order of the projection scheme)."""
+    g = Grid((16, 16), (0.0, 0.0), (1.0, 1.0), ("periodic", "wall"))
+    res = []
+    for dt in (0.02, 0.01, 0.005):
+        s = INSSolver(g, 1.0, 0.05)
+        X, Y = g.face_mesh(0)
+        u = g.zeros_velocity()
+        u[0][...] = np.sin(np.pi * Y) * (1 + 0.5 * np.cos(2 * np.pi * X))
+        u, _ = s.project(u)
+        p = g.zeros_cell()
+        f = g.zeros_velocity()
+        f[0][...] = 1.0
+        for _ in range(int(round(0.4 / dt))):
+            u, p = s.advance(u, p, dt, force=f)
+        res.append(u)
+    d = [max(float(np.max(np.abs(res[i][k] - res[i + 1][k]))) for k in range(2))
+         for i in range(2)]
+    assert np.log2(d[0] / d[1]) > 1.8, d
+
+
+@pytest.mark.slow
+def test_developing_channel_reaches_poiseuille():
+    """Uniform inflow between no-slip walls develops into Poiseuille flow (u_max = 1.5 U) and
+    the pressure gradient -12 mu U / H^2 (slow: ~3000 steps)."""
+    mu, U = 0.05, 1.0
+    g = Grid((64, 16), (0.0, 0.0), (4.0, 1.0), ("inflow-outflow", "wall"), inflow=U)
+    s = INSSolver(g, 1.0, mu)
+    u = g.zeros_velocity()
+    u[0][...] = U
+    p = g.zeros_cell()
+    for _ in range(3000):
+        u, p = s.advance(u, p, s.stable_dt(u))
+    y = g.face_coords(0, 1)
+    ex = 6 * U * y * (1 - y)
+    assert np.max(np.abs(u[0][-1] - ex)) < 0.01
+    dpdx = np.polyfit(g.cell_centres(0)[40:60], p[40:60, 8], 1)[0]
+    assert dpdx == pytest.approx(-12 * mu * U, rel=0.02)
