@@ -1,3 +1,22 @@
 # Tiny study run end to end by the tests (seconds, not minutes).
 results_dir: results
-kinematics: {}
+kinematics:
+  L: 1.0
+  f: 1.0
+  ramp: true
+  alpha: {n_s: 32, n_t: 16, n_contact: 32}
+  optimise: {de_maxiter: 3, de_popsize: 5, n_starts: 2, max_population_starts: 2, maxiter: 50}
+  alpha_table: {n_s: 64, n_t: 16, n_chain: 10}
+  gaits: {frames: [head, momentum-free], n_lines: 4, vtk_n_s: 21, vtk_n_t: 6, vtk_periods: 1.0}
+  extra_gaits:
+    Gtest: [1.0, 1.0, 1.0, 1.0, 1.5]
+ib_solver:
+  common: {resolution: 2, time: {t_end: 1.0}}
+  eel: {resolution: 16, time: {t_end: 0.1}}
+  cases:            # the default study's per-case resolutions are replaced too
+    cylinder-re20: {resolution: 2}
+    cylinder-re40: {resolution: 2}
+    cylinder-re100: {resolution: 2}
+    cylinder-re200: {resolution: 2}
+    oscillating-cylinder: {resolution: 2}
+    sphere-re100: {resolution: 2, time: {t_end: 0.3}}

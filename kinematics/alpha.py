@@ -162,7 +162,7 @@ def alpha(law_or_gait, frame: str = "head", n_s: int = 128, n_t: int = 32,
     n_s, n_t, n_body, t0_periods : see :class:`AlphaSettings`.
     """
     require_choice("frame", frame, FRAMES)
-    settings = AlphaSettings(n_s=n_s, n_t=n_t, n_body=n_body, t0_periods=t0_periods)
+    settings = AlphaSettings(n_s=n_s, n_t=n_t, n_body=n_body, t0_periods=t0_periods, n_contact=n_s)
     law = as_law(law_or_gait, L, f, ramp)
     return alpha_all_frames(law, settings, frames=(frame,))[frame]
 

@@ -203,7 +203,7 @@ def midline(law, s, t: float, n_fine: int = DEFAULT_N_FINE) -> MidlineState:
 
 
 def backbone(law, s, t, frame: str = "head", weights=None, n_fine: int = DEFAULT_N_FINE,
-             rtol: float = 1e-10) -> MidlineState:
+             n_psi: int = 256) -> MidlineState:
     """Backbone at many times, in a chosen frame.
 
     Parameters
@@ -215,8 +215,11 @@ def backbone(law, s, t, frame: str = "head", weights=None, n_fine: int = DEFAULT
         :mod:`kinematics.frames`).
     weights : (n_s,) point masses for the frame (default: quadrature weights
         of ``s``, i.e. uniform line density).
-    rtol : tolerance of the time integration of the rigid rotation rate in the
-        momentum-free frame (``scipy.integrate.solve_ivp``, DOP853).
+    n_psi : samples per period of the rigid rotation rate ω(t) in the
+        momentum-free frame; ψ = ∫ω dt by cumulative Simpson on that uniform
+        grid, then cubic Hermite interpolation (ψ' = ω) to ``t``: fourth order
+        in ``1/(n_psi f)`` (checked in the tests through ``r_t`` against
+        centred differences of ``r``).
 
     Returns
     -------
@@ -226,6 +229,7 @@ def backbone(law, s, t, frame: str = "head", weights=None, n_fine: int = DEFAULT
     from kinematics.validation import require_choice
 
     require_choice("frame", frame, FRAMES)
+    n_psi = require_int("n_psi", n_psi, 8)
     s = _check_s(s, law.L)
     t = np.atleast_1d(np.asarray(t, dtype=float))
     if t.size > 1 and np.any(np.diff(t) <= 0):
@@ -235,15 +239,14 @@ def backbone(law, s, t, frame: str = "head", weights=None, n_fine: int = DEFAULT
         return to_frame(state, frame, weights)
     psi = None
     if t.size > 1:
-        from scipy.integrate import solve_ivp
+        n_dense = 2 * int(np.ceil(0.5 * n_psi * law.f * (t[-1] - t[0]))) + 1
+        td = np.linspace(t[0], t[-1], max(n_dense, 3))
+        omega = np.concatenate([
+            rotation_rate(resample(integrate_fine(law, td[i:i + 64], n_fine), law, s), weights)
+            for i in range(0, td.size, 64)
+        ])
+        from scipy.integrate import cumulative_simpson
 
-        def rhs(tt, _y):
-            st = resample(integrate_fine(law, np.array([tt]), n_fine), law, s)
-            return [float(rotation_rate(st, weights)[0])]
-
-        sol = solve_ivp(rhs, (t[0], t[-1]), [0.0], method="DOP853", t_eval=t,
-                        rtol=rtol, atol=rtol)
-        if not sol.success:
-            raise RuntimeError(f"rotation-angle integration failed: {sol.message}")
-        psi = sol.y[0]
+        psi_d = cumulative_simpson(omega, x=td, initial=0.0)
+        psi = CubicHermiteSpline(td, psi_d, omega)(t)
     return to_frame(state, frame, weights, psi=psi)

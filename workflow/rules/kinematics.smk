@@ -1,1 +1,66 @@
-# kinematics rules: alpha_table, gaits, optimise (filled by the kinematics work)
+# kinematics rules: optimise, alpha_table, gaits (Bhalla et al. 2013, §3.3.2).
+# The science lives in the `kinematics` package; scripts are thin.
+
+KIN = f"{RESULTS}/kinematics"
+
+
+def _kin_gait_names():
+    extra = list((config["kinematics"].get("extra_gaits") or {}).keys())
+    return ["G0", "G1", "G2", "Gglobal"] + extra
+
+
+rule optimise:
+    output:
+        json=f"{KIN}/optimise.json",
+        h5=f"{KIN}/optimise.h5",
+    params:
+        cfg=lambda wc: config["kinematics"],
+    log:
+        log_path("optimise"),
+    benchmark:
+        bench_path("optimise")
+    script:
+        "../scripts/kin_optimise.py"
+
+
+TARGETS["optimise"] = rules.optimise.output
+
+
+rule alpha_table:
+    input:
+        results=rules.optimise.output.json,
+    output:
+        csv=f"{KIN}/alpha_table.csv",
+        h5=f"{KIN}/alpha_table.h5",
+    params:
+        cfg=lambda wc: config["kinematics"],
+    log:
+        log_path("alpha_table"),
+    benchmark:
+        bench_path("alpha_table")
+    script:
+        "../scripts/kin_alpha_table.py"
+
+
+TARGETS["alpha_table"] = rules.alpha_table.output
+
+
+rule gaits:
+    input:
+        results=rules.optimise.output.json,
+    output:
+        png=[f"{KIN}/gaits/{g}_midlines.png" for g in _kin_gait_names()],
+        pdf=[f"{KIN}/gaits/{g}_midlines.pdf" for g in _kin_gait_names()],
+        vtkhdf=[f"{KIN}/gaits/{g}_backbone.vtkhdf" for g in _kin_gait_names()],
+    params:
+        cfg=lambda wc: config["kinematics"],
+        out_dir=f"{KIN}/gaits",
+    log:
+        log_path("gaits"),
+    benchmark:
+        bench_path("gaits")
+    script:
+        "../scripts/kin_gaits.py"
+
+
+TARGETS["gaits"] = rules.gaits.output

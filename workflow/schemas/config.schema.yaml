@@ -11,10 +11,160 @@ properties:
     description: Folder (relative to the working directory) that receives every output.
   kinematics:
     type: object
-    additionalProperties: true
+    additionalProperties: false
+    description: Kinematics of the Kern & Koumoutsakos eel (Eq. 55), alpha and its optimisation.
+    properties:
+      L: {type: number, exclusiveMinimum: 0, description: body length (m)}
+      f: {type: number, exclusiveMinimum: 0, description: wave frequency (Hz)}
+      ramp: {type: boolean, description: tanh(pi f t) ramp of Eq. 55}
+      alpha:
+        type: object
+        additionalProperties: false
+        properties:
+          n_s: {type: integer, minimum: 8, multipleOf: 2}
+          n_t: {type: integer, minimum: 4}
+          n_body: {type: ["integer", "null"], minimum: 2}
+          t0_periods: {type: ["number", "null"], minimum: 0}
+          gap: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+          clearance: {type: number, minimum: 0}
+          n_contact: {type: integer, minimum: 4, multipleOf: 2}
+      optimise:
+        type: object
+        additionalProperties: false
+        properties:
+          frame: {enum: [head, com, momentum-free]}
+          method: {enum: [SLSQP, trust-constr]}
+          maxiter: {type: integer, minimum: 1}
+          ftol: {type: number, exclusiveMinimum: 0}
+          seed: {type: integer, minimum: 0}
+          de_maxiter: {type: integer, minimum: 1}
+          de_popsize: {type: integer, minimum: 5}
+          de_tol: {type: number, exclusiveMinimum: 0}
+          n_starts: {type: integer, minimum: 0}
+          max_population_starts: {type: integer, minimum: 0}
+          cluster_tol: {type: number, exclusiveMinimum: 0}
+      alpha_table:
+        type: object
+        additionalProperties: false
+        properties:
+          n_s: {type: integer, minimum: 8, multipleOf: 2}
+          n_t: {type: integer, minimum: 4}
+          n_chain: {type: integer, minimum: 2}
+      gaits:
+        type: object
+        additionalProperties: false
+        properties:
+          frames:
+            type: array
+            minItems: 1
+            items: {enum: [head, com, momentum-free]}
+          n_lines: {type: integer, minimum: 1, maximum: 64}
+          vtk_frame: {enum: [head, com, momentum-free]}
+          vtk_n_s: {type: integer, minimum: 3}
+          vtk_n_t: {type: integer, minimum: 2}
+          vtk_periods: {type: number, exclusiveMinimum: 0}
+      extra_gaits:
+        type: object
+        description: "name: [K0, K1, K2, K3, tau_tail] (K in 1/L, in [0, 2 pi]; tau_tail in [1.4, 1.73])"
+        additionalProperties:
+          type: array
+          minItems: 5
+          maxItems: 5
+          items: {type: number}
   reduced_model:
     type: object
     additionalProperties: true
   ib_solver:
     type: object
-    additionalProperties: true
+    description: >
+      Overrides of the shipped immersed-body cases (ib_solver.cases); every value is
+      validated again, with the key named, by ib_solver.config.validate.
+    additionalProperties: false
+    properties:
+      common: {$ref: "#/properties/ib_solver/$defs/overrides"}
+      eel: {$ref: "#/properties/ib_solver/$defs/overrides"}
+      cases:
+        type: object
+        propertyNames:
+          enum: [cylinder-re20, cylinder-re40, cylinder-re100, cylinder-re200,
+                 oscillating-cylinder, sphere-re100, eel2d, eel2d-G1, eel2d-G2, eel2d-Gglobal]
+        additionalProperties: {$ref: "#/properties/ib_solver/$defs/overrides"}
+    $defs:
+      overrides:
+        type: object
+        additionalProperties: false
+        properties:
+          resolution: {type: number, exclusiveMinimum: 0, description: "cells per metre (1/h)"}
+          dim: {type: integer, minimum: 2, maximum: 3}
+          case: {type: string}
+          domain:
+            type: object
+            additionalProperties: false
+            properties:
+              lower: {type: array, items: {type: number}, minItems: 2, maxItems: 3}
+              upper: {type: array, items: {type: number}, minItems: 2, maxItems: 3}
+              bc:
+                type: array
+                minItems: 2
+                maxItems: 3
+                items: {enum: [periodic, wall, slip, inflow-outflow]}
+              inflow: {type: number}
+          fluid:
+            type: object
+            additionalProperties: false
+            properties:
+              rho: {type: number, exclusiveMinimum: 0}
+              mu: {type: number, minimum: 0}
+              advection: {type: string}
+              cfl: {type: number, exclusiveMinimum: 0, maximum: 1}
+              U_inf: {type: array, items: {type: number}, minItems: 2, maxItems: 3}
+          ib:
+            type: object
+            additionalProperties: false
+            properties:
+              kernel: {enum: [IB_4, IB_3]}
+              projection: {type: boolean}
+          fringe:
+            type: object
+            additionalProperties: false
+            properties:
+              enabled: {type: boolean}
+              x0: {type: number}
+              x1: {type: number}
+              sigma_max: {type: number, exclusiveMinimum: 0}
+          body:
+            type: object
+            additionalProperties: false
+            properties:
+              type: {enum: [cylinder, sphere, oscillating_cylinder, free_cylinder, eel, none]}
+              centre: {type: array, items: {type: number}, minItems: 2, maxItems: 3}
+              diameter: {type: number, exclusiveMinimum: 0}
+              amplitude: {type: number, minimum: 0}
+              frequency: {type: number, exclusiveMinimum: 0}
+              gait: {enum: [G0, G1, G2, Gglobal]}
+              gait_results: {type: [string, "null"]}
+              length: {type: number, exclusiveMinimum: 0}
+              tail_beat_frequency: {type: number, exclusiveMinimum: 0}
+              ramp: {type: boolean}
+              profile: {enum: [ibamr, kk]}
+          time:
+            type: object
+            additionalProperties: false
+            properties:
+              t_end: {type: number, exclusiveMinimum: 0}
+              dt_max: {type: number, exclusiveMinimum: 0}
+              cfl_hard: {type: number, exclusiveMinimum: 0, maximum: 2}
+          output:
+            type: object
+            additionalProperties: false
+            properties:
+              field_interval: {type: number, minimum: 0}
+              points_interval: {type: number, minimum: 0}
+              checkpoint_interval: {type: number, minimum: 0}
+              field_diag_every: {type: integer, minimum: 1}
+          analysis:
+            type: object
+            additionalProperties: false
+            properties:
+              U_ref: {type: number, exclusiveMinimum: 0}
+              t_avg: {type: number, minimum: 0}

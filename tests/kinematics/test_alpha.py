@@ -1,0 +1,102 @@
+import math
+
+import numpy as np
+import pytest
+
+from kinematics.alpha import AlphaSettings, Evaluator, alpha, min_self_distance, spectral_angle
+from kinematics.backbone import integrate_fine
+from kinematics.curvature_law import GAITS, Gait
+from kinematics.frames import FRAMES
+from kinematics.validation import ParameterError
+
+from .helpers import ConstantCurvature
+
+
+def linear_theory_alpha(eps, tau, n_s=4001, n_t=64):
+    """Small-amplitude α for K(s) = eps (constant), no ramp, head frame, L = f = 1.
+
+    θ is exact (closed form), y_t = ∫θ_t ds is linearised (cos θ ≈ 1): an
+    independent calculation, correct to O(eps^4).
+    """
+    s = np.linspace(0, 1, n_s)[None, :]
+    t = (np.arange(n_t) / n_t)[:, None]
+    th = eps / (2 * np.pi * tau) * (np.cos(2 * np.pi * (t - tau * s)) - np.cos(2 * np.pi * t))
+    th_t = eps / tau * (-np.sin(2 * np.pi * (t - tau * s)) + np.sin(2 * np.pi * t))
+    ds = s[0, 1] - s[0, 0]
+    yt = np.concatenate([np.zeros((n_t, 1)), np.cumsum(0.5 * (th_t[:, 1:] + th_t[:, :-1]) * ds, 1)], 1)
+    prod = yt * th
+    body = (0.5 * (prod[:, 1:] + prod[:, :-1]) * ds).sum(1)
+    return -body.mean()
+
+
+@pytest.mark.parametrize("tau", [1.4, 1.6])
+def test_small_amplitude_limit(tau):
+    eps = 0.02
+    ref = linear_theory_alpha(eps, tau)
+    got = alpha(Gait(eps, eps, eps, eps, tau), "head", n_s=256, n_t=32, ramp=False)
+    assert ref > 0
+    assert got == pytest.approx(ref, rel=1e-4)
+
+
+def test_alpha_positive_and_ordered_in_every_frame():
+    for fr in FRAMES:
+        a0, a1 = alpha(GAITS["G0"], fr), alpha(GAITS["G1"], fr)
+        assert 0 < a0 < a1, fr
+
+
+@pytest.mark.parametrize("frame", FRAMES)
+def test_alpha_independent_of_resolution(frame):
+    g = GAITS["G0"]
+    ref = alpha(g, frame, n_s=512, n_t=64)
+    assert alpha(g, frame, n_s=128, n_t=32) == pytest.approx(ref, rel=1e-5)
+    assert alpha(g, frame, n_s=256, n_t=48) == pytest.approx(ref, rel=1e-6)
+    # later period, ramp saturated: same value
+    assert alpha(g, frame, n_s=512, n_t=64, t0_periods=7) == pytest.approx(ref, rel=1e-10)
+    # ramp off gives the saturated value too
+    assert alpha(g, frame, n_s=512, n_t=64, ramp=False) == pytest.approx(ref, rel=1e-10)
+
+
+def test_chain_mean_converges_to_continuum():
+    g = GAITS["G1"]
+    cont = alpha(g, "head", n_s=512, n_t=32)
+    errs = [abs(alpha(g, "head", n_s=512, n_t=32, n_body=n) - cont) for n in (20, 40, 80)]
+    assert errs[2] < 1e-4 * cont
+    assert math.log2(errs[1] / errs[2]) > 1.8  # midpoint rule: second order
+
+
+def test_alpha_scales_with_L_f():
+    g = GAITS["G0"]
+    assert alpha(g, "com", L=0.2, f=3.0) == pytest.approx(alpha(g, "com"), rel=1e-10)
+
+
+def test_spectral_angle_exact_for_trig():
+    n, T = 32, 2.0
+    t = np.arange(n) * T / n
+    w = 2 * np.pi / T
+    psi = spectral_angle(np.cos(3 * w * t) + 0.5, T)
+    expected = np.sin(3 * w * t) / (3 * w) + 0.5 * t
+    np.testing.assert_allclose(psi - psi[0], expected - expected[0], atol=1e-13)
+
+
+def test_self_distance_of_closed_circle_and_straight_body():
+    circle = integrate_fine(ConstantCurvature(2 * np.pi), np.array([0.0]), 128)
+    assert min_self_distance(circle, 1.0, 0.15, 64) < 1e-6
+    straight = integrate_fine(ConstantCurvature(0.0), np.array([0.0]), 128)
+    d = min_self_distance(straight, 1.0, 0.15, 64)
+    assert d == pytest.approx(0.15625, rel=1e-12)  # smallest grid separation above the gap
+
+
+def test_evaluator_flags_infeasible():
+    ev = Evaluator(AlphaSettings(clearance=0.2))
+    assert not ev.feasible(GAITS["G0"].params)
+    ev2 = Evaluator(AlphaSettings())
+    assert ev2.feasible(GAITS["G0"].params)
+
+
+def test_bad_alpha_settings():
+    with pytest.raises(ParameterError, match="frame"):
+        alpha(GAITS["G0"], "tail")
+    with pytest.raises(ParameterError, match="n_t"):
+        AlphaSettings(n_t=-3)
+    with pytest.raises(ParameterError, match="n_s"):
+        AlphaSettings(n_s=33)
