@@ -93,3 +93,42 @@ def get_case(name: str) -> dict:
     """A deep copy of the overrides of case ``name``."""
     require_choice("case", name, CASES)
     return copy.deepcopy(CASES[name])
+
+
+#: Reference values of the validation cases (see the module docstring for sources).
+REFERENCE: dict[str, dict[str, float]] = {
+    "cylinder-re20": {"Cd": 2.05, "recirculation_length": 0.94},
+    "cylinder-re40": {"Cd": 1.52, "recirculation_length": 2.35},
+    "cylinder-re100": {"Cd": 1.35, "Cl_amplitude": 0.339, "St": 0.164},
+    "cylinder-re200": {"Cd": 1.31, "Cl_amplitude": 0.69, "St": 0.192},
+    "sphere-re100": {"Cd": 1.09},
+    "oscillating-cylinder": {"Cd_morison": 2.09, "Ci_morison": 1.45},
+}
+
+QUANTITIES = ("Cd", "Cl_amplitude", "St", "recirculation_length", "Cd_morison", "Ci_morison",
+              "U_over_Uw")
+
+
+def compare(summary: dict) -> list[dict]:
+    """Rows ``{case, quantity, value, reference, rel_error}`` of one run summary."""
+    ref = REFERENCE.get(summary.get("case", ""), {})
+    rows = []
+    for q in QUANTITIES:
+        if q in summary and summary[q] is not None:
+            r = ref.get(q)
+            v = float(summary[q])
+            rows.append({"case": summary["case"], "quantity": q, "value": v, "reference": r,
+                         "rel_error": None if r is None else (v - r) / r,
+                         "resolution": summary.get("resolution"), "grid": summary.get("grid")})
+    return rows
+
+
+def validation_table(summary_paths, csv_path, json_path) -> list[dict]:
+    """Tabulate run summaries against :data:`REFERENCE` (CSV and JSON)."""
+    from ib_solver import io
+
+    rows = [row for p in summary_paths for row in compare(io.read_json(p))]
+    io.write_csv(csv_path, rows, ["case", "quantity", "value", "reference", "rel_error",
+                                  "resolution", "grid"])
+    io.write_json(json_path, {"rows": rows})
+    return rows

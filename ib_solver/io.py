@@ -226,3 +226,23 @@ def write_json(path, obj: dict) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     part(path).write_text(json.dumps(_jsonable(obj), indent=1))
     return finish(path)
+
+
+def read_json(path) -> dict:
+    """Read a JSON object."""
+    with open(path) as fh:
+        return json.load(fh)
+
+
+def write_csv(path, rows: list[dict], columns: list[str]) -> Path:
+    """Write ``rows`` as CSV with the given ``columns`` (atomically)."""
+    import csv
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(part(path), "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=columns, extrasaction="ignore")
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in columns})
+    return finish(path)

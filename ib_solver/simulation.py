@@ -256,7 +256,8 @@ class Simulation:
         FH = self.field_history.arrays()
         t = H["t"]
         s = {"case": cfg["case"], "t_end": float(self.ib.t), "steps": int(self.ib.step_index),
-             "grid": list(self.grid.n), "h": self.grid.dx, "kernel": cfg["ib"]["kernel"]}
+             "grid": list(self.grid.n), "h": self.grid.dx, "resolution": cfg["resolution"],
+             "kernel": cfg["ib"]["kernel"]}
         if FH:
             s["div_max_final"] = float(FH["div_max"][-1])
             s["kinetic_energy_final"] = float(FH["kinetic_energy"][-1])
@@ -321,3 +322,38 @@ def morison_fit(t, V, F, rho, D) -> dict:
     A = np.stack([-(rho * math.pi * D * D / 4) * a, -(0.5 * rho * D) * V * np.abs(V)], axis=1)
     coef, *_ = np.linalg.lstsq(A, F, rcond=None)
     return {"Ci_morison": float(coef[0]), "Cd_morison": float(coef[1])}
+
+
+def _apply_overrides(cfg: dict, over: dict) -> dict:
+    from ib_solver.config import apply_set, merge
+
+    nested = {k: v for k, v in over.items() if "." not in k}
+    cfg = merge(cfg, nested)
+    for k, v in over.items():
+        if "." in k:
+            cfg = apply_set(cfg, f"{k}={json.dumps(v)}")
+    return cfg
+
+
+def run_case(case: str, overrides: dict, outdir, gait_results=None, progress=True) -> dict:
+    """Run shipped case ``case`` with ``overrides`` (``{"common": {...}, "case": {...}}``).
+
+    Overrides are nested mappings or dotted keys (``"time.t_end": 5``).  Field
+    and point output default to 20 frames over the run; the run resumes from
+    ``outdir/checkpoint.h5`` if a previous attempt left one.
+    """
+    from ib_solver.cases import get_case
+    from ib_solver.config import DEFAULTS, merge
+
+    cfg = merge(DEFAULTS, get_case(case))
+    for part_ in ("common", "case"):
+        cfg = _apply_overrides(cfg, dict((overrides or {}).get(part_, {}) or {}))
+    if gait_results is not None:
+        cfg["body"]["gait_results"] = str(gait_results)
+    t_end = float(cfg["time"]["t_end"])
+    for k in ("field_interval", "points_interval"):
+        if not cfg["output"][k]:
+            cfg["output"][k] = t_end / 20.0
+    sim = Simulation(cfg, outdir=outdir, restart=True)
+    summary = sim.run(progress=progress)
+    return summary
