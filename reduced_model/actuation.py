@@ -1,0 +1,181 @@
+"""Muscle actuation of the chain: preferred curvature kappa_i at the joints (Eq. 6).
+
+Joint j (0-based, between links j and j+1) sits at arclength
+``s_j = (j + 1) h`` from the head (link 0); for the travelling wave the
+straight reference gives ``x_j = s_j``. Positive curvature turns the link
+axis counter-clockwise along the body: at rest the chain satisfies
+``(phi_{j+1} - phi_j) / h = kappa_j``.
+
+* :class:`TravellingWave`: the preferred shape of Eq. 11,
+  ``y0 = B cos(2 pi x / L - 2 pi f t)`` (a wave travelling toward +x, i.e.
+  head to tail, so the body swims toward -x). Its curvature is ``y0''``
+  (small-amplitude, default) or the exact ``y0'' / (1 + y0'^2)^{3/2}``.
+* :class:`CurvatureLawActuation`: the curvature law of Eq. 55 (Kern &
+  Koumoutsakos 2006) evaluated at the joints, with K_i in units of 1/L.
+* :class:`NoActuation`: kappa = 0 (passive body; with delta and EJ the body
+  relaxes to straight).
+
+Smooth start (ours): with ``ramp=True`` the travelling wave is multiplied by
+the C2 ramp ``r(tau) = 6 tau^5 - 15 tau^4 + 10 tau^3`` of ``tau = f t`` over
+the first period (1 afterwards); an abrupt start excites the stiff spring
+modes. The curvature law carries its own ``tanh(pi f t)`` ramp (Eq. 55).
+Every actuation provides ``kappa(params, t) -> (N-1,)`` and
+``kappa_steady(params, t)`` (the same without the ramp: the periodic forcing
+used by the frequency-domain solve).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+
+from kinematics.validation import ParameterError, require_positive
+
+from .params import ChainParams
+
+
+def smooth_ramp(tau: float | np.ndarray) -> float | np.ndarray:
+    """C2 ramp 6 tau^5 - 15 tau^4 + 10 tau^3 on [0, 1], 0 before, 1 after."""
+    x = np.clip(tau, 0.0, 1.0)
+    return x**3 * (10.0 - 15.0 * x + 6.0 * x**2)
+
+
+def joint_arclength(params: ChainParams) -> np.ndarray:
+    """Arclength of the joints from the head, s_j = (j + 1) h, shape (N-1,) (m)."""
+    return params.h * np.arange(1, params.N)
+
+
+def _travelling_wave_curvature(x, t, B, L, f, exact=False):
+    """Curvature of y0 = B cos(2 pi x/L - 2 pi f t) (1/m); y0'' or the exact one."""
+    try:  # the kinematics package's implementation when it is there
+        from kinematics.travelling_wave import preferred_curvature
+    except ImportError:
+        preferred_curvature = None
+    if preferred_curvature is not None:
+        return preferred_curvature(x, t, B, L, f, exact=exact)
+    k = 2.0 * np.pi / L
+    th = k * np.asarray(x) - 2.0 * np.pi * f * t
+    ypp = -B * k**2 * np.cos(th)
+    if not exact:
+        return ypp
+    yp = -B * k * np.sin(th)
+    return ypp / (1.0 + yp**2) ** 1.5
+
+
+@dataclass(frozen=True)
+class TravellingWave:
+    """Preferred curvature of the travelling wave of Eq. 11.
+
+    Attributes
+    ----------
+    B : amplitude (m); ``None`` uses ``params.B``.
+    exact : exact curvature instead of y0'' (default False).
+    ramp : smooth start over the first period (default True).
+    """
+
+    B: float | None = None
+    exact: bool = False
+    ramp: bool = True
+
+    def __post_init__(self) -> None:
+        if self.B is not None:
+            object.__setattr__(self, "B", require_positive("B", self.B))
+
+    def amplitude(self, params: ChainParams) -> float:
+        return params.B if self.B is None else self.B
+
+    def kappa_steady(self, params: ChainParams, t: float) -> np.ndarray:
+        """(N-1,) joint curvatures without the ramp (1/m)."""
+        return np.asarray(
+            _travelling_wave_curvature(joint_arclength(params), t, self.amplitude(params),
+                                       params.L, params.f, exact=self.exact),
+            dtype=float,
+        )
+
+    def kappa(self, params: ChainParams, t: float) -> np.ndarray:
+        """(N-1,) joint curvatures at time t (1/m)."""
+        k = self.kappa_steady(params, t)
+        return k * smooth_ramp(params.f * t) if self.ramp else k
+
+    def describe(self) -> dict[str, Any]:
+        return {"kind": "travelling_wave", "B": self.B, "exact": self.exact, "ramp": self.ramp}
+
+
+_G = {"G0": (1.29, 0.52, 5.43, 4.28, 1.52), "G1": (1.51, 0.48, 5.74, 2.73, 1.44)}
+
+
+@lru_cache(maxsize=64)
+def _law(gait, L, f, ramp):
+    """kinematics.curvature_law.CurvatureLaw, or an inline Eq. 55 if absent."""
+    try:
+        from kinematics.curvature_law import CurvatureLaw, get_gait
+    except ImportError:
+        CurvatureLaw = None
+    if CurvatureLaw is not None:
+        g = get_gait(gait) if isinstance(gait, str) else gait
+        return CurvatureLaw(g, L=L, f=f, ramp=ramp)
+    if isinstance(gait, str):
+        if gait not in _G:
+            raise ParameterError(f"gait must be one of {', '.join(_G)}; got {gait!r}")
+        gait = _G[gait]
+    K0, K1, K2, K3, tau_tail = (float(v) for v in getattr(gait, "params", gait))
+
+    class _Inline:
+        def kappa(self, s, t):
+            s = np.asarray(s, dtype=float)
+            # cubic through (0, K0), (L/3, K1), (2L/3, K2), (L, K3), K in 1/L
+            xs = np.array([0.0, 1 / 3, 2 / 3, 1.0])
+            coef = np.polyfit(xs, np.array([K0, K1, K2, K3]), 3)
+            Ks = np.polyval(coef, s / L) / L
+            r = np.tanh(np.pi * f * t) if ramp else 1.0
+            return Ks * np.sin(2 * np.pi * (f * t - s * tau_tail / L)) * r
+
+    return _Inline()
+
+
+@dataclass(frozen=True)
+class CurvatureLawActuation:
+    """Preferred curvature from the curvature law of Eq. 55 at the joints.
+
+    Attributes
+    ----------
+    gait : a gait name (``"G0"``, ``"G1"``, or one the kinematics package
+        knows) or a ``kinematics.curvature_law.Gait``.
+    ramp : the law's tanh(pi f t) start (default True).
+    """
+
+    gait: Any = "G0"
+    ramp: bool = True
+
+    def __post_init__(self) -> None:
+        if isinstance(self.gait, list):
+            object.__setattr__(self, "gait", tuple(self.gait))
+
+    def kappa_steady(self, params: ChainParams, t: float) -> np.ndarray:
+        law = _law(self.gait, params.L, params.f, False)
+        return np.asarray(law.kappa(joint_arclength(params), t), dtype=float)
+
+    def kappa(self, params: ChainParams, t: float) -> np.ndarray:
+        law = _law(self.gait, params.L, params.f, self.ramp)
+        return np.asarray(law.kappa(joint_arclength(params), t), dtype=float)
+
+    def describe(self) -> dict[str, Any]:
+        g = self.gait if isinstance(self.gait, str) else list(getattr(self.gait, "params", self.gait))
+        return {"kind": "curvature_law", "gait": g, "ramp": self.ramp}
+
+
+@dataclass(frozen=True)
+class NoActuation:
+    """No muscle activity: kappa = 0 (passive body)."""
+
+    def kappa_steady(self, params: ChainParams, t: float) -> np.ndarray:
+        return np.zeros(params.N - 1)
+
+    def kappa(self, params: ChainParams, t: float) -> np.ndarray:
+        return np.zeros(params.N - 1)
+
+    def describe(self) -> dict[str, Any]:
+        return {"kind": "none"}
