@@ -198,9 +198,13 @@ class EelBody(Body):
         return self._cache[t]
 
     def extent(self, t=0.0):
-        q, _ = self.shape(t)
-        r = float(np.sqrt((q**2).sum(axis=1)).max())
-        return self.centre0 - r, self.centre0 + r
+        """Bounds of the body-frame shape over one period (sampled at 9 phases), at ``centre0``."""
+        f = float(getattr(self.law, "f", 1.0))
+        qs = [self._head_frame(tk)[0] for tk in np.linspace(t, t + 1.0 / f, 9)]
+        w = self.dV[:, None] / self.dV.sum()
+        lo = np.min([(q - (q * w).sum(0)).min(0) for q in qs], axis=0)
+        hi = np.max([(q - (q * w).sum(0)).max(0) for q in qs], axis=0)
+        return self.centre0 + lo, self.centre0 + hi
 
 
 def check_inside(body: Body, grid, kernel_width: int) -> None:

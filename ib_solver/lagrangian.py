@@ -54,11 +54,17 @@ def inertia(r: np.ndarray, dV: np.ndarray):
 
 
 def angular_velocity(r: np.ndarray, U: np.ndarray, dV: np.ndarray, inertia_value) -> np.ndarray:
-    """``omega = I^{-1} sum r x U dV``: shape (1,) in 2D, (3,) in 3D (rad/s)."""
+    """``omega = I^{-1} sum r x U dV``: shape (1,) in 2D, (3,) in 3D (rad/s).
+
+    In 3D ``I^{-1}`` is the pseudo-inverse when ``I`` is singular (collinear points).
+    """
     L = (cross(r, U) * dV if r.shape[1] == 2 else cross(r, U) * dV[:, None]).sum(axis=0)
     if r.shape[1] == 2:
         return np.array([L / inertia_value])
-    return np.linalg.solve(inertia_value, L)
+    # Least squares (minimum norm): a body whose points are collinear (a 3D eel one
+    # lattice point thick) has a singular inertia tensor; rotation about its axis is then
+    # neither measurable nor needed (our choice), and it is set to zero.
+    return np.linalg.lstsq(inertia_value, L, rcond=1e-12)[0]
 
 
 def rotation_matrix(angle) -> np.ndarray:

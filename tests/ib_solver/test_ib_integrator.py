@@ -108,3 +108,47 @@ def test_projection_option_makes_velocity_divergence_free():
                            time={"t_end": 0.1}))
     sim2.run(progress=False)
     assert np.abs(sim2.fluid.divergence(sim2.ib.u)).max() > 1e-3
+
+
+def _cfg3d(body, U=(0.3, -0.2, 0.1), t_end=0.2):
+    return merge(DEFAULTS, {
+        "dim": 3,
+        "domain": {"lower": [0.0, 0.0, 0.0], "upper": [2.0, 1.0, 1.0],
+                   "bc": ["periodic"] * 3},
+        "resolution": 12.0,
+        "fluid": {"rho": 1.0, "mu": 0.01, "U_inf": list(U)},
+        "fringe": {"enabled": False},
+        "body": body,
+        "time": {"t_end": t_end, "dt_max": 0.02},
+        "analysis": {"t_avg": 0.0},
+    })
+
+
+def test_3d_free_eel_is_carried_by_uniform_flow_and_keeps_shape():
+    """3D body, all six rigid DOFs free: in a uniform stream it translates with it.
+
+    The eel deforms, so it is not exactly carried (it swims), but its shape is kept exactly,
+    and with the ramp at t << 1/f the deformation is tiny, so V ~ U.
+    """
+    cfg = _cfg3d({"type": "eel", "centre": [1.0, 0.5, 0.5], "length": 0.6}, t_end=0.1)
+    sim = Simulation(cfg)
+    sim.run(progress=False)
+    b, st = sim.bodies[0], sim.ib.states[0]
+    assert st.R.shape == (3, 3) and np.allclose(st.R @ st.R.T, np.eye(3), atol=1e-12)
+    assert np.allclose(st.V, [0.3, -0.2, 0.1], atol=2e-2)
+    X = sim.ib.points(b, st, sim.ib.t)
+    q, _ = b.shape(sim.ib.t)
+    i = np.arange(0, X.shape[0], 7)
+    dl = np.linalg.norm(X[i, None] - X[None, i], axis=-1)
+    db = np.linalg.norm(q[i, None] - q[None, i], axis=-1)
+    assert np.abs(dl - db).max() < 1e-12
+
+
+def test_3d_fixed_sphere_feels_drag_along_the_flow():
+    cfg = _cfg3d({"type": "sphere", "centre": [0.7, 0.5, 0.5], "diameter": 0.4},
+                 U=(1.0, 0.0, 0.0), t_end=0.1)
+    cfg = merge(cfg, {"fringe": {"enabled": True, "x0": 1.5, "x1": 2.0, "sigma_max": 5.0}})
+    sim = Simulation(cfg)
+    s = sim.run(progress=False)
+    F = sim.ib.states[0].F
+    assert s["Cd"] > 0.5 and abs(F[1]) < 1e-8 * abs(F[0]) and abs(F[2]) < 1e-8 * abs(F[0])
