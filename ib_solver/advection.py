@@ -71,72 +71,106 @@ def reconstruct(qm, q0, qp, qpp, a, scheme):
     return c + s if d1 > 0.0 else c - s
 
 
-@numba.njit(cache=True)
-def advection_kernel(q, u0, u1, u2, d, out, h, scheme, dim, g, gz):
-    """Advection term ``N_d`` of the padded component ``q = u_d`` (see module docstring).
+def _flux_accumulate_py(q, uj, out, ax, d, inv_h, scheme, g0, g):
+    """Add the flux differences of ``u_d`` along axis ``ax`` to ``out`` (3-D views).
+
+    Each flux ``F_ax[P]`` (upper side of the control volume of ``u_d[P]``) is computed once,
+    for ``P`` from one below the interior to its end, and added to ``out[P]`` and subtracted
+    from ``out[P + e_ax]``, both divided by ``h``.
 
     Parameters
     ----------
-    q : ndarray, 3-D, padded
-        The advected component ``u_d`` (the same array as ``u0/u1/u2[d]``) [m/s].
-    u0, u1, u2 : ndarray, 3-D, padded
-        The advecting velocity components (``u2`` unused when ``dim == 2``) [m/s].
-    d : int
-        Component index.
-    out : ndarray, 3-D, unpadded (interior shape of ``q``)
-        ``N_d`` [m/s^2], overwritten.
-    h : float
-        Grid spacing [m].
+    q : ndarray, 3-D view, padded
+        The advected component ``u_d`` [m/s].
+    uj : ndarray, 3-D view, padded
+        The advecting component ``u_ax`` (the same array as ``q`` when ``ax == d``) [m/s].
+    out : ndarray, 3-D view, interior shape of ``q``
+        Accumulator for ``N_d`` [m/s^2].
+    ax, d : int
+        Flux axis and component axis in the 3-D view.
+    inv_h : float
+        ``1 / h`` [1/m].
     scheme : int
         0 centered, 1 upwind3, 2 koren.
-    dim, g, gz : int
-        Dimension and ghost offsets (``gz = 0`` in 2-D).
+    g0, g : int
+        Ghost offsets of axis 0 (0 in 2-D) and of axes 1, 2.
     """
-    nx, ny, nz = out.shape
-    inv = 1.0 / h
-    ed0 = 1 if d == 0 else 0
-    ed1 = 1 if d == 1 else 0
-    ed2 = 1 if d == 2 else 0
-    for i in range(nx):
-        I = i + g
-        for j in range(ny):
+    n0, n1, n2 = out.shape
+    e0 = 1 if ax == 0 else 0
+    e1 = 1 if ax == 1 else 0
+    e2 = 1 if ax == 2 else 0
+    d0 = 1 if d == 0 else 0
+    d1 = 1 if d == 1 else 0
+    d2 = 1 if d == 2 else 0
+    same = ax == d
+    for i in range(-e0, n0):
+        I = i + g0
+        for j in range(-e1, n1):
             J = j + g
-            for k in range(nz):
-                K = k + gz
-                acc = 0.0
-                for ax in range(dim):
-                    e0 = 1 if ax == 0 else 0
-                    e1 = 1 if ax == 1 else 0
-                    e2 = 1 if ax == 2 else 0
-                    if ax == 0:
-                        uj = u0
-                    elif ax == 1:
-                        uj = u1
-                    else:
-                        uj = u2
-                    # upper flux at P and at P - e_ax
-                    for s in range(2):
-                        Ii = I - s * e0
-                        Jj = J - s * e1
-                        Kk = K - s * e2
-                        qm = q[Ii - e0, Jj - e1, Kk - e2]
-                        q0 = q[Ii, Jj, Kk]
-                        qp = q[Ii + e0, Jj + e1, Kk + e2]
-                        qpp = q[Ii + 2 * e0, Jj + 2 * e1, Kk + 2 * e2]
-                        if ax == d:
-                            a = 0.5 * (q0 + qp)
-                        else:
-                            a = 0.5 * (uj[Ii + e0 - ed0, Jj + e1 - ed1, Kk + e2 - ed2]
-                                       + uj[Ii + e0, Jj + e1, Kk + e2])
-                        f = a * reconstruct(qm, q0, qp, qpp, a, scheme)
-                        if s == 0:
-                            acc += f
-                        else:
-                            acc -= f
-                out[i, j, k] = acc * inv
+            for k in range(-e2, n2):
+                K = k + g
+                qm = q[I - e0, J - e1, K - e2]
+                q0 = q[I, J, K]
+                qp = q[I + e0, J + e1, K + e2]
+                qpp = q[I + 2 * e0, J + 2 * e1, K + 2 * e2]
+                if same:
+                    a = 0.5 * (q0 + qp)
+                else:
+                    a = 0.5 * (uj[I + e0 - d0, J + e1 - d1, K + e2 - d2]
+                               + uj[I + e0, J + e1, K + e2])
+                f = a * reconstruct(qm, q0, qp, qpp, a, scheme) * inv_h
+                if i >= 0 and j >= 0 and k >= 0:
+                    out[i, j, k] += f
+                if i + e0 < n0 and j + e1 < n1 and k + e2 < n2:
+                    out[i + e0, j + e1, k + e2] -= f
 
 
-def advection_term(u_padded, scheme: str = "koren", h: float = 1.0, out=None):
+flux_accumulate = numba.njit(cache=True)(_flux_accumulate_py)
+
+
+@numba.njit(cache=True, inline="always")
+def _flux(q, uj, I, J, K, e0, e1, e2, d0, d1, d2, same, scheme):
+    qm = q[I - e0, J - e1, K - e2]
+    q0 = q[I, J, K]
+    qp = q[I + e0, J + e1, K + e2]
+    qpp = q[I + 2 * e0, J + 2 * e1, K + 2 * e2]
+    if same:
+        a = 0.5 * (q0 + qp)
+    else:
+        a = 0.5 * (uj[I + e0 - d0, J + e1 - d1, K + e2 - d2] + uj[I + e0, J + e1, K + e2])
+    return a * reconstruct(qm, q0, qp, qpp, a, scheme)
+
+
+def _flux_difference_py(q, uj, out, ax, d, inv_h, scheme, g0, g):
+    """Race-free variant of :func:`flux_accumulate` for threads: every point computes its two
+    fluxes along ``ax`` (twice the flux work) and writes only ``out[P]``; the loop over the
+    rows ``(i, j)`` is a ``prange``."""
+    n0, n1, n2 = out.shape
+    e0 = 1 if ax == 0 else 0
+    e1 = 1 if ax == 1 else 0
+    e2 = 1 if ax == 2 else 0
+    d0 = 1 if d == 0 else 0
+    d1 = 1 if d == 1 else 0
+    d2 = 1 if d == 2 else 0
+    same = ax == d
+    for ij in numba.prange(n0 * n1):
+        i = ij // n1
+        j = ij - i * n1
+        I = i + g0
+        J = j + g
+        for k in range(n2):
+            K = k + g
+            fu = _flux(q, uj, I, J, K, e0, e1, e2, d0, d1, d2, same, scheme)
+            fl = _flux(q, uj, I - e0, J - e1, K - e2, e0, e1, e2, d0, d1, d2, same, scheme)
+            out[i, j, k] += (fu - fl) * inv_h
+
+
+flux_difference = numba.njit(cache=True)(_flux_difference_py)
+flux_difference_parallel = numba.njit(cache=True, parallel=True)(_flux_difference_py)
+
+
+def advection_term(u_padded, scheme: str = "koren", h: float = 1.0, out=None,
+                   parallel: bool = False):
     """Advection terms ``N_d`` for all components of a padded velocity field.
 
     Parameters
@@ -149,6 +183,9 @@ def advection_term(u_padded, scheme: str = "koren", h: float = 1.0, out=None):
         Grid spacing [m].
     out : list of ndarray, optional
         Unpadded output buffers (interior shapes).
+    parallel : bool
+        Use the threaded :func:`flux_difference_parallel` instead of the serial
+        :func:`flux_accumulate` (see ``benchmarks/bench_fluid.py`` for which is faster).
 
     Returns
     -------
@@ -156,13 +193,16 @@ def advection_term(u_padded, scheme: str = "koren", h: float = 1.0, out=None):
         ``N_d`` [m/s^2], unpadded.
     """
     dim = len(u_padded)
-    g, gz = ghost_offsets(dim)
+    g0, g = ghost_offsets(dim)
     sc = SCHEMES[scheme]
     if out is None:
         out = [np.empty(tuple(m - 2 * G for m in a.shape)) for a in u_padded]
     v = [as3d(a) for a in u_padded]
-    if dim == 2:
-        v.append(v[0])
+    off = 3 - dim
     for d in range(dim):
-        advection_kernel(v[d], v[0], v[1], v[2], d, as3d(out[d]), h, sc, dim, g, gz)
+        o = as3d(out[d])
+        o[...] = 0.0
+        for ax in range(dim):
+            kern = flux_difference_parallel if parallel else flux_accumulate
+            kern(v[d], v[ax], o, ax + off, d + off, 1.0 / h, sc, g0, g)
     return out

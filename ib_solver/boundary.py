@@ -105,7 +105,7 @@ def pad_velocity(grid: Grid, u, out=None, g: int = G) -> list[np.ndarray]:
         Padded buffers to reuse.
     """
     if out is None:
-        out = [np.empty(tuple(m + 2 * g for m in grid.face_shape(d))) for d in range(grid.dim)]
+        out = [np.zeros(tuple(m + 2 * g for m in grid.face_shape(d))) for d in range(grid.dim)]
     for d in range(grid.dim):
         out[d][tuple(slice(g, g + m) for m in grid.face_shape(d))] = u[d]
     fill_velocity_ghosts(grid, out, g)

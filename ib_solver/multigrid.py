@@ -41,20 +41,21 @@ _KIND = {"periodic": PERIODIC, "dirichlet": DIRICHLET, "neumann": NEUMANN}
 
 # ---------------------------------------------------------------------------- kernels
 @numba.njit(cache=True)
-def fill_halo(u, lo, hi, dim):
-    """Fill the 1-cell halo of the padded 3-D array ``u`` in place.
+def fill_halo(u, lo, hi, first):
+    """Fill the 1-cell halo of the padded 3-D view ``u`` in place.
 
-    ``lo[a]``, ``hi[a]``: PERIODIC (0), DIRICHLET (1, cell), NEUMANN (2), NODE (3, halo = 0).
-    In 2-D (``dim == 2``) axis 2 has length 1 and no halo.
+    ``lo[a]``, ``hi[a]`` per axis of the view: PERIODIC (0), DIRICHLET (1, cell),
+    NEUMANN (2), NODE (3, halo = 0).  Axes below ``first`` are inactive (2-D: ``first = 1``,
+    the view is ``(1, mx + 2, my + 2)``).
     """
-    nx, ny, nz = u.shape
-    for a in range(dim):
+    n0, n1, n2 = u.shape
+    for a in range(first, 3):
         if a == 0:
-            m = nx
+            m = n0
         elif a == 1:
-            m = ny
+            m = n1
         else:
-            m = nz
+            m = n2
         for s in range(2):
             kind = lo[a] if s == 0 else hi[a]
             g = 0 if s == 0 else m - 1          # halo index
@@ -69,63 +70,63 @@ def fill_halo(u, lo, hi, dim):
             else:
                 idx, sgn = adj, 0.0
             if a == 0:
-                for j in range(ny):
-                    for k in range(nz):
+                for j in range(n1):
+                    for k in range(n2):
                         u[g, j, k] = sgn * u[idx, j, k]
             elif a == 1:
-                for i in range(nx):
-                    for k in range(nz):
+                for i in range(n0):
+                    for k in range(n2):
                         u[i, g, k] = sgn * u[i, idx, k]
             else:
-                for i in range(nx):
-                    for j in range(ny):
+                for i in range(n0):
+                    for j in range(n1):
                         u[i, j, g] = sgn * u[i, j, idx]
 
 
 @numba.njit(cache=True)
-def rbgs_sweeps(u, f, alpha, beta, h, lo, hi, dim, sweeps):
-    """``sweeps`` red–black Gauss–Seidel sweeps on the padded ``u`` (halo refilled per colour).
-
-    ``f`` is unpadded (interior shape).
-    """
-    nx, ny, nz = f.shape
-    gz = 1 if dim == 3 else 0
+def rbgs_sweeps(u, f, alpha, beta, h, lo, hi, first, sweeps):
+    """``sweeps`` red–black Gauss–Seidel sweeps on the padded view ``u`` (halo refilled per
+    colour); ``f`` is the unpadded view.  ``first = 1`` in 2-D (axis 0 inactive), else 0."""
+    n0, n1, n2 = f.shape
+    g0 = 1 - first
+    dim = 3 - first
     c = beta / (h * h)
-    diag = alpha + 2.0 * dim * c
-    inv = 1.0 / diag
+    inv = 1.0 / (alpha + 2.0 * dim * c)
     for _ in range(sweeps):
         for color in range(2):
-            fill_halo(u, lo, hi, dim)
-            for i in range(nx):
-                for j in range(ny):
-                    k0 = (i + j + color) % 2 if dim == 3 else 0
-                    if dim == 2 and (i + j + color) % 2 == 1:
-                        continue
-                    for k in range(k0, nz, 2 if dim == 3 else 1):
-                        I, J, K = i + 1, j + 1, k + gz
-                        s = u[I + 1, J, K] + u[I - 1, J, K] + u[I, J + 1, K] + u[I, J - 1, K]
-                        if dim == 3:
-                            s += u[I, J, K + 1] + u[I, J, K - 1]
+            fill_halo(u, lo, hi, first)
+            for i in range(n0):
+                I = i + g0
+                for j in range(n1):
+                    J = j + 1
+                    for k in range((i + j + color) % 2, n2, 2):
+                        K = k + 1
+                        s = u[I, J + 1, K] + u[I, J - 1, K] + u[I, J, K + 1] + u[I, J, K - 1]
+                        if g0 > 0:
+                            s += u[I + 1, J, K] + u[I - 1, J, K]
                         u[I, J, K] = (f[i, j, k] + c * s) * inv
-    fill_halo(u, lo, hi, dim)
+    fill_halo(u, lo, hi, first)
 
 
 @numba.njit(cache=True)
-def residual(u, f, alpha, beta, h, lo, hi, dim, out):
+def residual(u, f, alpha, beta, h, lo, hi, first, out):
     """``out = f - (alpha u - beta L u)`` on the interior; returns ``sum(out**2)``."""
-    fill_halo(u, lo, hi, dim)
-    nx, ny, nz = f.shape
-    gz = 1 if dim == 3 else 0
+    fill_halo(u, lo, hi, first)
+    n0, n1, n2 = f.shape
+    g0 = 1 - first
+    dim = 3 - first
     c = beta / (h * h)
     diag = alpha + 2.0 * dim * c
     ss = 0.0
-    for i in range(nx):
-        for j in range(ny):
-            for k in range(nz):
-                I, J, K = i + 1, j + 1, k + gz
-                s = u[I + 1, J, K] + u[I - 1, J, K] + u[I, J + 1, K] + u[I, J - 1, K]
-                if dim == 3:
-                    s += u[I, J, K + 1] + u[I, J, K - 1]
+    for i in range(n0):
+        I = i + g0
+        for j in range(n1):
+            J = j + 1
+            for k in range(n2):
+                K = k + 1
+                s = u[I, J + 1, K] + u[I, J - 1, K] + u[I, J, K + 1] + u[I, J, K - 1]
+                if g0 > 0:
+                    s += u[I + 1, J, K] + u[I - 1, J, K]
                 r = f[i, j, k] - (diag * u[I, J, K] - c * s)
                 out[i, j, k] = r
                 ss += r * r
@@ -169,18 +170,18 @@ class _Level:
     def __init__(self, m, h, dim):
         self.m = tuple(m)
         self.h = h
-        pshape = tuple(x + 2 for x in m) if dim == 3 else (m[0] + 2, m[1] + 2, 1)
+        pshape = tuple(x + 2 for x in m) if dim == 3 else (1, m[0] + 2, m[1] + 2)
         self.u = np.zeros(pshape)
         self.f = np.zeros(self.m3(m, dim))
         self.r = np.zeros(self.m3(m, dim))
 
     @staticmethod
     def m3(m, dim):
-        return tuple(m) if dim == 3 else (m[0], m[1], 1)
+        return tuple(m) if dim == 3 else (1, m[0], m[1])
 
     def interior(self, a):
-        if a.ndim == 3 and len(self.m) == 2:
-            return a[1:-1, 1:-1, 0]
+        if len(self.m) == 2:
+            return a[0, 1:-1, 1:-1]
         return a[1:-1, 1:-1, 1:-1]
 
 
@@ -238,8 +239,9 @@ class Multigrid:
             if (lo[a] == PERIODIC) != (hi[a] == PERIODIC):
                 raise ParameterError(f"axis {a}: periodic must be on both sides")
         pad = [0] * (3 - self.dim)
-        self.lo = np.array(lo + pad, dtype=np.int64)
-        self.hi = np.array(hi + pad, dtype=np.int64)
+        self.first = 3 - self.dim  # first active axis of the 3-D view
+        self.lo = np.array(pad + lo, dtype=np.int64)
+        self.hi = np.array(pad + hi, dtype=np.int64)
         self.singular = self.alpha == 0.0 and all(
             k in (PERIODIC, NEUMANN) for k in lo + hi)
         # hierarchy
@@ -271,7 +273,7 @@ class Multigrid:
                 e.flat[col] = 1.0
                 bot.u[...] = 0.0
                 self._interior(bot, bot.u)[...] = e
-                residual(bot.u, zero, self.alpha, self.beta, bot.h, self.lo, self.hi, self.dim,
+                residual(bot.u, zero, self.alpha, self.beta, bot.h, self.lo, self.hi, self.first,
                          bot.r)
                 A[:, col] = -bot.r.ravel()
             self._bottom_pinv = np.linalg.pinv(A)
@@ -285,7 +287,7 @@ class Multigrid:
         return len(self.levels)
 
     def _smooth(self, lev, sweeps):
-        rbgs_sweeps(lev.u, lev.f, self.alpha, self.beta, lev.h, self.lo, self.hi, self.dim,
+        rbgs_sweeps(lev.u, lev.f, self.alpha, self.beta, lev.h, self.lo, self.hi, self.first,
                     sweeps)
 
     def _vcycle(self, k):
@@ -294,22 +296,23 @@ class Multigrid:
             if self._bottom_pinv is not None:
                 sol = self._bottom_pinv @ lev.f.ravel()
                 self._interior(lev, lev.u)[...] = sol.reshape(lev.m)
-                fill_halo(lev.u, self.lo, self.hi, self.dim)
+                fill_halo(lev.u, self.lo, self.hi, self.first)
             else:
                 self._smooth(lev, 100)
             return
         self._smooth(lev, self.nu1)
-        residual(lev.u, lev.f, self.alpha, self.beta, lev.h, self.lo, self.hi, self.dim, lev.r)
-        r = lev.r if self.dim == 3 else lev.r[:, :, 0]
+        residual(lev.u, lev.f, self.alpha, self.beta, lev.h, self.lo, self.hi, self.first, lev.r)
+        r = lev.r if self.dim == 3 else lev.r[0]
         for a in range(self.dim):
             r = _restrict_axis(r, a, self.centring[a])
         co = self.levels[k + 1]
-        co.f[...] = r if self.dim == 3 else r[:, :, None]
+        co.f[...] = r if self.dim == 3 else r[None]
         co.u[...] = 0.0
         self._vcycle(k + 1)
         e = self._interior(co, co.u)
         for a in range(self.dim):
-            e = _prolong_axis(e, a, self.centring[a], self.lo[a], self.hi[a])
+            e = _prolong_axis(e, a, self.centring[a], self.lo[a + self.first],
+                              self.hi[a + self.first])
         self._interior(lev, lev.u)[...] += e
         self._smooth(lev, self.nu2)
 
@@ -317,14 +320,14 @@ class Multigrid:
         """2-norm of the current fine-level residual."""
         lev = self.levels[0]
         return float(np.sqrt(residual(lev.u, lev.f, self.alpha, self.beta, lev.h, self.lo,
-                                      self.hi, self.dim, lev.r)))
+                                      self.hi, self.first, lev.r)))
 
     def set_problem(self, f, u0=None):
         """Load right-hand side ``f`` (shape ``shape``) and initial guess (default 0)."""
         if tuple(f.shape) != self.shape:
             raise ParameterError(f"f must have shape {self.shape}, got {tuple(f.shape)}")
         lev = self.levels[0]
-        fi = lev.f if self.dim == 3 else lev.f[:, :, 0]
+        fi = lev.f if self.dim == 3 else lev.f[0]
         fi[...] = f
         if self.singular:
             lev.f -= lev.f.mean()

@@ -96,6 +96,7 @@ class INSSolver:
         self.dim = grid.dim
         self.h = grid.dx
         self._up = None  # padded velocity buffers
+        self._rhs = None  # explicit right-hand-side buffers
         self._n_now = [np.empty(grid.face_shape(d)) for d in range(self.dim)]
         self._n_prev = None
         self._dt_prev = 0.0
@@ -210,16 +211,17 @@ class INSSolver:
         else:
             r = dt / self._dt_prev
             c_now, c_old = -rho * (1.0 + 0.5 * r), rho * 0.5 * r
-        g, gz = ghost_offsets(dim)
-        rhs = []
+        g0, g = ghost_offsets(dim)
+        if self._rhs is None:
+            self._rhs = [np.empty(self.grid.face_shape(d)) for d in range(dim)]
+        rhs = self._rhs
         for d in range(dim):
-            out = np.empty(self.grid.face_shape(d))
+            out = rhs[d]
             nold = _DUMMY if self._n_prev is None else as3d(self._n_prev[d])
             fd = _DUMMY if force is None else as3d(np.ascontiguousarray(force[d], dtype=float))
-            momentum_rhs_kernel(as3d(up[d]), as3d(out), h, dim, g, gz, rho / dt, 0.5 * mu,
+            momentum_rhs_kernel(as3d(up[d]), as3d(out), h, g0, g, rho / dt, 0.5 * mu,
                                 as3d(self._n_now[d]), c_now, nold, c_old, fd,
                                 force is not None)
-            rhs.append(out)
         if self.grid.all_periodic:
             u_new, p_new = self._solve_periodic(rhs, dt)
         else:
@@ -235,21 +237,10 @@ class INSSolver:
     def _solve_periodic(self, rhs, dt):
         sym = self._sym
         w = self.workers
-        H = self.rho / dt - 0.5 * self.mu * sym.lam
         rh = [scipy.fft.rfftn(r, workers=w) for r in rhs]
-        dh = sym.div[0] * rh[0]
-        for d in range(1, self.dim):
-            dh += sym.div[d] * rh[d]
-        lam = sym.lam.copy()
-        lam.flat[0] = 1.0
-        ph = dh / lam
-        ph.flat[0] = 0.0
-        u_new = []
-        for d in range(self.dim):
-            rh[d] -= sym.grad[d] * ph
-            rh[d] /= H
-            u_new.append(scipy.fft.irfftn(rh[d], s=sym.shape, workers=w))
-        p_new = scipy.fft.irfftn(ph, s=sym.shape, workers=w)
+        ph = sym.solve_stokes(rh, self.rho / dt, 0.5 * self.mu)
+        u_new = [scipy.fft.irfftn(r, s=sym.shape, workers=w, overwrite_x=True) for r in rh]
+        p_new = scipy.fft.irfftn(ph, s=sym.shape, workers=w, overwrite_x=True)
         return u_new, p_new
 
     # ------------------------------------------------------------------ projection
@@ -266,16 +257,9 @@ class INSSolver:
             sym = self._sym
             w = self.workers
             uh = [scipy.fft.rfftn(a, workers=w) for a in u]
-            dh = sym.div[0] * uh[0]
-            for d in range(1, self.dim):
-                dh += sym.div[d] * uh[d]
-            lam = sym.lam.copy()
-            lam.flat[0] = 1.0
-            ph = dh / lam
-            ph.flat[0] = 0.0
-            out = [scipy.fft.irfftn(uh[d] - sym.grad[d] * ph, s=sym.shape, workers=w)
-                   for d in range(self.dim)]
-            return out, scipy.fft.irfftn(ph, s=sym.shape, workers=w)
+            ph = sym.solve_stokes(uh, 1.0, 0.0)
+            out = [scipy.fft.irfftn(r, s=sym.shape, workers=w, overwrite_x=True) for r in uh]
+            return out, scipy.fft.irfftn(ph, s=sym.shape, workers=w, overwrite_x=True)
         out, phi, _ = self._mg.project(u)
         return out, phi
 

@@ -1,9 +1,9 @@
 """Second-order finite-difference operators on the MAC grid, as Numba kernels.
 
 Every kernel works on 3-D arrays; a 2-D field of shape ``(nx, ny)`` is passed as the view
-``(nx, ny, 1)`` (see :func:`as3d`) with ``dim = 2`` so that the z terms are skipped.  Fields
-that a stencil reads beyond the box are *padded* with ``G = 2`` ghost layers on every active
-axis (:func:`padded_shape`); interior entry ``i`` sits at padded index ``i + G``.  Filling the
+``(1, nx, ny)`` (see :func:`as3d`), whose axis 0 is inactive (no ghosts, no stencil terms).
+Fields that a stencil reads beyond the box are *padded* with ``G = 2`` ghost layers on every
+axis of the field (:func:`padded_shape`); interior entry ``i`` sits at padded index ``i + G``.  Filling the
 ghosts is the job of :mod:`ib_solver.boundary`.
 
 Staggering (see :mod:`ib_solver.grid`): ``u[d][i]`` is on the lower face of cell ``i`` along
@@ -26,8 +26,17 @@ G = 2  # ghost layers of padded velocity arrays (enough for the upwind-biased ad
 
 
 def as3d(a: np.ndarray) -> np.ndarray:
-    """Return a 3-D view of a 2-D or 3-D array (a trailing axis of length 1 for 2-D)."""
-    return a if a.ndim == 3 else a.reshape(a.shape + (1,))
+    """3-D view of a 2-D or 3-D array: a 2-D ``(nx, ny)`` array becomes ``(1, nx, ny)``.
+
+    The singleton axis goes first so that the innermost (contiguous) loop of every kernel
+    runs along the longest-stride-1 axis in 2-D as well.
+    """
+    return a if a.ndim == 3 else a.reshape((1,) + a.shape)
+
+
+def axis3(a: int, dim: int) -> int:
+    """Index in the :func:`as3d` view of axis ``a`` of a ``dim``-dimensional array."""
+    return a + 3 - dim
 
 
 def padded_shape(shape: tuple[int, ...], g: int = G) -> tuple[int, ...]:
@@ -41,63 +50,54 @@ def interior(a: np.ndarray, g: int = G) -> np.ndarray:
 
 
 def ghost_offsets(dim: int, g: int = G) -> tuple[int, int]:
-    """``(g, gz)``: ghost offset on x/y and on the (possibly absent) z axis of a 3-D view."""
-    return g, (g if dim == 3 else 0)
+    """``(g0, g)``: ghost offset of axis 0 of the 3-D view (0 in 2-D) and of axes 1, 2."""
+    return (g if dim == 3 else 0), g
 
 
 @numba.njit(cache=True)
-def divergence_kernel(u0, u1, u2, out, h, dim):
-    """MAC divergence of an *unpadded* face field into cell array ``out``.
+def divergence_kernel(ua, ub, uc, out, h, active0):
+    """MAC divergence of an *unpadded* face field into the cell array ``out`` (3-D views).
 
-    Along a periodic axis the face array has ``n`` entries and ``c + 1 == n`` wraps to 0;
-    along a non-periodic axis it has ``n + 1`` entries, boundary faces included.
-
-    Parameters
-    ----------
-    u0, u1, u2 : ndarray, 3-D
-        Face components (``u2`` is ignored when ``dim == 2``) [m/s].
-    out : ndarray, 3-D, shape ``n`` (as 3-D)
-        Divergence [1/s], overwritten.
-    h : float
-        Grid spacing [m].
-    dim : int
-        2 or 3.
+    ``ua, ub, uc`` are the components along axes 0, 1, 2 of the 3-D view (``ua`` is ignored
+    when ``active0`` is False, i.e. in 2-D where the view is ``(1, nx, ny)``).  Along a
+    periodic axis the face array has ``n`` entries and ``c + 1 == n`` wraps to 0; along a
+    non-periodic axis it has ``n + 1`` entries, boundary faces included.  ``out`` [1/s].
     """
-    nx, ny, nz = out.shape
-    m0 = u0.shape[0]
-    m1 = u1.shape[1]
-    m2 = u2.shape[2]
+    n0, n1, n2 = out.shape
+    m0 = ua.shape[0]
+    m1 = ub.shape[1]
+    m2 = uc.shape[2]
     inv = 1.0 / h
-    for i in range(nx):
+    for i in range(n0):
         ip = i + 1
         if ip == m0:
             ip = 0
-        for j in range(ny):
+        for j in range(n1):
             jp = j + 1
             if jp == m1:
                 jp = 0
-            for k in range(nz):
-                s = (u0[ip, j, k] - u0[i, j, k]) + (u1[i, jp, k] - u1[i, j, k])
-                if dim == 3:
-                    kp = k + 1
-                    if kp == m2:
-                        kp = 0
-                    s += u2[i, j, kp] - u2[i, j, k]
+            for k in range(n2):
+                kp = k + 1
+                if kp == m2:
+                    kp = 0
+                s = (ub[i, jp, k] - ub[i, j, k]) + (uc[i, j, kp] - uc[i, j, k])
+                if active0:
+                    s += ua[ip, j, k] - ua[i, j, k]
                 out[i, j, k] = s * inv
 
 
 @numba.njit(cache=True)
 def gradient_kernel(p, d, out, h, bc_lo, bc_hi):
-    """Component ``d`` of the MAC gradient of the cell field ``p`` into the face array ``out``.
+    """Component along axis ``d`` (of the 3-D view) of the MAC gradient of cell field ``p``.
 
     Parameters
     ----------
-    p : ndarray, 3-D, shape ``n``
+    p : ndarray, 3-D view, shape ``n``
         Cell-centred scalar.
     d : int
-        Axis of the component.
-    out : ndarray, 3-D
-        Face array of component ``d`` (``n[d]`` entries along ``d`` if periodic, else
+        Axis of the component in the 3-D view (see :func:`axis3`).
+    out : ndarray, 3-D view
+        Face array of that component (``n[d]`` entries along ``d`` if periodic, else
         ``n[d] + 1``), overwritten.
     h : float
         Grid spacing [m].
@@ -106,12 +106,12 @@ def gradient_kernel(p, d, out, h, bc_lo, bc_hi):
         Neumann (gradient 0), 1 = homogeneous Dirichlet ``p = 0`` at the face
         (ghost ``= -p``), -1 = periodic (wrap).
     """
-    nx, ny, nz = out.shape
+    n0, n1, n2 = out.shape
     n = p.shape[d]
     inv = 1.0 / h
-    for i in range(nx):
-        for j in range(ny):
-            for k in range(nz):
+    for i in range(n0):
+        for j in range(n1):
+            for k in range(n2):
                 if d == 0:
                     f = i
                 elif d == 1:
@@ -124,73 +124,65 @@ def gradient_kernel(p, d, out, h, bc_lo, bc_hi):
                     else:
                         out[i, j, k] = 2.0 * p[i, j, k] * inv
                     continue
-                if f == n and bc_hi >= 0:
-                    if d == 0:
-                        pm = p[i - 1, j, k]
-                    elif d == 1:
-                        pm = p[i, j - 1, k]
-                    else:
-                        pm = p[i, j, k - 1]
-                    if bc_hi == 0:
-                        out[i, j, k] = 0.0
-                    else:
-                        out[i, j, k] = -2.0 * pm * inv
-                    continue
-                # interior (or periodic: index -1 wraps in Numba/NumPy)
                 if d == 0:
                     pm = p[i - 1, j, k]
                 elif d == 1:
                     pm = p[i, j - 1, k]
                 else:
                     pm = p[i, j, k - 1]
+                if f == n and bc_hi >= 0:
+                    if bc_hi == 0:
+                        out[i, j, k] = 0.0
+                    else:
+                        out[i, j, k] = -2.0 * pm * inv
+                    continue
+                # interior (or periodic: index -1 wraps as in NumPy)
                 out[i, j, k] = (p[i, j, k] - pm) * inv
 
 
 @numba.njit(cache=True)
-def laplacian_kernel(q, out, h, dim, g, gz):
-    """Five/seven-point Laplacian of the padded field ``q`` on its interior.
+def laplacian_kernel(q, out, h, g0, g):
+    """Five/seven-point Laplacian of the padded 3-D view ``q`` on its interior.
 
-    Parameters
-    ----------
-    q : ndarray, 3-D, padded by ``g`` (``gz`` on axis 2)
-    out : ndarray, 3-D, interior shape, overwritten [units of q / m^2].
+    ``g0`` is the ghost offset of axis 0 (0 means the axis is inactive, 2-D), ``g`` that of
+    axes 1 and 2.  ``out`` has the interior shape [units of q / m^2].
     """
-    nx, ny, nz = out.shape
+    n0, n1, n2 = out.shape
     inv = 1.0 / (h * h)
-    for i in range(nx):
-        I = i + g
-        for j in range(ny):
+    for i in range(n0):
+        I = i + g0
+        for j in range(n1):
             J = j + g
-            for k in range(nz):
-                K = k + gz
+            for k in range(n2):
+                K = k + g
                 c = q[I, J, K]
-                s = q[I + 1, J, K] + q[I - 1, J, K] + q[I, J + 1, K] + q[I, J - 1, K] - 4.0 * c
-                if dim == 3:
-                    s += q[I, J, K + 1] + q[I, J, K - 1] - 2.0 * c
+                s = q[I, J + 1, K] + q[I, J - 1, K] + q[I, J, K + 1] + q[I, J, K - 1] - 4.0 * c
+                if g0 > 0:
+                    s += q[I + 1, J, K] + q[I - 1, J, K] - 2.0 * c
                 out[i, j, k] = s * inv
 
 
 @numba.njit(cache=True)
-def momentum_rhs_kernel(q, out, h, dim, g, gz, c_u, c_l, n_now, c_now, n_old, c_old,
+def momentum_rhs_kernel(q, out, h, g0, g, c_u, c_l, n_now, c_now, n_old, c_old,
                         force, has_force):
     """Explicit right-hand side of the momentum equation for one velocity component.
 
     ``out = c_u * q + c_l * L q + c_now * n_now + c_old * n_old (+ force)``, evaluated on the
-    interior of the padded component ``q``; ``n_now``, ``n_old``, ``force`` and ``out`` are
-    unpadded with the interior shape.
+    interior of the padded 3-D view ``q`` (ghost offsets ``g0``, ``g`` as in
+    :func:`laplacian_kernel`); ``n_now``, ``n_old``, ``force`` and ``out`` are unpadded.
     """
-    nx, ny, nz = out.shape
+    n0, n1, n2 = out.shape
     inv = 1.0 / (h * h)
-    for i in range(nx):
-        I = i + g
-        for j in range(ny):
+    for i in range(n0):
+        I = i + g0
+        for j in range(n1):
             J = j + g
-            for k in range(nz):
-                K = k + gz
+            for k in range(n2):
+                K = k + g
                 c = q[I, J, K]
-                s = q[I + 1, J, K] + q[I - 1, J, K] + q[I, J + 1, K] + q[I, J - 1, K] - 4.0 * c
-                if dim == 3:
-                    s += q[I, J, K + 1] + q[I, J, K - 1] - 2.0 * c
+                s = q[I, J + 1, K] + q[I, J - 1, K] + q[I, J, K + 1] + q[I, J, K - 1] - 4.0 * c
+                if g0 > 0:
+                    s += q[I + 1, J, K] + q[I - 1, J, K] - 2.0 * c
                 r = c_u * c + c_l * s * inv + c_now * n_now[i, j, k]
                 if c_old != 0.0:
                     r += c_old * n_old[i, j, k]
@@ -207,6 +199,8 @@ def divergence(u, h: float) -> np.ndarray:
     dim = len(u)
     n = tuple(u[(a + 1) % dim].shape[a] for a in range(dim))
     out = np.empty(n)
-    u2 = as3d(u[2]) if dim == 3 else np.zeros((1, 1, 1))
-    divergence_kernel(as3d(u[0]), as3d(u[1]), u2, as3d(out), h, dim)
+    v = [as3d(a) for a in u]
+    if dim == 2:
+        v.insert(0, v[0])
+    divergence_kernel(v[0], v[1], v[2], as3d(out), h, dim == 3)
     return out

@@ -15,11 +15,50 @@ zero-mean solution is returned) in ``O(N log N)``.  Transforms use ``scipy.fft.r
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 import scipy.fft
 
 from ib_solver.grid import Grid
 from kinematics.validation import ParameterError, require_nonnegative, require_positive
+
+
+@numba.njit(cache=True)
+def stokes_fourier_kernel(r0, r1, r2, ph, dv0, dv1, dv2, gr0, gr1, gr2, l0, l1, l2,
+                          alpha, beta, active0):
+    """Solve the periodic Stokes/projection system mode by mode, in place.
+
+    For every mode of the half spectrum (3-D view, axis 0 inactive in 2-D when ``active0``
+    is False): ``lambda = l0 + l1 + l2``; ``phi = (sum_a div_a r_a) / lambda`` (0 for
+    ``lambda == 0``); ``r_a <- (r_a - grad_a phi) / (alpha - beta lambda)``; ``ph <- phi``.
+
+    Parameters
+    ----------
+    r0, r1, r2 : complex ndarray, 3-D view of the half spectrum
+        Transformed right-hand sides per axis of the view (``r0`` ignored if not
+        ``active0``); overwritten by the transformed solution.
+    ph : complex ndarray
+        Transformed pressure (potential), overwritten.
+    dv*, gr*, l* : 1-D arrays
+        Per-axis divergence, gradient and Laplacian symbols (see :class:`FourierSymbols`).
+    alpha, beta : float
+        Helmholtz coefficients (``alpha = 1, beta = 0``: pure projection).
+    """
+    n0, n1, n2 = ph.shape
+    for i in range(n0):
+        for j in range(n1):
+            for k in range(n2):
+                lam = l0[i] + l1[j] + l2[k]
+                dv = dv1[j] * r1[i, j, k] + dv2[k] * r2[i, j, k]
+                if active0:
+                    dv += dv0[i] * r0[i, j, k]
+                p = dv / lam if lam != 0.0 else 0.0j
+                hinv = 1.0 / (alpha - beta * lam)
+                r1[i, j, k] = (r1[i, j, k] - gr1[j] * p) * hinv
+                r2[i, j, k] = (r2[i, j, k] - gr2[k] * p) * hinv
+                if active0:
+                    r0[i, j, k] = (r0[i, j, k] - gr0[i] * p) * hinv
+                ph[i, j, k] = p
 
 
 class FourierSymbols:
@@ -45,6 +84,7 @@ class FourierSymbols:
         self.hshape = self.shape[:-1] + (self.shape[-1] // 2 + 1,)
         self.div = []
         self.grad = []
+        self.div1d, self.grad1d, self.lam1d = [], [], []
         lam = np.zeros(self.hshape)
         for a in range(dim):
             m = self.hshape[a]
@@ -59,7 +99,27 @@ class FourierSymbols:
             self.div.append((e - 1.0) / h)
             self.grad.append((1.0 - np.conj(e)) / h)
             lam = lam + ((2.0 * np.cos(theta) - 2.0) / h**2).reshape(bshape)
+            self.div1d.append(np.ascontiguousarray(self.div[-1].ravel()))
+            self.grad1d.append(np.ascontiguousarray(self.grad[-1].ravel()))
+            self.lam1d.append((2.0 * np.cos(theta) - 2.0) / h**2)
         self.lam = lam
+        if dim == 2:  # inactive leading axis of the 3-D view
+            z = np.zeros(1, dtype=complex)
+            self.div1d.insert(0, z)
+            self.grad1d.insert(0, z)
+            self.lam1d.insert(0, np.zeros(1))
+
+    def solve_stokes(self, rh, alpha, beta):
+        """Apply :func:`stokes_fourier_kernel` to the list ``rh`` of transformed components
+        (modified in place); returns the transformed potential."""
+        dim = len(rh)
+        v = [a if a.ndim == 3 else a.reshape((1,) + a.shape) for a in rh]
+        if dim == 2:
+            v.insert(0, v[0])
+        ph = np.empty(v[1].shape, dtype=complex)
+        stokes_fourier_kernel(v[0], v[1], v[2], ph, *self.div1d, *self.grad1d, *self.lam1d,
+                              float(alpha), float(beta), dim == 3)
+        return ph.reshape(rh[0].shape)
 
 
 class FFTPoisson:

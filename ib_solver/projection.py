@@ -29,7 +29,7 @@ import numpy as np
 from ib_solver.boundary import pad_velocity
 from ib_solver.grid import Grid
 from ib_solver.multigrid import Multigrid
-from ib_solver.operators import as3d, ghost_offsets, gradient_kernel, laplacian_kernel
+from ib_solver.operators import as3d, axis3, ghost_offsets, gradient_kernel, laplacian_kernel
 from ib_solver.operators import divergence as mac_divergence
 
 
@@ -123,7 +123,7 @@ class BoundedStokes:
         if out is None:
             out = np.empty(self.grid.face_shape(d))
         lo, hi = self._gcode[d]
-        gradient_kernel(as3d(p), d, as3d(out), self.h, lo, hi)
+        gradient_kernel(as3d(p), axis3(d, self.dim), as3d(out), self.h, lo, hi)
         return out
 
     def boundary_values(self, u_old, dt):
@@ -159,12 +159,12 @@ class BoundedStokes:
         """
         dim = self.dim
         up = pad_velocity(self.grid, u_guess)
-        g, gz = ghost_offsets(dim)
+        g0, g = ghost_offsets(dim)
         out = []
         cycles = []
         for d in range(dim):
             lap = np.empty(self.grid.face_shape(d))
-            laplacian_kernel(as3d(up[d]), as3d(lap), self.h, dim, g, gz)
+            laplacian_kernel(as3d(up[d]), as3d(lap), self.h, g0, g)
             ud = np.array(u_guess[d], copy=True)
             sl = self._unk[d]
             if beta == 0.0:
