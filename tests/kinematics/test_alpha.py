@@ -3,7 +3,14 @@ import math
 import numpy as np
 import pytest
 
-from kinematics.alpha import AlphaSettings, Evaluator, alpha, min_self_distance, spectral_angle
+from kinematics.alpha import (
+    AlphaSettings,
+    Evaluator,
+    alpha,
+    alpha_all_frames,
+    min_self_distance,
+    spectral_angle,
+)
 from kinematics.backbone import integrate_fine
 from kinematics.curvature_law import GAITS, Gait
 from kinematics.frames import FRAMES
@@ -12,30 +19,66 @@ from kinematics.validation import ParameterError
 from .helpers import ConstantCurvature
 
 
-def linear_theory_alpha(eps, tau, n_s=4001, n_t=64):
-    """Small-amplitude α for K(s) = eps (constant), no ramp, head frame, L = f = 1.
+def linear_theory_alpha(eps, tau, frame="head", n_s=4001, n_t=64, sign=1.0):
+    """Small-amplitude α for K(s) = eps (constant), no ramp, L = f = 1.
 
-    θ is exact (closed form), y_t = ∫θ_t ds is linearised (cos θ ≈ 1): an
-    independent calculation, correct to O(eps^4).
+    θ is exact (closed form), v = y_t = ∫θ_t ds is linearised (cos θ ≈ 1) and
+    the frames are linearised about the straight body (q_x = s - 1/2): in the
+    com frame v -> v - mean(v); in the momentum-free frame also
+    v -> v - ω q_x with ω = ∫q_x v ds / ∫q_x² ds (the rotation of θ and the
+    heading constant drop out at this order because ∫v ds = 0 there). An
+    independent calculation, correct to O(eps^4). ``sign=-1`` reverses the wave.
     """
     s = np.linspace(0, 1, n_s)[None, :]
     t = (np.arange(n_t) / n_t)[:, None]
-    th = eps / (2 * np.pi * tau) * (np.cos(2 * np.pi * (t - tau * s)) - np.cos(2 * np.pi * t))
-    th_t = eps / tau * (-np.sin(2 * np.pi * (t - tau * s)) + np.sin(2 * np.pi * t))
+    ph = 2 * np.pi * (t - sign * tau * s)
+    th = sign * eps / (2 * np.pi * tau) * (np.cos(ph) - np.cos(2 * np.pi * t))
+    th_t = sign * eps / tau * (-np.sin(ph) + np.sin(2 * np.pi * t))
     ds = s[0, 1] - s[0, 0]
-    yt = np.concatenate([np.zeros((n_t, 1)), np.cumsum(0.5 * (th_t[:, 1:] + th_t[:, :-1]) * ds, 1)], 1)
-    prod = yt * th
-    body = (0.5 * (prod[:, 1:] + prod[:, :-1]) * ds).sum(1)
-    return -body.mean()
+
+    def integral(a):
+        return (0.5 * (a[:, 1:] + a[:, :-1]) * ds).sum(1)
+
+    v = np.concatenate([np.zeros((n_t, 1)), np.cumsum(0.5 * (th_t[:, 1:] + th_t[:, :-1]) * ds, 1)], 1)
+    if frame in ("com", "momentum-free"):
+        v = v - integral(v)[:, None]
+    if frame == "momentum-free":
+        q = s - 0.5
+        v = v - (integral(q * v) / integral(q * q + 0 * v))[:, None] * q
+    return -integral(v * th).mean()
 
 
+class ReversedWave:
+    """K(s) = eps, wave running tail to head: κ = eps sin(2π(t + τ s)) (not a Gait)."""
+
+    def __init__(self, eps, tau):
+        self.eps, self.tau, self.L, self.f, self.ramp = eps, tau, 1.0, 1.0, False
+
+    def kappa(self, s, t):
+        return self.eps * np.sin(2 * np.pi * (t + self.tau * s))
+
+    def kappa_t(self, s, t):
+        return 2 * np.pi * self.eps * np.cos(2 * np.pi * (t + self.tau * s))
+
+
+@pytest.mark.parametrize("frame", FRAMES)
 @pytest.mark.parametrize("tau", [1.4, 1.6])
-def test_small_amplitude_limit(tau):
+def test_small_amplitude_limit(tau, frame):
     eps = 0.02
-    ref = linear_theory_alpha(eps, tau)
-    got = alpha(Gait(eps, eps, eps, eps, tau), "head", n_s=256, n_t=32, ramp=False)
+    ref = linear_theory_alpha(eps, tau, frame)
+    got = alpha(Gait(eps, eps, eps, eps, tau), frame, n_s=256, n_t=32, ramp=False)
     assert ref > 0
-    assert got == pytest.approx(ref, rel=1e-4)
+    assert got == pytest.approx(ref, rel=2e-5)
+
+
+def test_sign_convention_reversed_wave_is_negative():
+    eps, tau = 0.02, 1.5
+    settings = AlphaSettings(n_s=256, n_t=32, t0_periods=0.0, n_contact=256)
+    got = alpha_all_frames(ReversedWave(eps, tau), settings)
+    for fr in FRAMES:
+        ref = linear_theory_alpha(eps, tau, fr, sign=-1.0)
+        assert ref < 0 and got[fr] < 0
+        assert got[fr] == pytest.approx(ref, rel=2e-5)
 
 
 def test_alpha_positive_and_ordered_in_every_frame():
