@@ -20,10 +20,13 @@ IBAMR's ``ConstraintIBMethod`` (Bhalla, Bale, Griffith & Patankar 2013, JCP
 5. ``u^{n+1} = u* + S[X^{n+1/2}] dU``;
 6. optionally ``u^{n+1} <- P u^{n+1}`` (discrete divergence-free projection);
 7. positions by the midpoint rule on the rigid motion,
-   ``X_c^{n+1} = X_c^n + dt (V^n + V^{n+1}) / 2`` (same for the angle; in 3D
-   ``R^{n+1} = exp(dt [(omega^n + omega^{n+1})/2]_x) R^n``), and
-   ``X^{n+1} = X_c^{n+1} + R^{n+1} q(t^{n+1})`` so that the body keeps its
-   prescribed shape exactly.
+   ``X_c^{n+1} = X_c^n + dt (V^n + V^{n+1}) / 2`` and for the body frame's
+   angle ``theta^{n+1} = theta^n + dt ((omega^n + omega^{n+1})/2 - omega_k^{n+1/2})``
+   (in 3D ``R^{n+1} = exp(dt [...]_x) R^n``), where ``omega_k`` is the spin of
+   the body-frame deformation that step 4 removed (:meth:`IBIntegrator.deformation_spin`;
+   zero for rigid bodies), and ``X^{n+1} = X_c^{n+1} + R^{n+1} q(t^{n+1})``:
+   the body keeps its prescribed shape exactly and its points move with the
+   velocity given to the fluid.
 
 Hydrodynamic force and torque on a body (our sign convention: force exerted
 by the fluid on the body).  The constraint force density applied to the
@@ -53,7 +56,14 @@ import numpy as np
 
 from ib_solver.bodies import Body
 from ib_solver.constraint import solve_constraint
-from ib_solver.lagrangian import centre_of_mass, cross, inertia, rodrigues, rotation_matrix
+from ib_solver.lagrangian import (
+    angular_velocity,
+    centre_of_mass,
+    cross,
+    inertia,
+    rodrigues,
+    rotation_matrix,
+)
 from ib_solver.transfer import Transfer
 
 
@@ -192,6 +202,24 @@ class IBIntegrator:
             R = rodrigues(dt * Wm) @ st.R if body.free_rotation.any() else np.eye(3)
         return centre, angle, R
 
+    @staticmethod
+    def deformation_spin(body: Body, R: np.ndarray, t: float) -> np.ndarray:
+        """Angular velocity ``omega_k`` carried by the body-frame deformation, lab frame.
+
+        ``omega_k = I^{-1} sum r x (R q_t) dV`` with ``r = R q``: the rotation
+        of the body frame's own shape that the constraint removes from the
+        deformation velocity.  The frame is counter-rotated by it (step 7 uses
+        ``omega - omega_k``) so that the points move exactly with the velocity
+        given to the fluid, ``V + omega x r + U_k`` (our consistency choice).
+        Zero for rigid bodies.
+        """
+        nrot = 1 if body.dim == 2 else 3
+        if body.kind != "eel":
+            return np.zeros(nrot)
+        q, q_t = body.shape(t)
+        r, U = q @ R.T, q_t @ R.T
+        return angular_velocity(r, U, body.dV, inertia(r, body.dV))
+
     # ------------------------------------------------------------------ step
     def external_force(self, u):
         """Fringe force density (list of face arrays, N/m^3) from ``u``, or None."""
@@ -210,13 +238,14 @@ class IBIntegrator:
         t_new = self.t + dt
         mids = []
         for b, st in zip(self.bodies, self.states, strict=True):
-            c, ang, R = self._placement(b, st, t_half, st.V, st.omega, 0.5 * dt)
+            spin = self.deformation_spin(b, st.R, self.t)
+            c, ang, R = self._placement(b, st, t_half, st.V, st.omega - spin, 0.5 * dt)
             q, q_t = b.shape(t_half)
-            mids.append((c + q @ R.T, q_t @ R.T))
+            mids.append((c + q @ R.T, q_t @ R.T, R))
         u_star, p_new = self.fluid.advance(self.u, self.p, dt, force=self.external_force(self.u))
         u_new = [np.array(c) for c in u_star]
         results = []
-        for b, (X, Udef) in zip(self.bodies, mids, strict=True):
+        for b, (X, Udef, _) in zip(self.bodies, mids, strict=True):
             U_star = self.transfer.interpolate(u_star, X)
             _, v_p, _, w_p = b.prescribed(t_half)
             has_def = b.kind == "eel"
@@ -224,10 +253,12 @@ class IBIntegrator:
                                    b.free_translation, b.free_rotation, v_p, w_p)
             self.transfer.spread(res.dU, X, b.dV, out=u_new)
             results.append((X, res))
+        self.last_constraint = results  # [(X^{n+1/2}, ConstraintResult)] per body
         if self.projection:
             u_new, _ = self.fluid.project(u_new)
         # Positions (midpoint rule on the rigid motion) and forces.
-        for b, st, (X, res) in zip(self.bodies, self.states, results, strict=True):
+        for b, st, (X, res), mid in zip(self.bodies, self.states, results, mids, strict=True):
+            R_half = mid[2]
             _, v_p1, _, w_p1 = b.prescribed(t_new)
             V_new = np.where(b.free_translation, res.V, v_p1)
             W_new = np.where(b.free_rotation, res.omega, w_p1)
@@ -238,8 +269,9 @@ class IBIntegrator:
                 Tc = np.array([(cross(r, res.dU) * b.dV).sum()])
             else:
                 Tc = (cross(r, res.dU) * b.dV[:, None]).sum(axis=0)
+            spin = self.deformation_spin(b, R_half, t_half)
             c, ang, R = self._placement(b, st, t_new, 0.5 * (st.V + V_new),
-                                        0.5 * (st.omega + W_new), dt)
+                                        0.5 * (st.omega + W_new) - spin, dt)
             I_old = self._inertia(b, st)
             st_new = BodyState(centre=c, V=V_new, angle=ang, R=R, omega=W_new,
                                F=np.zeros(b.dim), T=np.zeros_like(W_new))

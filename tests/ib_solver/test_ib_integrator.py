@@ -152,3 +152,28 @@ def test_3d_fixed_sphere_feels_drag_along_the_flow():
     s = sim.run(progress=False)
     F = sim.ib.states[0].F
     assert s["Cd"] > 0.5 and abs(F[1]) < 1e-8 * abs(F[0]) and abs(F[2]) < 1e-8 * abs(F[0])
+
+
+def test_eel_points_move_with_the_velocity_given_to_the_fluid():
+    """(X^{n+1} - X^n)/dt = midpoint rigid motion + momentum-free deformation, to O(dt^2).
+
+    This fails (O(1) error) if the spin of the body-frame deformation that the constraint
+    removes from the velocity is not removed from the positions as well.
+    """
+    from ib_solver.lagrangian import omega_cross
+
+    errs = []
+    for dt in (4e-3, 2e-3):
+        sim = Simulation(_eel_cfg(time={"t_end": 0.4}))
+        sim.run(progress=False)
+        ib, b = sim.ib, sim.bodies[0]
+        V0, W0 = ib.states[0].V.copy(), ib.states[0].omega.copy()
+        X0 = ib.points(b, ib.states[0], ib.t)
+        ib.step(dt)
+        X1 = ib.points(b, ib.states[0], ib.t)
+        X, res = ib.last_constraint[0]
+        U = (0.5 * (V0 + res.V) + omega_cross(0.5 * (W0 + res.omega), X - res.centre)
+             + res.U_def)
+        errs.append(np.abs((X1 - X0) / dt - U).max() / np.abs(U).max())
+    assert errs[1] < 1e-4
+    assert errs[0] / errs[1] > 3.0   # second order in dt
