@@ -14,6 +14,7 @@ kinematics:
     gap: 0.15         # parts farther apart than gap*L in s are "non-adjacent"
     clearance: 0.08   # they must stay clearance*L apart (twice the eel's half-width)
     n_contact: 64     # backbone intervals of the contact test (divides n_s)
+    mass: uniform     # mass of the com/momentum-free frames: uniform, ibamr2d, ibamr3d, kk2d, kk3d
   optimise:
     frame: head       # frame of the objective (head, com, momentum-free)
     method: SLSQP

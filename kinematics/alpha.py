@@ -18,6 +18,9 @@
   ``α = -Σ⟨v φ⟩/N`` so that α > 0 for head-first swimming; it is then the
   paper's α (which is positive for G0, G1, G2).
 * Units: α is dimensionless in units of ``L f`` (we divide by ``L f``).
+* Mass of the frames (``AlphaSettings.mass``): uniform along s by default, or
+  the line density of an eel body (2D area or 3D cross-section per length);
+  the body mean of Eq. 24 stays the plain mean over s.
 * In the momentum-free frame the rigid rotation angle ψ(t) is the spectral
   (FFT) integral of the periodic rotation rate ω(t) over the period (its mean
   part, if any, integrated exactly as a linear term).
@@ -47,6 +50,18 @@ from kinematics.validation import (
     require_range,
 )
 
+MASS_MODELS = ("uniform", "ibamr2d", "ibamr3d", "kk2d", "kk3d")
+
+
+def mass_density(s, L, mass: str):
+    """Relative line density of the mass model at ``s`` (dimensionless scale)."""
+    require_choice("mass", mass, MASS_MODELS)
+    if mass == "uniform":
+        return np.ones_like(np.asarray(s, float))
+    from kinematics.body import line_density
+
+    return line_density(s, L, mass[:-2], int(mass[-2]))
+
 
 @dataclass(frozen=True)
 class AlphaSettings:
@@ -64,6 +79,10 @@ class AlphaSettings:
     clearance : minimum allowed distance (units of L) between non-adjacent
         parts, ≥ 0.
     n_contact : even number of backbone intervals used for the contact test.
+    mass : mass distribution along s that defines the com and momentum-free
+        frames: ``"uniform"`` (default), or the line density of an eel body,
+        ``"ibamr2d"``, ``"ibamr3d"``, ``"kk2d"``, ``"kk3d"`` (2 w(s) or π w b).
+        The body mean of Eq. 24 itself stays the plain mean over s (links).
     """
 
     n_s: int = 128
@@ -73,6 +92,7 @@ class AlphaSettings:
     gap: float = 0.15
     clearance: float = 0.08
     n_contact: int = 64
+    mass: str = "uniform"
 
     def __post_init__(self):
         n_s = require_int("n_s", self.n_s, 8)
@@ -85,6 +105,7 @@ class AlphaSettings:
             require_nonnegative("t0_periods", self.t0_periods)
         require_range("gap", self.gap, 0.0, 1.0, lo_open=True, hi_open=True)
         require_nonnegative("clearance", self.clearance)
+        require_choice("mass", self.mass, MASS_MODELS)
         nc = require_int("n_contact", self.n_contact, 4)
         if nc % 2 or n_s % nc:
             raise ParameterError(f"n_contact must be even and divide n_s={n_s}, got {nc}")
@@ -128,18 +149,20 @@ def _state(law, settings: AlphaSettings):
     return t, fine
 
 
-def _body_state(law, fine: MidlineState, n_body):
+def _body_state(law, fine: MidlineState, n_body, mass="uniform"):
+    """State on the body points, weights of the body mean and masses of the frames."""
     if n_body is None:
-        return fine, quadrature_weights(fine.s)
+        q = quadrature_weights(fine.s)
+        return fine, q, q * mass_density(fine.s, law.L, mass)
     s_mid = (np.arange(n_body) + 0.5) * (law.L / n_body)
-    return resample(fine, law, s_mid), np.ones(n_body)
+    return resample(fine, law, s_mid), np.ones(n_body), mass_density(s_mid, law.L, mass)
 
 
-def _framed(law, state: MidlineState, weights, frame: str):
+def _framed(law, state: MidlineState, masses, frame: str):
     if frame != "momentum-free":
-        return to_frame(state, frame, weights)
-    psi = spectral_angle(rotation_rate(state, weights), 1.0 / law.f)
-    return to_frame(state, "momentum-free", weights, psi=psi)
+        return to_frame(state, frame, masses)
+    psi = spectral_angle(rotation_rate(state, masses), 1.0 / law.f)
+    return to_frame(state, "momentum-free", masses, psi=psi)
 
 
 def alpha_from_state(state: MidlineState, weights, L: float, f: float) -> float:
@@ -174,8 +197,8 @@ def alpha_all_frames(law: CurvatureLaw, settings: AlphaSettings | None = None,
     for fr in frames:
         require_choice("frame", fr, FRAMES)
     _, fine = _state(law, settings)
-    body, w = _body_state(law, fine, settings.n_body)
-    return {fr: alpha_from_state(_framed(law, body, w, fr), w, law.L, law.f) for fr in frames}
+    body, w, m = _body_state(law, fine, settings.n_body, settings.mass)
+    return {fr: alpha_from_state(_framed(law, body, m, fr), w, law.L, law.f) for fr in frames}
 
 
 def min_self_distance(fine: MidlineState, L: float, gap: float, n_contact: int) -> float:
@@ -215,8 +238,8 @@ class Evaluator:
         if key != self._key:
             law = CurvatureLaw(Gait(*key), self.L, self.f, self.ramp)
             _, fine = _state(law, self.settings)
-            body, w = _body_state(law, fine, self.settings.n_body)
-            a = alpha_from_state(_framed(law, body, w, self.frame), w, self.L, self.f)
+            body, w, m = _body_state(law, fine, self.settings.n_body, self.settings.mass)
+            a = alpha_from_state(_framed(law, body, m, self.frame), w, self.L, self.f)
             d = min_self_distance(fine, self.L, self.settings.gap, self.settings.n_contact)
             if not (math.isfinite(a) and math.isfinite(d)):
                 raise FloatingPointError(f"non-finite alpha/contact at params {key}")

@@ -37,6 +37,8 @@ def _parser() -> argparse.ArgumentParser:
     a.add_argument("--n-s", type=int, default=256)
     a.add_argument("--n-t", type=int, default=64)
     a.add_argument("--n-body", type=int, default=None, help="mean over N link midpoints")
+    a.add_argument("--mass", default="uniform",
+                   help="mass model of the com/momentum-free frames: uniform, ibamr2d, ibamr3d, kk2d, kk3d")
     a.add_argument("--L", type=float, default=1.0)
     a.add_argument("--f", type=float, default=1.0)
     a.add_argument("--json", action="store_true")
@@ -60,12 +62,14 @@ def _alpha(args) -> int:
         gait, name = Gait.from_params(args.params), "custom"
     else:
         gait, name = get_gait(args.gait, args.results), args.gait
-    settings = AlphaSettings(n_s=args.n_s, n_t=args.n_t, n_body=args.n_body, n_contact=args.n_s)
+    settings = AlphaSettings(n_s=args.n_s, n_t=args.n_t, n_body=args.n_body, n_contact=args.n_s,
+                             mass=args.mass)
     law = CurvatureLaw(gait, args.L, args.f, not args.no_ramp)
     by_frame = alpha_all_frames(law, settings)
     res = {"gait": name, "params": gait.as_dict(), "frame": args.frame,
            "alpha": by_frame[args.frame], "alpha_by_frame": by_frame, "units": "L*f",
-           "ramp": law.ramp, "n_s": args.n_s, "n_t": args.n_t, "n_body": args.n_body}
+           "ramp": law.ramp, "n_s": args.n_s, "n_t": args.n_t, "n_body": args.n_body,
+           "mass": args.mass}
     text = "\n".join([f"gait {name}: " + " ".join(f"{k}={v:g}" for k, v in gait.as_dict().items()),
                       *(f"  alpha[{fr}] = {v:.6f} L f" + (" <-" if fr == args.frame else "")
                         for fr, v in by_frame.items())])

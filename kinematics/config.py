@@ -7,7 +7,7 @@ Keys (all optional; defaults are those of the dataclasses):
 ``alpha``
     :class:`kinematics.alpha.AlphaSettings` used by the optimiser
     (``n_s``, ``n_t``, ``n_body``, ``t0_periods``, ``gap``, ``clearance``,
-    ``n_contact``).
+    ``n_contact``, ``mass``).
 ``optimise``
     the other fields of :class:`kinematics.optimise.OptimiseSettings`.
 ``alpha_table``

@@ -37,7 +37,8 @@ def alpha_table_target(cfg: dict, results_json, csv_out, h5_out) -> list[dict]:
     """α of G0, G1, G2, Gglobal and the extra gaits in every frame; CSV and HDF5."""
     kc = KinematicsConfig.from_dict(cfg)
     o, t = kc.optimise, kc.table
-    rows = alpha_table(kc.gaits_from(results_json), o.L, o.f, o.ramp, t.n_s, t.n_t, t.n_chain)
+    rows = alpha_table(kc.gaits_from(results_json), o.L, o.f, o.ramp, t.n_s, t.n_t, t.n_chain,
+                       o.alpha.mass)
     for r in rows:
         log.info("%s %s alpha = %.6f (chain %.6f)", r["gait"], r["frame"], r["alpha"], r["alpha_chain"])
     io.write_alpha_table(rows, csv_out, h5_out)

@@ -8,12 +8,14 @@ from kinematics.frames import FRAMES
 
 
 def alpha_table(gaits: dict[str, Gait], L: float = 1.0, f: float = 1.0, ramp: bool = True,
-                n_s: int = 512, n_t: int = 64, n_chain: int = 40) -> list[dict]:
+                n_s: int = 512, n_t: int = 64, n_chain: int = 40,
+                mass: str = "uniform") -> list[dict]:
     """One row per (gait, frame): the parameters, ``alpha`` (continuum body mean)
-    and ``alpha_chain`` (mean over ``n_chain`` link midpoints), units L f."""
+    and ``alpha_chain`` (mean over ``n_chain`` link midpoints), units L f;
+    ``mass`` is the mass model of the frames (:class:`AlphaSettings`)."""
     rows = []
-    cont = AlphaSettings(n_s=n_s, n_t=n_t, n_contact=n_s)
-    chain = AlphaSettings(n_s=n_s, n_t=n_t, n_body=n_chain, n_contact=n_s)
+    cont = AlphaSettings(n_s=n_s, n_t=n_t, n_contact=n_s, mass=mass)
+    chain = AlphaSettings(n_s=n_s, n_t=n_t, n_body=n_chain, n_contact=n_s, mass=mass)
     for name, g in gaits.items():
         law = CurvatureLaw(g, L, f, ramp)
         a = alpha_all_frames(law, cont)

@@ -143,3 +143,27 @@ def test_bad_alpha_settings():
         AlphaSettings(n_t=-3)
     with pytest.raises(ParameterError, match="n_s"):
         AlphaSettings(n_s=33)
+
+
+def test_mass_weighted_frames():
+    from kinematics.backbone import integrate_fine, quadrature_weights
+    from kinematics.body import line_density
+    from kinematics.curvature_law import CurvatureLaw
+    from kinematics.frames import momenta, to_frame
+
+    law = CurvatureLaw(GAITS["G1"])
+    a = alpha_all_frames(law, AlphaSettings(mass="ibamr2d"))
+    a_uniform = alpha_all_frames(law, AlphaSettings())
+    assert a["head"] == a_uniform["head"]  # the head frame does not depend on the mass
+    assert abs(a["com"] / a_uniform["com"] - 1) > 1e-3
+    # independent evaluation of the com frame with the eel's masses
+    t = 5.0 + np.arange(32) / 32
+    fine = integrate_fine(law, t, 128)
+    q = quadrature_weights(fine.s)
+    m = q * line_density(fine.s, 1.0, "ibamr", 2)
+    com = to_frame(fine, "com", m)
+    assert np.abs(momenta(com, m)[0]).max() < 1e-15
+    expected = -((com.y_t * com.theta * q).sum(1) / q.sum()).mean()
+    assert a["com"] == pytest.approx(expected, rel=1e-12)
+    with pytest.raises(ParameterError, match="mass"):
+        AlphaSettings(mass="tuna")

@@ -28,6 +28,7 @@ properties:
           gap: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
           clearance: {type: number, minimum: 0}
           n_contact: {type: integer, minimum: 4, multipleOf: 2}
+          mass: {enum: [uniform, ibamr2d, ibamr3d, kk2d, kk3d]}
       optimise:
         type: object
         additionalProperties: false
