@@ -71,12 +71,13 @@ def reconstruct(qm, q0, qp, qpp, a, scheme):
     return c + s if d1 > 0.0 else c - s
 
 
-def _flux_accumulate_py(q, uj, out, ax, d, inv_h, scheme, g0, g):
-    """Add the flux differences of ``u_d`` along axis ``ax`` to ``out`` (3-D views).
+def _face_flux_py(q, uj, F, ax, d, scheme, g0, g):
+    """Fluxes ``F_ax`` of ``u_d`` on the upper faces of its control volumes along ``ax``.
 
-    Each flux ``F_ax[P]`` (upper side of the control volume of ``u_d[P]``) is computed once,
-    for ``P`` from one below the interior to its end, and added to ``out[P]`` and subtracted
-    from ``out[P + e_ax]``, both divided by ``h``.
+    ``F`` (3-D view) has the interior shape of ``q`` plus one entry along ``ax``; entry ``P'``
+    holds the flux on the upper face of ``P = P' - e_ax`` (so the first entry is the face
+    below the interior).  Loops run over rows ``(i, j)`` with ``prange`` (serial when compiled
+    without ``parallel=True``); each entry is written once, so the threaded build is race-free.
 
     Parameters
     ----------
@@ -84,68 +85,16 @@ def _flux_accumulate_py(q, uj, out, ax, d, inv_h, scheme, g0, g):
         The advected component ``u_d`` [m/s].
     uj : ndarray, 3-D view, padded
         The advecting component ``u_ax`` (the same array as ``q`` when ``ax == d``) [m/s].
-    out : ndarray, 3-D view, interior shape of ``q``
-        Accumulator for ``N_d`` [m/s^2].
+    F : ndarray, 3-D view
+        Output fluxes [m^2/s^2].
     ax, d : int
         Flux axis and component axis in the 3-D view.
-    inv_h : float
-        ``1 / h`` [1/m].
     scheme : int
         0 centered, 1 upwind3, 2 koren.
     g0, g : int
         Ghost offsets of axis 0 (0 in 2-D) and of axes 1, 2.
     """
-    n0, n1, n2 = out.shape
-    e0 = 1 if ax == 0 else 0
-    e1 = 1 if ax == 1 else 0
-    e2 = 1 if ax == 2 else 0
-    d0 = 1 if d == 0 else 0
-    d1 = 1 if d == 1 else 0
-    d2 = 1 if d == 2 else 0
-    same = ax == d
-    for i in range(-e0, n0):
-        I = i + g0
-        for j in range(-e1, n1):
-            J = j + g
-            for k in range(-e2, n2):
-                K = k + g
-                qm = q[I - e0, J - e1, K - e2]
-                q0 = q[I, J, K]
-                qp = q[I + e0, J + e1, K + e2]
-                qpp = q[I + 2 * e0, J + 2 * e1, K + 2 * e2]
-                if same:
-                    a = 0.5 * (q0 + qp)
-                else:
-                    a = 0.5 * (uj[I + e0 - d0, J + e1 - d1, K + e2 - d2]
-                               + uj[I + e0, J + e1, K + e2])
-                f = a * reconstruct(qm, q0, qp, qpp, a, scheme) * inv_h
-                if i >= 0 and j >= 0 and k >= 0:
-                    out[i, j, k] += f
-                if i + e0 < n0 and j + e1 < n1 and k + e2 < n2:
-                    out[i + e0, j + e1, k + e2] -= f
-
-
-flux_accumulate = numba.njit(cache=True)(_flux_accumulate_py)
-
-
-@numba.njit(cache=True, inline="always")
-def _flux(q, uj, I, J, K, e0, e1, e2, d0, d1, d2, same, scheme):
-    qm = q[I - e0, J - e1, K - e2]
-    q0 = q[I, J, K]
-    qp = q[I + e0, J + e1, K + e2]
-    qpp = q[I + 2 * e0, J + 2 * e1, K + 2 * e2]
-    if same:
-        a = 0.5 * (q0 + qp)
-    else:
-        a = 0.5 * (uj[I + e0 - d0, J + e1 - d1, K + e2 - d2] + uj[I + e0, J + e1, K + e2])
-    return a * reconstruct(qm, q0, qp, qpp, a, scheme)
-
-
-def _flux_difference_py(q, uj, out, ax, d, inv_h, scheme, g0, g):
-    """Race-free variant of :func:`flux_accumulate` for threads: every point computes its two
-    fluxes along ``ax`` (twice the flux work) and writes only ``out[P]``; the loop over the
-    rows ``(i, j)`` is a ``prange``."""
-    n0, n1, n2 = out.shape
+    n0, n1, n2 = F.shape
     e0 = 1 if ax == 0 else 0
     e1 = 1 if ax == 1 else 0
     e2 = 1 if ax == 2 else 0
@@ -156,21 +105,45 @@ def _flux_difference_py(q, uj, out, ax, d, inv_h, scheme, g0, g):
     for ij in numba.prange(n0 * n1):
         i = ij // n1
         j = ij - i * n1
-        I = i + g0
-        J = j + g
+        I = i + g0 - e0
+        J = j + g - e1
         for k in range(n2):
-            K = k + g
-            fu = _flux(q, uj, I, J, K, e0, e1, e2, d0, d1, d2, same, scheme)
-            fl = _flux(q, uj, I - e0, J - e1, K - e2, e0, e1, e2, d0, d1, d2, same, scheme)
-            out[i, j, k] += (fu - fl) * inv_h
+            K = k + g - e2
+            qm = q[I - e0, J - e1, K - e2]
+            q0 = q[I, J, K]
+            qp = q[I + e0, J + e1, K + e2]
+            qpp = q[I + 2 * e0, J + 2 * e1, K + 2 * e2]
+            if same:
+                a = 0.5 * (q0 + qp)
+            else:
+                a = 0.5 * (uj[I + e0 - d0, J + e1 - d1, K + e2 - d2]
+                           + uj[I + e0, J + e1, K + e2])
+            F[i, j, k] = a * reconstruct(qm, q0, qp, qpp, a, scheme)
 
 
-flux_difference = numba.njit(cache=True)(_flux_difference_py)
-flux_difference_parallel = numba.njit(cache=True, parallel=True)(_flux_difference_py)
+def _add_flux_difference_py(F, out, ax, inv_h):
+    """``out[P] += (F[P'+e_ax] - F[P']) / h`` with ``F`` from :func:`face_flux` (3-D views)."""
+    n0, n1, n2 = out.shape
+    e0 = 1 if ax == 0 else 0
+    e1 = 1 if ax == 1 else 0
+    e2 = 1 if ax == 2 else 0
+    for ij in numba.prange(n0 * n1):
+        i = ij // n1
+        j = ij - i * n1
+        for k in range(n2):
+            out[i, j, k] += (F[i + e0, j + e1, k + e2] - F[i, j, k]) * inv_h
+
+
+face_flux = numba.njit(cache=True)(_face_flux_py)
+add_flux_difference = numba.njit(cache=True)(_add_flux_difference_py)
+# Threaded builds of the same kernels (benchmarked against the serial ones in
+# benchmarks/bench_fluid.py; on the 2-core development machine they were not faster).
+face_flux_parallel = numba.njit(cache=True, parallel=True)(_face_flux_py)
+add_flux_difference_parallel = numba.njit(cache=True, parallel=True)(_add_flux_difference_py)
 
 
 def advection_term(u_padded, scheme: str = "koren", h: float = 1.0, out=None,
-                   parallel: bool = False):
+                   parallel: bool = False, work=None):
     """Advection terms ``N_d`` for all components of a padded velocity field.
 
     Parameters
@@ -184,8 +157,9 @@ def advection_term(u_padded, scheme: str = "koren", h: float = 1.0, out=None,
     out : list of ndarray, optional
         Unpadded output buffers (interior shapes).
     parallel : bool
-        Use the threaded :func:`flux_difference_parallel` instead of the serial
-        :func:`flux_accumulate` (see ``benchmarks/bench_fluid.py`` for which is faster).
+        Use the threaded kernel builds.
+    work : ndarray, optional
+        1-D float64 scratch of at least ``prod(interior shape + 1)`` entries for the fluxes.
 
     Returns
     -------
@@ -199,10 +173,18 @@ def advection_term(u_padded, scheme: str = "koren", h: float = 1.0, out=None,
         out = [np.empty(tuple(m - 2 * G for m in a.shape)) for a in u_padded]
     v = [as3d(a) for a in u_padded]
     off = 3 - dim
+    flux = face_flux_parallel if parallel else face_flux
+    diff = add_flux_difference_parallel if parallel else add_flux_difference
+    need = max(int(np.prod([m + 1 for m in o.shape])) for o in out)
+    if work is None or work.size < need:
+        work = np.empty(need)
     for d in range(dim):
         o = as3d(out[d])
         o[...] = 0.0
         for ax in range(dim):
-            kern = flux_difference_parallel if parallel else flux_accumulate
-            kern(v[d], v[ax], o, ax + off, d + off, 1.0 / h, sc, g0, g)
+            shp = list(o.shape)
+            shp[ax + off] += 1
+            F = work[: int(np.prod(shp))].reshape(shp)
+            flux(v[d], v[ax], F, ax + off, d + off, sc, g0, g)
+            diff(F, o, ax + off, 1.0 / h)
     return out

@@ -78,11 +78,15 @@ class INSSolver:
         Threads for scipy.fft.
     mg_tol : float
         Relative residual tolerance of the multigrid solves (non-periodic grids).
+    parallel : bool
+        Use the Numba-threaded advection kernels (default False: on the 2-core development
+        machine they were slower, see ``benchmarks/bench_fluid.py``; set
+        ``NUMBA_THREADING_LAYER=workqueue``).
     """
 
     def __init__(self, grid: Grid, rho: float, mu: float, advection: str = "koren",
                  cfl: float = 0.3, viscous_number: float = 1.0, workers: int = 2,
-                 mg_tol: float = 1e-10):
+                 mg_tol: float = 1e-10, parallel: bool = False):
         if not isinstance(grid, Grid):
             raise ParameterError(f"grid must be an ib_solver.grid.Grid, got {type(grid).__name__}")
         self.grid = grid
@@ -93,10 +97,13 @@ class INSSolver:
         self.viscous_number = require_positive("viscous_number", viscous_number)
         self.workers = require_int("workers", workers, 1, None)
         self.mg_tol = require_range("mg_tol", mg_tol, 0.0, 1.0, lo_open=True, hi_open=True)
+        self.parallel = bool(parallel)
         self.dim = grid.dim
         self.h = grid.dx
         self._up = None  # padded velocity buffers
         self._rhs = None  # explicit right-hand-side buffers
+        self._work = np.empty(max(int(np.prod([m + 1 for m in grid.face_shape(d)]))
+                                  for d in range(self.dim)))  # advection flux scratch
         self._n_now = [np.empty(grid.face_shape(d)) for d in range(self.dim)]
         self._n_prev = None
         self._dt_prev = 0.0
@@ -205,7 +212,8 @@ class INSSolver:
             raise ParameterError(f"p must have shape {self.grid.n}, got {np.shape(p)}")
         dim, rho, mu, h = self.dim, self.rho, self.mu, self.h
         up = self._pad(u)
-        advection_term(up, self.advection, h, out=self._n_now)
+        advection_term(up, self.advection, h, out=self._n_now, parallel=self.parallel,
+                       work=self._work)
         if self._n_prev is None:
             c_now, c_old = -rho, 0.0
         else:

@@ -1,0 +1,155 @@
+"""Benchmark of the fluid half of ib_solver: one Navier–Stokes step vs one FFT Poisson solve.
+
+What it shows
+-------------
+For a fully periodic 2-D grid (default 1024 x 512) and 3-D grid (default 128^3, 2.1 M cells):
+
+* the time of one :meth:`INSSolver.advance` (AB2/CN step, Koren advection, exact Fourier
+  Stokes solve) and of one :meth:`FFTPoisson.solve` on the same grid, measured in the same
+  process (median of ``--repeat`` runs, after a warm-up that compiles the kernels), and their
+  ratio (issue target: <= ~6);
+* throughput in Mcell-steps/s;
+* peak memory: ``tracemalloc`` peak of NumPy allocations during one 3-D step, and the
+  process high-water mark ``ru_maxrss`` (target: a 2 M-cell 3-D run fits in 2 GiB);
+* the serial vs Numba-parallel advection kernels (same kernels, ``parallel=True`` build,
+  threading layer ``workqueue``), ratio printed;
+* for reference, one step on a non-periodic 2-D channel (walls in y) with the multigrid path.
+
+The immersed body itself (interpolation, spreading, constraint) is benchmarked by the
+IB-coupling part; this measures the fluid step alone.
+
+Run: ``python benchmarks/bench_fluid.py [--quick] [--json]``; about 1-2 minutes on 2 cores
+(``--quick``: small grids, seconds).
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("NUMBA_THREADING_LAYER", "workqueue")
+
+import argparse  # noqa: E402
+import resource  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+import tracemalloc  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+from ib_solver.advection import advection_term  # noqa: E402
+from ib_solver.boundary import pad_velocity  # noqa: E402
+from ib_solver.grid import Grid  # noqa: E402
+from ib_solver.navier_stokes import INSSolver  # noqa: E402
+from ib_solver.poisson_fft import FFTPoisson  # noqa: E402
+from kinematics.cli_output import emit  # noqa: E402
+
+
+def median_time(fn, repeat):
+    ts = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        ts.append(time.perf_counter() - t)
+    return float(np.median(ts))
+
+
+def random_solenoidal(grid, solver, seed=0):
+    rng = np.random.default_rng(seed)
+    u = [rng.standard_normal(grid.face_shape(d)) for d in range(grid.dim)]
+    return solver.project(u)[0]
+
+
+def bench_periodic(n, repeat):
+    dim = len(n)
+    g = Grid(n, (0.0,) * dim, tuple(m / n[0] for m in n), ("periodic",) * dim)
+    s = INSSolver(g, 1000.0, 1e-3, advection="koren")
+    P = FFTPoisson(g, workers=2)
+    u = random_solenoidal(g, s)
+    p = g.zeros_cell()
+    f = np.random.default_rng(1).standard_normal(n)
+    dt = 0.5 * s.stable_dt(u)
+    s.advance(u, p, dt)  # warm-up / compile
+    P.solve(f)
+    t_poisson = median_time(lambda: P.solve(f), repeat)
+    t_step = median_time(lambda: s.advance(u, p, dt), repeat)
+    # serial vs parallel advection kernels
+    up = pad_velocity(g, u)
+    out = [np.empty(g.face_shape(d)) for d in range(dim)]
+    advection_term(up, "koren", g.dx, out=out, parallel=True)
+    t_adv_ser = median_time(lambda: advection_term(up, "koren", g.dx, out=out), repeat)
+    t_adv_par = median_time(lambda: advection_term(up, "koren", g.dx, out=out, parallel=True),
+                            repeat)
+    cells = int(np.prod(n))
+    res = {
+        "grid": list(n),
+        "cells": cells,
+        "t_poisson_s": t_poisson,
+        "t_step_s": t_step,
+        "step_over_poisson": t_step / t_poisson,
+        "mcell_steps_per_s": cells / t_step / 1e6,
+        "t_advection_serial_s": t_adv_ser,
+        "t_advection_parallel_s": t_adv_par,
+        "parallel_over_serial": t_adv_par / t_adv_ser,
+    }
+    if dim == 3:
+        tracemalloc.start()
+        s.advance(u, p, dt)
+        _, peak = tracemalloc.get_traced_memory()
+        tracemalloc.stop()
+        res["tracemalloc_peak_step_MiB"] = peak / 2**20
+    return res
+
+
+def bench_channel(n, repeat):
+    g = Grid(n, (0.0, 0.0), (n[0] / n[1], 1.0), ("periodic", "wall"))
+    s = INSSolver(g, 1.0, 1e-3)
+    u = g.zeros_velocity()
+    X, Y = g.face_mesh(0)
+    u[0][...] = np.sin(np.pi * Y) * (1 + 0.1 * np.cos(2 * np.pi * X))
+    u = s.project(u)[0]
+    p = g.zeros_cell()
+    dt = 0.5 * s.stable_dt(u)
+    state = {"u": u, "p": p}
+
+    def step():
+        state["u"], state["p"] = s.advance(state["u"], state["p"], dt)
+
+    step()
+    t = median_time(step, repeat)
+    return {"grid": list(n), "t_step_s": t, "mcell_steps_per_s": int(np.prod(n)) / t / 1e6,
+            "last_mg_cycles": s._mg.last_info}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="small grids (seconds)")
+    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--json", action="store_true")
+    a = ap.parse_args(argv)
+    n2, n3, nc = ((256, 128), (48, 48, 48), (128, 64)) if a.quick else \
+        ((1024, 512), (128, 128, 128), (512, 256))
+    r2 = bench_periodic(n2, a.repeat)
+    r3 = bench_periodic(n3, max(3, a.repeat // 2))
+    rc = bench_channel(nc, max(3, a.repeat // 2))
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0  # KiB on Linux
+    result = {"periodic_2d": r2, "periodic_3d": r3, "channel_2d_multigrid": rc,
+              "ru_maxrss_MiB": rss, "numba_threading_layer": os.environ["NUMBA_THREADING_LAYER"]}
+    lines = []
+    for name, r in (("2-D periodic", r2), ("3-D periodic", r3)):
+        lines.append(
+            f"{name} {r['grid']}: step {r['t_step_s'] * 1e3:.1f} ms, FFT Poisson "
+            f"{r['t_poisson_s'] * 1e3:.1f} ms, ratio step/Poisson = {r['step_over_poisson']:.2f}"
+            f", {r['mcell_steps_per_s']:.2f} Mcell-steps/s; advection serial "
+            f"{r['t_advection_serial_s'] * 1e3:.1f} ms vs parallel "
+            f"{r['t_advection_parallel_s'] * 1e3:.1f} ms (parallel/serial = "
+            f"{r['parallel_over_serial']:.2f})")
+    lines.append(f"3-D step tracemalloc peak: {r3['tracemalloc_peak_step_MiB']:.0f} MiB; "
+                 f"process ru_maxrss: {rss:.0f} MiB")
+    lines.append(f"2-D channel (multigrid) {rc['grid']}: step {rc['t_step_s'] * 1e3:.1f} ms, "
+                 f"{rc['mcell_steps_per_s']:.2f} Mcell-steps/s, cycles {rc['last_mg_cycles']}")
+    emit(result, a.json, text="\n".join(lines))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
