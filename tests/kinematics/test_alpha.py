@@ -167,3 +167,16 @@ def test_mass_weighted_frames():
     assert a["com"] == pytest.approx(expected, rel=1e-12)
     with pytest.raises(ParameterError, match="mass"):
         AlphaSettings(mass="tuna")
+
+
+@pytest.mark.parametrize("name", ["G0", "G1"])
+def test_momentum_free_alpha_is_head_tail_symmetric(name):
+    """Reversing K (K0..K3 -> K3..K0) gives the body-reversed, time-reversed motion
+    (up to a phase shift). The momentum-free frame knows no head, and reversing both
+    s and t keeps v φ, so α there must not change; the head frame has no such symmetry."""
+    p = GAITS[name].params
+    rev = Gait(p[3], p[2], p[1], p[0], p[4])
+    a = alpha(GAITS[name], "momentum-free", n_s=256, n_t=32)
+    b = alpha(rev, "momentum-free", n_s=256, n_t=32)
+    assert b == pytest.approx(a, rel=1e-9)
+    assert abs(alpha(rev, "head") / alpha(GAITS[name], "head") - 1) > 0.5
