@@ -47,10 +47,10 @@ def main():
         s = Simulation(cfg).run(progress=False)
         wall = time.perf_counter() - t0
         keys = [k for k in ("Cd", "Cl_amplitude", "St", "recirculation_length", "Cd_morison",
-                            "Ci_morison", "U_over_Uw") if k in s]
+                            "Ci_morison", "U_over_Uw", "U_over_Uw_periods", "Cl_mean") if k in s]
         row = {"case": a.case, "resolution": r, "grid": s["grid"], "steps": s["steps"],
                "wall_s": wall, **{k: s[k] for k in keys}, "sets": a.set}
-        errs = {k: (s[k] - ref[k]) / ref[k] for k in keys if k in ref and ref[k]}
+        errs = {k: (s[k] - ref[k]) / ref[k] for k in keys if k in ref and ref[k] and s[k] is not None}
         row["rel_err"] = errs
         print(json.dumps(row), flush=True)
         if a.out:

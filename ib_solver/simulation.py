@@ -274,6 +274,15 @@ class Simulation:
             L = float(cfg["body"]["length"])
             spd = swimming_speed(t, H["b0_V"], 1.0 / f)
             s["U_over_Uw"] = spd / (L * f)
+            # per-period means: steady periodic swimming when they stop changing
+            per = []
+            for k in range(int(math.floor(t[-1] * f + 1e-9))):
+                mk = (t >= k / f) & (t <= (k + 1) / f)
+                if mk.sum() > 1:
+                    w = np.gradient(t[mk])
+                    Vk = (H["b0_V"][mk] * w[:, None]).sum(0) / w.sum()
+                    per.append(float(np.linalg.norm(Vk)) / (L * f))
+            s["U_over_Uw_periods"] = per
             m = t >= t[-1] - 1.0 / f
             s["V_mean_last_period"] = H["b0_V"][m].mean(axis=0)
             s["angle_final"] = float(H["b0_angle"][-1])
