@@ -1,0 +1,50 @@
+"""Summary diagnostics against signals with known answers."""
+
+import numpy as np
+import pytest
+
+from ib_solver.diagnostics import (
+    force_coefficients,
+    recirculation_length,
+    strouhal,
+    swimming_speed,
+)
+from ib_solver.simulation import morison_fit
+
+
+def test_strouhal_of_a_sinusoid_on_a_nonuniform_time_grid():
+    rng = np.random.default_rng(0)
+    t = np.sort(rng.uniform(0, 60, 3000))
+    f = 0.183
+    cl = 0.4 * np.sin(2 * np.pi * f * t + 0.3) + 0.05
+    assert strouhal(t, cl, D=2.0, U=1.5) == pytest.approx(f * 2.0 / 1.5, rel=2e-3)
+
+
+def test_recirculation_length_of_a_linear_profile():
+    x = np.linspace(0, 10, 201)
+    ux = np.where(x < 3.0, 0.0, np.clip(0.4 * (x - 5.5), -1, 1))  # zero crossing at 5.5
+    assert recirculation_length(x, ux, x_rear=3.0, D=1.0) == pytest.approx(2.5, abs=1e-12)
+    assert recirculation_length(x, np.abs(ux) + 0.1, x_rear=3.0, D=1.0) == 0.0
+
+
+def test_swimming_speed_over_the_last_period():
+    t = np.linspace(0, 5, 5001)
+    V = np.stack([-0.3 + 0.1 * np.sin(2 * np.pi * t), 0.2 * np.cos(2 * np.pi * t)], 1)
+    assert swimming_speed(t, V, 1.0) == pytest.approx(0.3, rel=1e-6)
+    assert np.isnan(swimming_speed(t[:500], V[:500], 1.0))
+
+
+def test_force_coefficients():
+    F = np.array([[3.0, -1.0]])
+    assert np.allclose(force_coefficients(F, 2.0, 1.5, 0.5, 2), F / (0.5 * 2 * 2.25 * 0.5))
+    assert np.allclose(force_coefficients(F, 1.0, 1.0, 2.0, 3), F / (0.5 * np.pi))
+
+
+def test_morison_fit_recovers_coefficients():
+    t = np.linspace(0, 20, 4001)
+    V = -np.cos(2 * np.pi * 0.2 * t)
+    a = np.gradient(V, t)
+    F = -(np.pi / 4) * 1.4 * a - 0.5 * 2.1 * V * np.abs(V)
+    fit = morison_fit(t, V, F, rho=1.0, D=1.0)
+    assert fit["Ci_morison"] == pytest.approx(1.4, rel=1e-6)
+    assert fit["Cd_morison"] == pytest.approx(2.1, rel=1e-6)
