@@ -9,7 +9,8 @@ can be changed again with ``--set``.  Set-ups (our choices, see the report):
   (Nordström et al. 1999); ``mu = U D / Re``.  References: Dennis & Chang
   1970 (Re 20: Cd 2.05, L/D 0.94; Re 40: Cd 1.52, L/D 2.35), Liu, Zheng &
   Sung 1998 (Re 100: Cd 1.35, Cl +-0.339, St 0.164; Re 200: Cd 1.31,
-  Cl +-0.69, St 0.192).
+  Cl +-0.69, St 0.192).  At Re 100 and 200 an initial cross-flow perturbation
+  of 0.1 U (``fluid.perturbation``) starts the shedding.
 * ``oscillating-cylinder`` -- Dütsch et al. 1998: in-line oscillation in fluid
   at rest, ``Re = U_max D / nu = 100``, ``KC = U_max / (f D) = 5``.
 * ``sphere-re100`` -- fixed sphere ``D = 1`` in a periodic box with a fringe
@@ -31,7 +32,8 @@ def _cylinder(re: float, t_end: float, t_avg: float) -> dict:
         "case": f"cylinder-re{re:g}",
         "domain": {"lower": [0.0, 0.0], "upper": [32.0, 16.0], "bc": ["periodic", "periodic"]},
         "resolution": 16.0,
-        "fluid": {"rho": 1.0, "mu": 1.0 / re, "U_inf": [1.0, 0.0]},
+        "fluid": {"rho": 1.0, "mu": 1.0 / re, "U_inf": [1.0, 0.0],
+                  "perturbation": 0.1 if re > 50 else 0.0},
         "fringe": {"enabled": True, "x0": 27.0, "x1": 32.0, "sigma_max": 5.0},
         "body": {"type": "cylinder", "centre": [8.0, 8.0], "diameter": 1.0},
         "time": {"t_end": t_end, "dt_max": 0.05},

@@ -16,7 +16,9 @@ Units are SI throughout.
 ``fluid``
     ``rho`` (kg/m^3), ``mu`` (Pa s, >= 0), ``advection`` (fluid solver's scheme
     name), ``cfl`` (0, 1], ``U_inf`` (m/s per axis: the initial uniform velocity
-    and the fringe's target).
+    and the fringe's target), ``perturbation`` (m/s: amplitude ``A`` of the
+    divergence-free initial cross-flow ``u_y += A sin(2 pi (x - x_lo) / L_x)``
+    that breaks the mirror symmetry so that vortex shedding starts early).
 ``ib``
     ``kernel`` (``IB_4``, ``IB_3``), ``projection`` (bool: the optional projection).
 ``fringe``
@@ -62,7 +64,8 @@ DEFAULTS: dict[str, Any] = {
     "domain": {"lower": [0.0, 0.0], "upper": [24.0, 12.0], "bc": ["periodic", "periodic"],
                "inflow": 0.0},
     "resolution": 8.0,
-    "fluid": {"rho": 1.0, "mu": 0.025, "advection": "koren", "cfl": 0.3, "U_inf": [1.0, 0.0]},
+    "fluid": {"rho": 1.0, "mu": 0.025, "advection": "koren", "cfl": 0.3, "U_inf": [1.0, 0.0],
+              "perturbation": 0.0},
     "ib": {"kernel": "IB_4", "projection": False},
     "fringe": {"enabled": True, "x0": 20.0, "x1": 24.0, "sigma_max": 5.0},
     "body": {"type": "cylinder", "centre": [6.0, 6.0], "diameter": 1.0, "amplitude": 0.0,
@@ -145,6 +148,7 @@ def validate(cfg: dict) -> dict:
     if not isinstance(fl["advection"], str):
         raise ParameterError(f"fluid.advection must be a scheme name, got {fl['advection']!r}")
     _vec("fluid.U_inf", fl["U_inf"], dim)
+    require_nonnegative("fluid.perturbation", fl["perturbation"])
     ib = cfg["ib"]
     require_choice("ib.kernel", ib["kernel"], KERNEL_WIDTH)
     if not isinstance(ib["projection"], bool):

@@ -92,8 +92,14 @@ class Simulation:
                                kernel=cfg["ib"]["kernel"], projection=cfg["ib"]["projection"],
                                fringe=fringe, cfl_hard=cfg["time"]["cfl_hard"])
         U = fl["U_inf"]
-        self.ib.initialize([np.full(self.grid.face_shape(d), float(U[d]))
-                            for d in range(self.dim)])
+        u0 = [np.full(self.grid.face_shape(d), float(U[d])) for d in range(self.dim)]
+        A = float(fl["perturbation"])
+        if A > 0:
+            # u_y depends on x only: discretely divergence-free.
+            o, L = self.grid.face_origin(1), self.grid.upper[0] - self.grid.lower[0]
+            x = o[0] + self.grid.dx * np.arange(u0[1].shape[0]) - self.grid.lower[0]
+            u0[1] += (A * np.sin(2 * np.pi * x / L)).reshape((-1,) + (1,) * (self.dim - 1))
+        self.ib.initialize(u0)
         self.history = History()
         self.field_history = History()
         self.points_t: list[float] = []

@@ -119,6 +119,7 @@ properties:
               advection: {type: string}
               cfl: {type: number, exclusiveMinimum: 0, maximum: 1}
               U_inf: {type: array, items: {type: number}, minItems: 2, maxItems: 3}
+              perturbation: {type: number, minimum: 0}
           ib:
             type: object
             additionalProperties: false
