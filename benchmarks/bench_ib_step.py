@@ -29,7 +29,7 @@ def _median_time(fn, repeats):
     return float(np.median(ts))
 
 
-def main(nx=1024, ny=512, repeats=7):
+def main(nx=1024, ny=512, repeats=11):
     res = nx / 8.0
     cfg = merge(DEFAULTS, {
         "domain": {"lower": [0.0, 0.0], "upper": [8.0, 8.0 * ny / nx],
@@ -53,10 +53,15 @@ def main(nx=1024, ny=512, repeats=7):
     f -= f.mean()
     fft.solve_poisson(f)
 
-    t_poisson = _median_time(lambda: fft.solve_poisson(f), repeats)
-    t_step = _median_time(lambda: ib.step(dt), repeats)
-    u, p = ib.u, ib.p
-    t_fluid = _median_time(lambda: sim.fluid.advance(u, p, dt), repeats)
+    # Interleaved (Poisson, IB step, fluid-only advance) so that a changing load on a
+    # shared machine affects all three alike; medians over the repeats.
+    tp, ts, tf = [], [], []
+    for _ in range(repeats):
+        tp.append(_median_time(lambda: fft.solve_poisson(f), 1))
+        ts.append(_median_time(lambda: ib.step(dt), 1))
+        u, p = ib.u, ib.p
+        tf.append(_median_time(lambda u=u, p=p: sim.fluid.advance(u, p, dt), 1))
+    t_poisson, t_step, t_fluid = (float(np.median(x)) for x in (tp, ts, tf))
     n_pts = sim.bodies[0].n_points
     print(f"grid {nx}x{ny}, eel with {n_pts} Lagrangian points")
     print(f"FFT Poisson solve        : {t_poisson * 1e3:8.2f} ms")
@@ -64,6 +69,7 @@ def main(nx=1024, ny=512, repeats=7):
     print(f"full IB step (with eel)  : {t_step * 1e3:8.2f} ms")
     print(f"Lagrangian part (approx.): {(t_step - t_fluid) * 1e3:8.2f} ms")
     print(f"ratio IB step / Poisson  : {t_step / t_poisson:8.2f}")
+    print(f"ratio fluid / Poisson    : {t_fluid / t_poisson:8.2f}")
 
 
 if __name__ == "__main__":
