@@ -121,8 +121,9 @@ def _face_flux_py(q, uj, F, ax, d, scheme, g0, g):
             F[i, j, k] = a * reconstruct(qm, q0, qp, qpp, a, scheme)
 
 
-def _add_flux_difference_py(F, out, ax, inv_h):
-    """``out[P] += (F[P'+e_ax] - F[P']) / h`` with ``F`` from :func:`face_flux` (3-D views)."""
+def _add_flux_difference_py(F, out, ax, inv_h, assign):
+    """``out[P] (+)= (F[P'+e_ax] - F[P']) / h`` with ``F`` from :func:`face_flux` (3-D views);
+    ``assign`` overwrites instead of adding (first axis)."""
     n0, n1, n2 = out.shape
     e0 = 1 if ax == 0 else 0
     e1 = 1 if ax == 1 else 0
@@ -130,8 +131,12 @@ def _add_flux_difference_py(F, out, ax, inv_h):
     for ij in numba.prange(n0 * n1):
         i = ij // n1
         j = ij - i * n1
-        for k in range(n2):
-            out[i, j, k] += (F[i + e0, j + e1, k + e2] - F[i, j, k]) * inv_h
+        if assign:
+            for k in range(n2):
+                out[i, j, k] = (F[i + e0, j + e1, k + e2] - F[i, j, k]) * inv_h
+        else:
+            for k in range(n2):
+                out[i, j, k] += (F[i + e0, j + e1, k + e2] - F[i, j, k]) * inv_h
 
 
 face_flux = numba.njit(cache=True)(_face_flux_py)
@@ -180,11 +185,10 @@ def advection_term(u_padded, scheme: str = "koren", h: float = 1.0, out=None,
         work = np.empty(need)
     for d in range(dim):
         o = as3d(out[d])
-        o[...] = 0.0
         for ax in range(dim):
             shp = list(o.shape)
             shp[ax + off] += 1
             F = work[: int(np.prod(shp))].reshape(shp)
             flux(v[d], v[ax], F, ax + off, d + off, sc, g0, g)
-            diff(F, o, ax + off, 1.0 / h)
+            diff(F, o, ax + off, 1.0 / h, ax == 0)
     return out

@@ -24,10 +24,11 @@ consistent.
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 from ib_solver.grid import Grid
-from ib_solver.operators import G
+from ib_solver.operators import G, as3d
 
 
 def _sl(ndim, axis, s):
@@ -93,6 +94,27 @@ def fill_velocity_ghosts(grid: Grid, up: list[np.ndarray], g: int = G) -> None:
             fill_axis(a, axis, grid.bc[axis], normal=(axis == d), inflow=grid.inflow, g=g)
 
 
+@numba.njit(cache=True)
+def pad_periodic_kernel(src, dst, g0, g):
+    """Copy the 3-D view ``src`` into the padded ``dst`` with periodic wrap (one pass).
+
+    ``g0`` is the ghost width of axis 0 (0 for the inactive axis of a 2-D view), ``g`` that of
+    axes 1 and 2.
+    """
+    n0, n1, n2 = src.shape
+    m0, m1, m2 = dst.shape
+    for I in range(m0):
+        i = (I - g0) % n0
+        for J in range(m1):
+            j = (J - g) % n1
+            for K in range(g):
+                dst[I, J, K] = src[i, j, (K - g) % n2]
+            for K in range(g, g + n2):
+                dst[I, J, K] = src[i, j, K - g]
+            for K in range(g + n2, m2):
+                dst[I, J, K] = src[i, j, (K - g) % n2]
+
+
 def pad_velocity(grid: Grid, u, out=None, g: int = G) -> list[np.ndarray]:
     """Copy the unpadded velocity ``u`` into padded buffers and fill their ghosts.
 
@@ -106,6 +128,12 @@ def pad_velocity(grid: Grid, u, out=None, g: int = G) -> list[np.ndarray]:
     """
     if out is None:
         out = [np.zeros(tuple(m + 2 * g for m in grid.face_shape(d))) for d in range(grid.dim)]
+    if grid.all_periodic:
+        g0 = g if grid.dim == 3 else 0
+        for d in range(grid.dim):
+            pad_periodic_kernel(as3d(np.ascontiguousarray(u[d], dtype=float)), as3d(out[d]),
+                                g0, g)
+        return out
     for d in range(grid.dim):
         out[d][tuple(slice(g, g + m) for m in grid.face_shape(d))] = u[d]
     fill_velocity_ghosts(grid, out, g)

@@ -234,6 +234,7 @@ class INSSolver:
             u_new, p_new = self._solve_periodic(rhs, dt)
         else:
             u_new, p_new = self._mg.solve_step(rhs, p, u, dt, rho, mu)
+        self._check_finite(u_new, p_new, dt)
         # rotate history buffers
         if self._n_prev is None:
             self._n_prev = [np.empty_like(a) for a in self._n_now]
@@ -241,6 +242,25 @@ class INSSolver:
         self._dt_prev = dt
         self.steps += 1
         return u_new, p_new
+
+    def _check_finite(self, u_new, p_new, dt):
+        """Raise ``FloatingPointError`` naming the step, time step and first bad location."""
+        total = sum(float(np.sum(a)) for a in u_new) + float(np.sum(p_new))
+        if np.isfinite(total):
+            return
+        for name, arr, d in [(f"u[{d}]", u_new[d], d) for d in range(self.dim)] + [
+                ("p", p_new, None)]:
+            bad = np.argwhere(~np.isfinite(arr))
+            if bad.size:
+                idx = tuple(int(i) for i in bad[0])
+                origin = self.grid.cell_origin() if d is None else self.grid.face_origin(d)
+                x = tuple(round(o + i * self.h, 12) for o, i in zip(origin, idx, strict=True))
+                raise FloatingPointError(
+                    f"Navier–Stokes step {self.steps + 1} (dt = {dt:.3e} s) produced a "
+                    f"non-finite {name} at index {idx}, x = {x} m; the run is unstable "
+                    f"(check dt against stable_dt, the CFL number and the forcing)")
+        raise FloatingPointError(  # pragma: no cover - overflow of the sum only
+            f"Navier–Stokes step {self.steps + 1}: velocity sum overflowed")
 
     def _solve_periodic(self, rhs, dt):
         sym = self._sym

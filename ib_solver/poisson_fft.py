@@ -52,7 +52,8 @@ def stokes_fourier_kernel(r0, r1, r2, ph, dv0, dv1, dv2, gr0, gr1, gr2, l0, l1, 
                 dv = dv1[j] * r1[i, j, k] + dv2[k] * r2[i, j, k]
                 if active0:
                     dv += dv0[i] * r0[i, j, k]
-                p = dv / lam if lam != 0.0 else 0.0j
+                il = 1.0 / lam if lam != 0.0 else 0.0  # real reciprocals: cheap multiplies
+                p = dv * il
                 hinv = 1.0 / (alpha - beta * lam)
                 r1[i, j, k] = (r1[i, j, k] - gr1[j] * p) * hinv
                 r2[i, j, k] = (r2[i, j, k] - gr2[k] * p) * hinv

@@ -208,3 +208,44 @@ def test_advance_rejects_bad_shapes_and_dt():
         s.advance([u[0], np.zeros((8, 9))], g.zeros_cell(), 0.1)
     with pytest.raises(ParameterError, match="force"):
         s.advance(u, g.zeros_cell(), 0.1, force=[u[0]])
+
+
+def test_unstable_step_raises_naming_step_and_location():
+    g = Grid((16, 16), (0.0, 0.0), (1.0, 1.0), ("periodic", "periodic"))
+    s = INSSolver(g, 1.0, 0.0, advection="centered")
+    u = g.zeros_velocity()
+    u[0][3, 5] = np.inf
+    with pytest.raises(FloatingPointError, match=r"step 1 .*non-finite u\["):
+        s.advance(u, g.zeros_cell(), 0.01)
+
+
+def shear_layer_run(scheme, n=64, steps=150):
+    """Thin double shear layer (Minion & Brown 1997, rho = 80, delta = 0.05) at
+    Re = U L / nu = 5600 on a coarse grid: the classic test for spurious grid-scale vortices."""
+    g = Grid((n, n), (0.0, 0.0), (1.0, 1.0), ("periodic", "periodic"))
+    s = INSSolver(g, 1.0, 1.0 / 5600.0, advection=scheme)
+    X, Y = g.face_mesh(0)
+    u0 = np.where(Y <= 0.5, np.tanh(80 * (Y - 0.25)), np.tanh(80 * (0.75 - Y)))
+    X1, _ = g.face_mesh(1)
+    u, _ = s.project([u0, 0.05 * np.sin(2 * np.pi * X1)])
+    p = g.zeros_cell()
+    ke0 = s.kinetic_energy(u)
+    ke_max = ke0
+    for _ in range(steps):
+        u, p = s.advance(u, p, s.stable_dt(u))
+        ke_max = max(ke_max, s.kinetic_energy(u))
+    # grid-scale (odd-even) content of the vorticity: energy in the top quarter of wavenumbers
+    w = s.vorticity(u)
+    W = np.abs(np.fft.rfft2(w)) ** 2
+    k = np.abs(np.fft.fftfreq(n) * n)[:, None]
+    kk = np.maximum(k, np.arange(W.shape[1])[None, :])
+    frac = float(W[kk >= 3 * n // 8].sum() / W.sum())
+    return ke0, ke_max, frac
+
+
+def test_high_reynolds_shear_layer_no_energy_growth_no_grid_scale_noise():
+    ke0, ke_max, frac = shear_layer_run("koren")
+    assert ke_max <= ke0 * (1 + 1e-12)  # dissipative: kinetic energy never grows
+    assert frac < 1e-3
+    # the non-dissipative centred scheme fails the grid-scale criterion (test discriminates)
+    assert shear_layer_run("centered")[2] > 5 * frac
