@@ -5,9 +5,9 @@ What it shows
 For a fully periodic 2-D grid (default 1024 x 512) and 3-D grid (default 128^3, 2.1 M cells):
 
 * the time of one :meth:`INSSolver.advance` (AB2/CN step, Koren advection, exact Fourier
-  Stokes solve) and of one :meth:`FFTPoisson.solve` on the same grid, measured in the same
-  process (median of ``--repeat`` runs, after a warm-up that compiles the kernels), and their
-  ratio (issue target: <= ~6);
+  Stokes solve) and of one :meth:`FFTPoisson.solve` on the same grid, measured alternately in
+  the same process after a warm-up that compiles the kernels; the ratio of the best times
+  and the median of the per-pair ratios are printed (issue target: <= ~6);
 * throughput in Mcell-steps/s;
 * peak memory: ``tracemalloc`` peak of NumPy allocations during one 3-D step, and the
   process high-water mark ``ru_maxrss`` (target: a 2 M-cell 3-D run fits in 2 GiB);
@@ -44,13 +44,28 @@ from ib_solver.poisson_fft import FFTPoisson  # noqa: E402
 from kinematics.cli_output import emit  # noqa: E402
 
 
-def median_time(fn, repeat):
+def best_time(fn, repeat):
+    """Minimum wall time of ``repeat`` calls (robust to other load on a shared machine)."""
     ts = []
     for _ in range(repeat):
         t = time.perf_counter()
         fn()
         ts.append(time.perf_counter() - t)
-    return float(np.median(ts))
+    return float(np.min(ts))
+
+
+def interleaved(fa, fb, repeat):
+    """Time ``fa`` and ``fb`` alternately; returns (min a, min b, median of a/b per pair)."""
+    ta, tb = [], []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fa()
+        ta.append(time.perf_counter() - t)
+        t = time.perf_counter()
+        fb()
+        tb.append(time.perf_counter() - t)
+    ta, tb = np.array(ta), np.array(tb)
+    return float(ta.min()), float(tb.min()), float(np.median(ta / tb))
 
 
 def random_solenoidal(grid, solver, seed=0):
@@ -70,15 +85,15 @@ def bench_periodic(n, repeat):
     dt = 0.5 * s.stable_dt(u)
     s.advance(u, p, dt)  # warm-up / compile
     P.solve(f)
-    t_poisson = median_time(lambda: P.solve(f), repeat)
-    t_step = median_time(lambda: s.advance(u, p, dt), repeat)
+    t_step, t_poisson, ratio_pairs = interleaved(lambda: s.advance(u, p, dt),
+                                                 lambda: P.solve(f), repeat)
     # serial vs parallel advection kernels
     up = pad_velocity(g, u)
     out = [np.empty(g.face_shape(d)) for d in range(dim)]
     advection_term(up, "koren", g.dx, out=out, parallel=True)
-    t_adv_ser = median_time(lambda: advection_term(up, "koren", g.dx, out=out), repeat)
-    t_adv_par = median_time(lambda: advection_term(up, "koren", g.dx, out=out, parallel=True),
-                            repeat)
+    t_adv_par, t_adv_ser, _ = interleaved(
+        lambda: advection_term(up, "koren", g.dx, out=out, parallel=True),
+        lambda: advection_term(up, "koren", g.dx, out=out), repeat)
     cells = int(np.prod(n))
     res = {
         "grid": list(n),
@@ -86,6 +101,7 @@ def bench_periodic(n, repeat):
         "t_poisson_s": t_poisson,
         "t_step_s": t_step,
         "step_over_poisson": t_step / t_poisson,
+        "step_over_poisson_median_of_pairs": ratio_pairs,
         "mcell_steps_per_s": cells / t_step / 1e6,
         "t_advection_serial_s": t_adv_ser,
         "t_advection_parallel_s": t_adv_par,
@@ -115,7 +131,7 @@ def bench_channel(n, repeat):
         state["u"], state["p"] = s.advance(state["u"], state["p"], dt)
 
     step()
-    t = median_time(step, repeat)
+    t = best_time(step, repeat)
     return {"grid": list(n), "t_step_s": t, "mcell_steps_per_s": int(np.prod(n)) / t / 1e6,
             "last_mg_cycles": s._mg.last_info}
 
@@ -123,7 +139,7 @@ def bench_channel(n, repeat):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="small grids (seconds)")
-    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--repeat", type=int, default=9)
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args(argv)
     n2, n3, nc = ((256, 128), (48, 48, 48), (128, 64)) if a.quick else \
@@ -138,7 +154,9 @@ def main(argv=None):
     for name, r in (("2-D periodic", r2), ("3-D periodic", r3)):
         lines.append(
             f"{name} {r['grid']}: step {r['t_step_s'] * 1e3:.1f} ms, FFT Poisson "
-            f"{r['t_poisson_s'] * 1e3:.1f} ms, ratio step/Poisson = {r['step_over_poisson']:.2f}"
+            f"{r['t_poisson_s'] * 1e3:.1f} ms (best of runs), ratio step/Poisson = "
+            f"{r['step_over_poisson']:.2f} (median over pairs "
+            f"{r['step_over_poisson_median_of_pairs']:.2f})"
             f", {r['mcell_steps_per_s']:.2f} Mcell-steps/s; advection serial "
             f"{r['t_advection_serial_s'] * 1e3:.1f} ms vs parallel "
             f"{r['t_advection_parallel_s'] * 1e3:.1f} ms (parallel/serial = "
