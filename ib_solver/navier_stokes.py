@@ -117,36 +117,39 @@ class INSSolver:
     def state_dict(self) -> dict:
         """Every piece of solver state the next :meth:`advance` uses (copies).
 
-        Returns
-        -------
-        dict
-            ``{"n_prev": list of arrays or None, "dt_prev": float, "steps": int}``;
-            ``n_prev`` is the advection term ``N^n`` of the last step [m/s^2].
+        A flat dict of float64 arrays and scalars (HDF5-friendly), always with the same keys:
+
+        ``"has_prev"`` (int 0/1)
+            whether an advection history exists (0 before the first step);
+        ``"n_prev_<d>"`` (array, shape ``grid.face_shape(d)``)
+            the advection term ``N^n`` of the last step [m/s^2] (zeros if ``has_prev == 0``);
+        ``"dt_prev"`` (float)
+            the last time step [s];
+        ``"steps"`` (int)
+            steps taken.
         """
-        return {
-            "n_prev": None if self._n_prev is None else [a.copy() for a in self._n_prev],
-            "dt_prev": float(self._dt_prev),
-            "steps": int(self.steps),
-        }
+        out = {"has_prev": int(self._n_prev is not None), "dt_prev": float(self._dt_prev),
+               "steps": int(self.steps)}
+        for d in range(self.dim):
+            out[f"n_prev_{d}"] = (np.zeros(self.grid.face_shape(d)) if self._n_prev is None
+                                  else self._n_prev[d].copy())
+        return out
 
     def from_state_dict(self, state: dict) -> INSSolver:
-        """Restore the state written by :meth:`state_dict` (in place); returns ``self``."""
-        npv = state["n_prev"]
-        if npv is None:
-            self._n_prev = None
-        else:
-            if len(npv) != self.dim:
-                raise ParameterError(f"state n_prev must have {self.dim} components")
+        """Restore the state written by :meth:`state_dict` in place; returns ``self``."""
+        if int(np.asarray(state["has_prev"])):
             self._n_prev = []
             for d in range(self.dim):
-                a = np.array(npv[d], dtype=float, order="C", copy=True)
+                a = np.array(state[f"n_prev_{d}"], dtype=float, order="C", copy=True)
                 if a.shape != self.grid.face_shape(d):
                     raise ParameterError(
-                        f"state n_prev[{d}] must have shape {self.grid.face_shape(d)}, "
+                        f"state n_prev_{d} must have shape {self.grid.face_shape(d)}, "
                         f"got {a.shape}")
                 self._n_prev.append(a)
-        self._dt_prev = float(state["dt_prev"])
-        self.steps = int(state["steps"])
+        else:
+            self._n_prev = None
+        self._dt_prev = float(np.asarray(state["dt_prev"]))
+        self.steps = int(np.asarray(state["steps"]))
         return self
 
     load_state_dict = from_state_dict

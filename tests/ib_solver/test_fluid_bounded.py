@@ -118,3 +118,23 @@ def test_developing_channel_reaches_poiseuille():
     assert np.max(np.abs(u[0][-1] - ex)) < 0.01
     dpdx = np.polyfit(g.cell_centres(0)[40:60], p[40:60, 8], 1)[0]
     assert dpdx == pytest.approx(-12 * mu * U, rel=0.02)
+
+
+def test_restart_bit_for_bit_bounded():
+    g = Grid((16, 8), (0.0, 0.0), (2.0, 1.0), ("inflow-outflow", "wall"), inflow=1.0)
+    u = g.zeros_velocity()
+    u[0][...] = 1.0
+    p = g.zeros_cell()
+    a = INSSolver(g, 1.0, 0.02)
+    for _ in range(3):
+        u, p = a.advance(u, p, 0.03)
+    state = {k: (v.copy() if isinstance(v, np.ndarray) else v) for k, v in a.state_dict().items()}
+    ua, pa = u, p
+    for _ in range(3):
+        ua, pa = a.advance(ua, pa, 0.025)
+    b = INSSolver(g, 1.0, 0.02).from_state_dict(state)
+    ub, pb = u, p
+    for _ in range(3):
+        ub, pb = b.advance(ub, pb, 0.025)
+    assert all(np.array_equal(ua[d], ub[d]) for d in range(2))
+    assert np.array_equal(pa, pb)
