@@ -43,6 +43,7 @@ from ib_solver.grid import Grid
 from ib_solver.operators import G, as3d, divergence, ghost_offsets, momentum_rhs_kernel
 from ib_solver.poisson_fft import FourierSymbols
 from ib_solver.projection import BoundedStokes
+from ib_solver.timestep import ab2_weights, convective_dt, viscous_dt
 from kinematics.validation import (
     ParameterError,
     require_choice,
@@ -174,13 +175,8 @@ class INSSolver:
         ``dt = min(cfl * h / sum_d max|u_d|, viscous_number * rho h^2 / (2 dim mu))``.
         """
         self._check_velocity(u)
-        s = sum(float(np.max(np.abs(a))) for a in u) / self.h
-        if self.grid.bc[0] == "inflow-outflow":
-            s = max(s, abs(self.grid.inflow) / self.h)
-        dt_adv = self.cfl / s if s > 0.0 else np.inf
-        dt_vis = (self.viscous_number * self.rho * self.h**2 / (2 * self.dim * self.mu)
-                  if self.mu > 0.0 else np.inf)
-        dt = min(dt_adv, dt_vis)
+        dt = min(convective_dt(u, self.h, self.cfl, self.grid.inflow),
+                 viscous_dt(self.rho, self.mu, self.h, self.dim, self.viscous_number))
         if not np.isfinite(dt):
             raise ParameterError("stable_dt: fluid at rest and inviscid, no time-step limit")
         return float(dt)
@@ -217,11 +213,8 @@ class INSSolver:
         up = self._pad(u)
         advection_term(up, self.advection, h, out=self._n_now, parallel=self.parallel,
                        work=self._work)
-        if self._n_prev is None:
-            c_now, c_old = -rho, 0.0
-        else:
-            r = dt / self._dt_prev
-            c_now, c_old = -rho * (1.0 + 0.5 * r), rho * 0.5 * r
+        w_now, w_old = ab2_weights(dt, self._dt_prev, self._n_prev is not None)
+        c_now, c_old = -rho * w_now, -rho * w_old
         g0, g = ghost_offsets(dim)
         if self._rhs is None:
             self._rhs = [np.empty(self.grid.face_shape(d)) for d in range(dim)]

@@ -1,0 +1,24 @@
+"""Time-step limits and variable-step AB2 weights."""
+
+import numpy as np
+import pytest
+
+from ib_solver.timestep import ab2_weights, convective_dt, viscous_dt
+
+
+@pytest.mark.parametrize("dt, dt_prev", [(0.1, 0.1), (0.05, 0.2), (0.3, 0.1)])
+def test_ab2_weights_extrapolate_linear_data_to_half_step(dt, dt_prev):
+    a, b = 2.0, -3.0  # N(t) = a + b t, exact at t + dt/2 for any step ratio
+    t = 1.0
+    w0, w1 = ab2_weights(dt, dt_prev, True)
+    assert w0 * (a + b * t) + w1 * (a + b * (t - dt_prev)) == pytest.approx(a + b * (t + dt / 2))
+    assert ab2_weights(dt, dt_prev, False) == (1.0, 0.0)
+
+
+def test_limits():
+    u = [np.array([[1.0, -2.0]]), np.array([[0.5, 0.25]])]
+    assert convective_dt(u, 0.1, 0.3) == pytest.approx(0.3 * 0.1 / 2.5)
+    assert convective_dt([np.zeros(3)], 0.1, 0.3) == np.inf
+    assert convective_dt([np.zeros(3)], 0.1, 0.3, extra_speed=2.0) == pytest.approx(0.015)
+    assert viscous_dt(1000.0, 1e-3, 0.01, 3, 1.0) == pytest.approx(1000.0 * 1e-4 / 6e-3)
+    assert viscous_dt(1.0, 0.0, 0.1, 2, 1.0) == np.inf
