@@ -15,6 +15,7 @@ can be changed again with ``--set``.  Set-ups (our choices, see the report):
   at rest, ``Re = U_max D / nu = 100``, ``KC = U_max / (f D) = 5``.
 * ``sphere-re100`` -- fixed sphere ``D = 1`` in a periodic box with a fringe
   (reference Cd ~= 1.09).
+* ``eel3d`` -- the same eel in 3D, ``8L x 4L x L`` (runs; not validated).
 * ``eel2d`` (gait G0), ``eel2d-G1``, ``eel2d-G2``, ``eel2d-Gglobal`` -- IBAMR's
   eel2d: ``L = 1``, ``rho = 1``, ``mu = 0.785 / 5609``, periodic ``8L x 4L``,
   ``f = 1``, tanh ramp, fluid at rest, no fringe.
@@ -83,6 +84,21 @@ CASES: dict[str, dict] = {
         "body": {"type": "sphere", "centre": [3.0, 3.0, 3.0], "diameter": 1.0},
         "time": {"t_end": 30.0, "dt_max": 0.05},
         "analysis": {"U_ref": 1.0, "t_avg": 20.0},
+    },
+    # 3D curvature-law eel (IBAMR eel3d-like body, elliptical sections) in 8L x 4L x L
+    # (the paper's domain); not a validated case -- coarse grids resolve the body poorly.
+    "eel3d": {
+        "case": "eel3d",
+        "dim": 3,
+        "domain": {"lower": [0.0, 0.0, 0.0], "upper": [8.0, 4.0, 1.0],
+                   "bc": ["periodic", "periodic", "periodic"]},
+        "resolution": 16.0,
+        "fluid": {"rho": 1.0, "mu": 0.785 / 5609.0, "U_inf": [0.0, 0.0, 0.0]},
+        "fringe": {"enabled": False},
+        "body": {"type": "eel", "centre": [5.0, 2.0, 0.5], "gait": "G0", "length": 1.0,
+                 "tail_beat_frequency": 1.0, "ramp": True, "profile": "ibamr"},
+        "time": {"t_end": 6.0, "dt_max": 0.01},
+        "analysis": {"U_ref": 1.0, "t_avg": 5.0},
     },
     "eel2d": _eel("G0"),
     "eel2d-G1": _eel("G1"),
