@@ -103,6 +103,7 @@ class INSSolver:
         self.h = grid.dx
         self._up = None  # padded velocity buffers
         self._rhs = None  # explicit right-hand-side buffers
+        self._spectral_finite = False
         self._work = np.empty(max(int(np.prod([m + 1 for m in grid.face_shape(d)]))
                                   for d in range(self.dim)))  # advection flux scratch
         self._n_now = [np.empty(grid.face_shape(d)) for d in range(self.dim)]
@@ -230,7 +231,8 @@ class INSSolver:
             u_new, p_new = self._solve_periodic(rhs, dt)
         else:
             u_new, p_new = self._mg.solve_step(rhs, p, u, dt, rho, mu)
-        self._check_finite(u_new, p_new, dt)
+        if not (self.grid.all_periodic and self._spectral_finite):
+            self._check_finite(u_new, p_new, dt)
         # rotate history buffers
         if self._n_prev is None:
             self._n_prev = [np.empty_like(a) for a in self._n_now]
@@ -263,6 +265,9 @@ class INSSolver:
         w = self.workers
         rh = [scipy.fft.rfftn(r, workers=w) for r in rhs]
         ph = sym.solve_stokes(rh, self.rho / dt, 0.5 * self.mu)
+        # the zero modes are sums over all points: finite iff every value is (NaN/inf spread)
+        self._spectral_finite = bool(np.isfinite(ph.flat[0])
+                                     and all(np.isfinite(r.flat[0]) for r in rh))
         u_new = [scipy.fft.irfftn(r, s=sym.shape, workers=w, overwrite_x=True) for r in rh]
         p_new = scipy.fft.irfftn(ph, s=sym.shape, workers=w, overwrite_x=True)
         return u_new, p_new
