@@ -29,6 +29,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/kinematics.smk"
 include: "workflow/rules/reduced_model.smk"
 include: "workflow/rules/ib_solver.smk"
+include: "workflow/rules/comparison.smk"
 
 
 rule all:

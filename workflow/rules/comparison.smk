@@ -1,0 +1,1 @@
+# comparison rules: fig10, fig11, compare (issue 5)
