@@ -70,6 +70,7 @@ __all__ = [
     "ModalResult",
     "assemble_matrices",
     "beam_mode_shapes",
+    "body_frame_deflection",
     "euler_bernoulli_roots",
     "euler_bernoulli_frequencies",
     "first_order_operator",
@@ -407,20 +408,52 @@ def euler_bernoulli_frequencies(params: ChainParams, n_modes: int) -> np.ndarray
 def beam_mode_shapes(s: np.ndarray, length: float, n_modes: int, rigid: bool = True) -> np.ndarray:
     """Free-free Euler-Bernoulli mode shapes at arclengths ``s`` (m), shape (len(s), n).
 
-    With ``rigid=True`` the first two columns are the rigid modes ``1`` and ``(s - L/2)/L``;
-    then ``n_modes`` elastic modes
-    ``cosh(bs) + cos(bs) - sigma (sinh(bs) + sin(bs))``, ``sigma = (cosh bL - cos bL)/(sinh bL - sin bL)``.
+    With ``rigid=True`` the first two columns are the rigid modes ``1`` and
+    ``(s - L/2)/(L/2)``; then ``n_modes`` elastic modes
+    ``[cosh(bs) + cos(bs) - sigma (sinh(bs) + sin(bs))] / 2``,
+    ``sigma = (cosh bL - cos bL)/(sinh bL - sin bL)``.  Every column has its largest
+    magnitude, 1, at the ends (dimensionless), so a coefficient is the end deflection (m).
     """
     s = np.asarray(s, dtype=float)
     bl = euler_bernoulli_roots(n_modes)
     cols = []
     if rigid:
-        cols += [np.ones_like(s), (s - 0.5 * length) / length]
+        cols += [np.ones_like(s), (s - 0.5 * length) / (0.5 * length)]
     for x in bl:
         b = x / length
         sigma = (np.cosh(x) - np.cos(x)) / (np.sinh(x) - np.sin(x))
-        cols.append(np.cosh(b * s) + np.cos(b * s) - sigma * (np.sinh(b * s) + np.sin(b * s)))
+        cols.append(0.5 * (np.cosh(b * s) + np.cos(b * s) - sigma * (np.sinh(b * s) + np.sin(b * s))))
     return np.column_stack(cols)
+
+
+def body_frame_deflection(result, periods: float = 1.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Lateral deflection of a simulated chain in its body frame (for Fig. 8).
+
+    The link centres minus the COM are rotated by minus the mass-weighted mean link angle;
+    the lateral coordinate is the deflection ``w_i(t)`` at arclength ``s_i = (i + 1/2) h``.
+
+    Parameters
+    ----------
+    result : ChainResult.  periods : how many final periods to keep (> 0).
+
+    Returns
+    -------
+    t : (n_t,) s.  s : (N,) m.  w : (n_t, N) m.
+    """
+    periods = require_positive("periods", periods)
+    p = result.params
+    n_keep = int(round(periods * result.samples_per_period)) + 1
+    if n_keep > result.t.size:
+        raise ParameterError(f"periods must be at most the run length, got {periods!r}")
+    sl = slice(result.t.size - n_keep, result.t.size)
+    wts = p.m / p.m.sum()
+    x, y, phi = result.x[sl], result.y[sl], result.phi[sl]
+    xc = x - (x @ wts)[:, None]
+    yc = y - (y @ wts)[:, None]
+    th = (phi @ wts)[:, None]
+    w = -np.sin(th) * xc + np.cos(th) * yc
+    s = (np.arange(p.N) + 0.5) * p.h
+    return result.t[sl], s, w
 
 
 def project_on_beam_modes(
@@ -439,7 +472,8 @@ def project_on_beam_modes(
 
     Returns
     -------
-    coeffs : (n_t, n_modes + 2) coefficients (m); columns 0-1 are the rigid modes.
+    coeffs : (n_t, n_modes + 2) coefficients (m) of :func:`beam_mode_shapes` (end
+        deflections); columns 0-1 are the rigid modes.
     residual : (n_t,) RMS misfit (m).
     """
     n_modes = require_int("n_modes", n_modes, 1, len(s) - 2)

@@ -31,6 +31,11 @@ Three problems, all leading order in the link angle:
 
 3. **The 40-link flexible body in that flow** (Eqs. 42-45) is the leading-order chain of
    ``reduced_model.simulate`` with the flow hook; see :func:`flexible_body_in_flow`.
+   *Our choice*: Eq. (44) as printed drops the muscle moments ``M_i - M_{i-1}`` altogether;
+   we keep the passive part of Eq. (6) (``kappa = 0``, the body's ``E`` and ``delta``), since
+   the text says the flow terms are *added* to Eqs. (18)-(20).  With ``E = delta = 0`` the
+   chain has no bending stiffness and the leading-order run leaves its range of validity
+   (we measured link angles above 100 rad within 10 flow periods).
 
 Sign conventions: ``x`` along the link axis at rest, ``y`` transverse, ``phi``
 counter-clockwise from +x; the swimming speed ``U`` is the mean of ``x'`` (m/s) in the
@@ -63,6 +68,7 @@ from .flow import ExternalFlow
 __all__ = [
     "RigidLink",
     "analytic_speed",
+    "flexible_body_in_flow",
     "flow_link_prediction",
     "simulate_forced_link",
     "simulate_link_in_flow",
@@ -327,3 +333,62 @@ def flow_link_prediction(link: RigidLink, flow: ExternalFlow) -> float:
     vhat = link.b_perp * vhat_f / (link.b_perp + 1j * link.m * om)
     phihat = that / (-link.I * om**2 + 1j * link.bphi * om)
     return float(link.delta_b / link.b_par * 0.5 * np.real((vhat - vhat_f) * np.conj(phihat)))
+
+
+@dataclass
+class FlexibleFlowRun:
+    """The flexible chain in the external flow (Eqs. 42-45).
+
+    Attributes
+    ----------
+    result : the :class:`reduced_model.simulate.ChainResult` (leading-order model).
+    U : mean COM x-velocity over the last flow period (m/s, +x).
+    U_eq45 : Eq. (45) from the run's last-period averages of ``v_i phi_i`` and
+        ``Vavg_i phi_i`` (m/s).
+    inertia_term : ``sum_i m_i (u_i(end) - u_i(start)) / (T sum_i b_par,i)`` over that
+        period (m/s); ``U_eq45 - inertia_term`` equals ``U`` up to quadrature.
+    """
+
+    result: object
+    U: float
+    U_eq45: float
+    inertia_term: float
+
+
+def flexible_body_in_flow(params, flow: ExternalFlow, periods: float = 10,
+                          samples_per_period: int = 64, rtol: float = 1e-6,
+                          progress: bool = False) -> FlexibleFlowRun:
+    """Passive flexible chain in the flow of Eq. (34): leading-order Eqs. (42)-(44), Eq. (45).
+
+    Parameters
+    ----------
+    params : ChainParams with ``drag="lighthill"``; its ``f`` is replaced by ``flow.f`` (the
+        run is sampled in flow periods) and no muscle acts (``NoActuation``).
+    flow : ExternalFlow.
+    periods : run length in flow periods (> 1).
+    """
+    from .actuation import NoActuation
+    from .simulate import simulate
+
+    if not isinstance(flow, ExternalFlow):
+        raise ParameterError(f"flow must be an ExternalFlow, got {type(flow).__name__}")
+    require_range("periods", periods, 1.0, None, lo_open=True)
+    p = params.replace(f=flow.f)
+    res = simulate(p, model="leading-order", actuation=NoActuation(), periods=periods,
+                   external_flow=flow, samples_per_period=samples_per_period, rtol=rtol,
+                   progress=progress)
+    sl = res.last_period()
+    t = res.t[sl]
+    bp, bq = p.lighthill_coefficients()
+    db = bp - bq
+    per = t[-1] - t[0]
+
+    def pmean(a):
+        return np.trapezoid(a[sl], t, axis=0) / per
+
+    vphi = pmean(res.v * res.phi)
+    vfphi = pmean(res.flow_vavg() * res.phi)
+    u_45 = float(np.sum(db * (vphi - vfphi)) / np.sum(bq))
+    du = res.u[sl][-1] - res.u[sl][0]
+    inertia = float(np.sum(p.m * du) / (per * np.sum(bq)))
+    return FlexibleFlowRun(result=res, U=res.steady_speed(), U_eq45=u_45, inertia_term=inertia)

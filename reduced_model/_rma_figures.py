@@ -1,0 +1,407 @@
+"""The analysis targets fig4 ... fig9, fig12 of Bhalla et al. (2013): compute, plot, write.
+
+Each ``figN(cfg)`` validates its config block (unknown keys and bad values are errors
+naming the key), computes with :mod:`reduced_model.passive`, :mod:`reduced_model.modal`
+or :mod:`reduced_model.sweeps`, and returns ``(data, fig)``: a nested dict for the HDF5
+file and a matplotlib figure laid out like the paper's.  :func:`run_target` is the one
+call a Snakemake script makes.  Units are SI unless a key says otherwise.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from typing import Any
+
+import numpy as np
+
+from kinematics.validation import (
+    ParameterError,
+    reject_unknown_keys,
+    require_choice,
+    require_int,
+    require_positive,
+    require_range,
+)
+
+from . import modal, passive, sweeps
+from .flow import ExternalFlow
+from .params import PRESETS, ChainParams
+
+log = logging.getLogger("reduced_model.analyses")
+
+
+def _cfg(name: str, cfg: dict[str, Any] | None, defaults: dict[str, Any]) -> dict[str, Any]:
+    cfg = dict(cfg or {})
+    reject_unknown_keys(f"reduced_model.{name}", cfg, defaults)
+    out = dict(defaults)
+    out.update(cfg)
+    return out
+
+
+def _preset(name: str, key: str, value: str, overrides: dict[str, Any]) -> ChainParams:
+    require_choice(f"reduced_model.{name}.{key}", value, tuple(PRESETS))
+    return PRESETS[value].replace(**{k: v for k, v in overrides.items() if v is not None})
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+# ----------------------------------------------------------------------------- Fig. 4
+FIG4 = {"L": 0.2, "radius": 0.01, "F0": 0.01, "tau0": 1e-5, "Omega": 1.0, "n_theta": 13,
+        "periods": 160, "samples_per_period": 32}
+
+
+def fig4(cfg=None):
+    """Rigid link under a force and a phase-shifted torque: Eq. (33) against integration."""
+    c = _cfg("fig4", cfg, FIG4)
+    n_theta = require_int("reduced_model.fig4.n_theta", c["n_theta"], 2, 1000)
+    link = passive.RigidLink(L=c["L"], radius=c["radius"])
+    F0, tau0, Om = c["F0"], c["tau0"], c["Omega"]
+    th_line = np.linspace(-math.pi, math.pi, 361)
+    h_line = passive.analytic_speed(link, F0, tau0, Om, th_line)
+    th_pts = np.linspace(-math.pi, math.pi, n_theta, endpoint=False) + math.pi / n_theta
+    u_num = np.array([passive.simulate_forced_link(link, F0, tau0, Om, th, periods=c["periods"],
+                                                   samples_per_period=c["samples_per_period"]).U
+                      for th in th_pts])
+    u_ana = passive.analytic_speed(link, F0, tau0, Om, th_pts)
+    th0 = passive.zero_speed_phase(link, F0, tau0, Om)
+    scale = np.max(np.abs(h_line))
+    err = np.abs(u_num - u_ana)
+    summary = {"max_abs_error": float(err.max()), "max_rel_error_vs_peak": float(err.max() / scale),
+               "max_rel_error": float(np.max(err / np.maximum(np.abs(u_ana), 1e-30))),
+               "theta_zero": th0, "H_at_theta_zero": float(passive.analytic_speed(link, F0, tau0, Om, th0))}
+    log.info("fig4: %s", summary)
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(5, 3.6))
+    ax.plot(th_line, h_line * 1e3, "-", color="k", label="analytical (Eq. 33)")
+    ax.plot(th_pts, u_num * 1e3, "o", color="C3", label="numerical (Eqs. 25-27)")
+    ax.axhline(0, color="0.7", lw=0.5)
+    ax.set_xlabel(r"phase difference $\vartheta$ (rad)")
+    ax.set_ylabel(r"$U_{\rm swim}$ (mm/s)")
+    ax.legend(frameon=False, fontsize=8)
+    data = {"link": link.describe(),
+            "forcing": {"F0": F0, "tau0": tau0, "Omega": Om,
+                        "units": {"F0": "N", "tau0": "N m", "Omega": "rad/s"}},
+            "curve": {"theta": th_line, "U": h_line, "units": {"theta": "rad", "U": "m/s"}},
+            "points": {"theta": th_pts, "U_numerical": u_num, "U_analytic": u_ana,
+                       "units": {"theta": "rad", "U_numerical": "m/s", "U_analytic": "m/s"}},
+            "summary": summary}
+    return data, fig
+
+
+# ----------------------------------------------------------------------------- Fig. 5
+FIG5 = {"L": 0.2, "radius": 0.01, "A_f": 0.1, "f": 1 / (2 * math.pi), "wavelength_over_L": 10.0,
+        "periods": 160, "samples_per_period": 64}
+
+
+def fig5(cfg=None):
+    """Trajectory of a rigid link in the travelling transverse flow; Eq. (41) check."""
+    c = _cfg("fig5", cfg, FIG5)
+    link = passive.RigidLink(L=c["L"], radius=c["radius"])
+    lam = require_positive("reduced_model.fig5.wavelength_over_L", c["wavelength_over_L"]) * link.L
+    flow = ExternalFlow(A_f=c["A_f"], f=c["f"], wavelength=lam)
+    run = passive.simulate_link_in_flow(link, flow, periods=c["periods"],
+                                        samples_per_period=c["samples_per_period"])
+    pred = passive.flow_link_prediction(link, flow)
+    summary = {"U_simulated": run.U, "U_eq41_from_run": run.extra["U_eq41"],
+               "inertia_term": float(run.extra["inertia_term"]), "U_eq41_analytic": pred,
+               "rel_error_analytic": abs(run.U - pred) / abs(pred) if pred else float("nan"),
+               "rel_gap_eq41_run": abs(run.extra["U_eq41"] - run.U) / abs(run.U) if run.U else float("nan")}
+    log.info("fig5: %s", summary)
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(5, 3.6))
+    ax.plot(run.x * 1e3, run.y * 1e3, "-", lw=0.8)
+    ax.plot(run.x[0] * 1e3, run.y[0] * 1e3, "ko", ms=3)
+    ax.set_xlabel("x of the centre of mass (mm)")
+    ax.set_ylabel("y of the centre of mass (mm)")
+    ax.ticklabel_format(useOffset=False)
+    data = {"link": link.describe(),
+            "flow": {"A_f": flow.A_f, "f": flow.f, "wavelength": flow.wavelength,
+                     "units": {"A_f": "m/s", "f": "Hz", "wavelength": "m"}},
+            "trajectory": {"t": run.t, "x": run.x, "y": run.y, "phi": run.phi, "u": run.u,
+                           "units": {"t": "s", "x": "m", "y": "m", "phi": "rad", "u": "m/s"}},
+            "summary": summary}
+    return data, fig
+
+
+# ----------------------------------------------------------------------------- Fig. 6
+FIG6 = {"preset": "table1", "N": 40, "E": None, "delta": None, "lighthill_length": "body",
+        "A_f": 0.1, "f": 1 / (2 * math.pi), "wavelength_over_L": 0.5, "periods": 10,
+        "samples_per_period": 64, "rtol": 1e-6, "n_snapshots": 8}
+
+
+def fig6(cfg=None):
+    """The passive flexible body in the flow (Eqs. 42-45): snapshots and COM velocity."""
+    c = _cfg("fig6", cfg, FIG6)
+    p = _preset("fig6", "preset", c["preset"],
+                {"N": c["N"], "E": c["E"], "delta": c["delta"], "drag": "lighthill",
+                 "lighthill_length": c["lighthill_length"]})
+    lam = require_positive("reduced_model.fig6.wavelength_over_L", c["wavelength_over_L"]) * p.L
+    flow = ExternalFlow(A_f=c["A_f"], f=c["f"], wavelength=lam)
+    n_snap = require_int("reduced_model.fig6.n_snapshots", c["n_snapshots"], 1, 100)
+    run = passive.flexible_body_in_flow(p, flow, periods=c["periods"],
+                                        samples_per_period=c["samples_per_period"], rtol=c["rtol"])
+    res = run.result
+    summary = {"U_simulated": run.U, "U_eq45": run.U_eq45, "inertia_term": run.inertia_term,
+               "rel_gap_eq45": abs(run.U_eq45 - run.U) / abs(run.U) if run.U else float("nan"),
+               "rel_gap_eq45_with_inertia": abs(run.U_eq45 - run.inertia_term - run.U) / abs(run.U)
+               if run.U else float("nan"),
+               "max_abs_phi": float(np.abs(res.phi).max()), "wall_s": res.stats.get("wall_s", 0.0)}
+    log.info("fig6: %s", summary)
+    idx = np.linspace(0, res.t.size - 1, n_snap).round().astype(int)
+    plt = _plt()
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 3.8))
+    cmap = plt.get_cmap("viridis")
+    for k, i in enumerate(idx):
+        # the chain as the polyline of its link ends
+        xe = np.concatenate([res.x[i] - 0.5 * p.h * np.cos(res.phi[i]),
+                             [res.x[i, -1] + 0.5 * p.h * np.cos(res.phi[i, -1])]])
+        ye = np.concatenate([res.y[i] - 0.5 * p.h * np.sin(res.phi[i]),
+                             [res.y[i, -1] + 0.5 * p.h * np.sin(res.phi[i, -1])]])
+        ax1.plot(xe * 100, ye * 100, "-", color=cmap(k / max(1, n_snap - 1)),
+                 label=f"t = {res.t[i]:.1f} s")
+    ax1.set_xlabel("x (cm)")
+    ax1.set_ylabel("y (cm)")
+    ax1.set_aspect("equal", adjustable="datalim")
+    ax1.legend(frameon=False, fontsize=6, ncol=2)
+    ax1.set_title("(a)", loc="left")
+    ax2.plot(res.t, res.com_u * 1e3, label="U (axial)")
+    ax2.plot(res.t, res.com_v * 1e3, label="V (transverse)", lw=0.8)
+    ax2.set_xlabel("t (s)")
+    ax2.set_ylabel("COM velocity (mm/s)")
+    ax2.legend(frameon=False, fontsize=8)
+    ax2.set_title("(b)", loc="left")
+    fig.tight_layout()
+    data = {"params": {k: (v if not isinstance(v, list) else np.asarray(v))
+                       for k, v in p.to_dict().items()},
+            "flow": {"A_f": flow.A_f, "f": flow.f, "wavelength": flow.wavelength,
+                     "units": {"A_f": "m/s", "f": "Hz", "wavelength": "m"}},
+            "run": {"t": res.t, "x": res.x, "y": res.y, "phi": res.phi, "com_u": res.com_u,
+                    "com_v": res.com_v, "snapshot_index": idx,
+                    "units": {"t": "s", "x": "m", "y": "m", "phi": "rad", "com_u": "m/s",
+                              "com_v": "m/s"}},
+            "summary": summary}
+    return data, fig
+
+
+# ----------------------------------------------------------------------------- Fig. 7
+FIG7 = {"preset": "table2", "N": 40, "n_shapes": 3, "n_weights": 15}
+
+
+def fig7(cfg=None):
+    """Modal analysis of the Table 2 body: mode shapes (a) and forced-response weights (b)."""
+    c = _cfg("fig7", cfg, FIG7)
+    p = _preset("fig7", "preset", c["preset"], {"N": c["N"]})
+    res = modal.modal_analysis(p)
+    n_shapes = require_int("reduced_model.fig7.n_shapes", c["n_shapes"], 1, res.n_underdamped)
+    n_w = require_int("reduced_model.fig7.n_weights", c["n_weights"], 1, 10000)
+    n_w = min(n_w, res.n_underdamped)
+    om_f = 2 * np.pi * p.f
+    yh = modal.forced_response(res, om_f, modal.travelling_wave_kappa_hat(p))
+    weights, contrib = modal.mode_weights(res, yh)
+    recon = float(np.abs(contrib.sum(axis=1) - yh).max() / np.abs(yh).max())
+    s = (np.arange(p.N) + 0.5) * p.h
+    shapes = np.array([res.mode_shape(k) for k in range(n_shapes)])
+    summary = {"n_underdamped": res.n_underdamped, "n_overdamped": res.n_overdamped,
+               "n_rigid": res.n_rigid, "omega_1": float(res.omega[0]),
+               "omega_2": float(res.omega[1]) if res.n_underdamped > 1 else float("nan"),
+               "freq_hz_1": float(res.freq_hz[0]),
+               "freq_hz_2": float(res.freq_hz[1]) if res.n_underdamped > 1 else float("nan"),
+               "forcing_hz": p.f, "reconstruction_rel_error": recon}
+    log.info("fig7: %s", summary)
+    plt = _plt()
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 3.8))
+    marks = ["o", "s", "D", "^", "v"]
+    for k in range(n_shapes):
+        ax1.plot(s / p.L, shapes[k], "-" + marks[k % len(marks)], ms=3,
+                 label=f"mode {k + 1}: {res.freq_hz[k]:.0f} Hz")
+    ax1.axhline(0, color="0.7", lw=0.5)
+    ax1.set_xlabel("s / L")
+    ax1.set_ylabel("transverse displacement (normalised)")
+    ax1.legend(frameon=False, fontsize=8)
+    ax1.set_title("(a)", loc="left")
+    ax2.bar(np.arange(1, n_w + 1), weights[:n_w] / weights.max(), color="C0")
+    ax2.set_xlabel("underdamped mode number")
+    ax2.set_ylabel("weight (normalised)")
+    ax2.set_title("(b)", loc="left")
+    fig.tight_layout()
+    d = res.to_dict()
+    data = {"modal": {"n_underdamped": res.n_underdamped, "n_overdamped": res.n_overdamped,
+                      "n_rigid": res.n_rigid, "omega": res.omega, "freq_hz": res.freq_hz,
+                      "omega_undamped": res.omega_undamped, "damping_ratio": res.damping_ratio,
+                      "eigenvalues_real": np.asarray(d["eigenvalues"]["real"]),
+                      "eigenvalues_imag": np.asarray(d["eigenvalues"]["imag"]),
+                      "units": {"omega": "rad/s", "freq_hz": "Hz", "omega_undamped": "rad/s",
+                                "eigenvalues_real": "1/s", "eigenvalues_imag": "1/s"}},
+            "shapes": {"s": s, "shapes": shapes, "units": {"s": "m"}},
+            "weights": {"underdamped": weights, "forcing_hz": p.f,
+                        "units": {"underdamped": "m"}},
+            "summary": summary}
+    return data, fig
+
+
+# ----------------------------------------------------------------------------- Fig. 8
+FIG8 = {"preset": "table1", "N": 40, "periods": 6, "samples_per_period": 50, "rtol": 1e-6,
+        "n_modes": 8}
+
+
+def fig8(cfg=None):
+    """Weights of free-free Euler-Bernoulli modes in the nonlinear high-Re PM deformation."""
+    from .simulate import simulate
+
+    c = _cfg("fig8", cfg, FIG8)
+    p = _preset("fig8", "preset", c["preset"], {"N": c["N"]})
+    n_modes = require_int("reduced_model.fig8.n_modes", c["n_modes"], 1, p.N - 2)
+    periods = require_range("reduced_model.fig8.periods", c["periods"], 2, None)
+    res = simulate(p, model="pm", periods=periods, samples_per_period=c["samples_per_period"],
+                   rtol=c["rtol"])
+    t, s, w = modal.body_frame_deflection(res, periods=1.0)
+    coeffs, resid = modal.project_on_beam_modes(s, w, p.L, n_modes)
+    amp = np.abs(coeffs).max(axis=0)
+    elastic = amp[2:]
+    summary = {"U_over_Uw": res.U_over_Uw(), "max_residual_m": float(resid.max()),
+               "max_deflection_m": float(np.abs(w).max()),
+               "dominant_mode": int(np.argmax(elastic)) + 1,
+               "share_first_three": float(np.sum(elastic[:3] ** 2) / np.sum(elastic**2))}
+    log.info("fig8: %s", summary)
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(5, 3.6))
+    ax.bar(np.arange(1, n_modes + 1), elastic / elastic.max(), color="C0")
+    ax.set_xlabel("Euler-Bernoulli mode number")
+    ax.set_ylabel("weight (normalised)")
+    data = {"coefficients": {"t": t, "coeffs": coeffs, "residual": resid, "amplitude": amp,
+                             "units": {"t": "s", "coeffs": "m", "residual": "m", "amplitude": "m"},
+                             "columns": "rigid translation, rigid rotation, elastic modes 1..n"},
+            "beam": {"betaL": modal.euler_bernoulli_roots(n_modes), "s": s},
+            "deflection": {"w": w, "units": {"w": "m"}},
+            "summary": summary}
+    return data, fig
+
+
+# ----------------------------------------------------------------------------- Figs. 9, 12
+FIG9 = {"preset": "table1", "N": 40, "B": 0.025,
+        "freqs": [1, 2, 4, 6, 8, 10, 12, 15, 20, 25, 30, 35, 40, 50, 60],
+        "periods": 6, "samples_per_period": 50, "rtol": 1e-6, "workers": 1, "n_insets": 4}
+
+
+def _sweep_data(sw: sweeps.SweepResult, unit: str) -> dict[str, Any]:
+    return {"values": sw.values, "U_over_Uw": sw.U_over_Uw, "alpha": sw.alpha,
+            "alpha_hat": sw.alpha_hat, "shapes": sw.shapes, "wall_s": sw.wall_s,
+            "name": sw.name, "meta": {k: v for k, v in sw.meta.items() if k != "actuation"},
+            "units": {"values": unit, "U_over_Uw": "1", "alpha": "m/s", "alpha_hat": "1",
+                      "shapes": "m", "wall_s": "s"}}
+
+
+def fig9(cfg=None):
+    """Wave efficiency U/(L f) against the forcing frequency, body shapes as insets."""
+    c = _cfg("fig9", cfg, FIG9)
+    p = _preset("fig9", "preset", c["preset"], {"N": c["N"], "B": c["B"]})
+    n_ins = require_int("reduced_model.fig9.n_insets", c["n_insets"], 0, 12)
+    sw = sweeps.frequency_sweep(p, c["freqs"], periods=c["periods"],
+                                samples_per_period=c["samples_per_period"], rtol=c["rtol"],
+                                workers=c["workers"])
+    fpk, upk = sw.peak
+    summary = {"peak_f_hz": fpk, "peak_U_over_Uw": upk, "total_wall_s": float(sw.wall_s.sum())}
+    log.info("fig9: %s", summary)
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    ax.plot(sw.values, sw.U_over_Uw, "-o", ms=4)
+    ax.set_xlabel("forcing frequency f (Hz)")
+    ax.set_ylabel(r"$U/U_{\rm w}$")
+    ax.set_ylim(bottom=min(0.0, sw.U_over_Uw.min() * 1.1), top=max(sw.U_over_Uw.max() * 1.6, 1e-3))
+    n_ins = min(n_ins, sw.values.size)
+    if n_ins:
+        pick = np.unique(np.linspace(0, sw.values.size - 1, n_ins).round().astype(int))
+        for k, i in enumerate(pick):
+            ins = ax.inset_axes([0.02 + k * 0.245, 0.70, 0.22, 0.27])
+            for snap in sw.shapes[i][:: max(1, sw.shapes.shape[1] // 4)]:
+                ins.plot(snap[:, 0] / p.L, snap[:, 1] / p.L, lw=0.8)
+            ins.set_title(f"{sw.values[i]:g} Hz", fontsize=7)
+            ins.set_xticks([])
+            ins.set_yticks([])
+            ins.set_aspect("equal", adjustable="datalim")
+    data = {"sweep": _sweep_data(sw, "Hz"), "summary": summary}
+    return data, fig
+
+
+FIG12 = {"preset": "table1", "N": 40, "B": 0.025, "E_min": 1e3, "E_max": 1e7, "n_E": 11,
+         "periods": 6, "samples_per_period": 50, "rtol": 1e-6, "workers": 1, "n_harmonics": 5}
+
+
+def fig12(cfg=None):
+    """U/(L f) and alpha against E: travelling wave (a), observed optimal kinematics (b)."""
+    from .simulate import simulate
+
+    c = _cfg("fig12", cfg, FIG12)
+    p = _preset("fig12", "preset", c["preset"], {"N": c["N"], "B": c["B"]})
+    e_min = require_positive("reduced_model.fig12.E_min", c["E_min"])
+    e_max = require_range("reduced_model.fig12.E_max", c["E_max"], e_min, None, lo_open=True)
+    n_e = require_int("reduced_model.fig12.n_E", c["n_E"], 2, 1000)
+    n_h = require_int("reduced_model.fig12.n_harmonics", c["n_harmonics"], 1,
+                      c["samples_per_period"] // 2 - 1)
+    E = np.logspace(math.log10(e_min), math.log10(e_max), n_e)
+    kw = {"periods": c["periods"], "samples_per_period": c["samples_per_period"],
+          "rtol": c["rtol"], "workers": c["workers"]}
+    sa = sweeps.stiffness_sweep(p, E, **kw)
+    e_opt = sa.peak[0]
+    opt = simulate(p.replace(E=e_opt), model="pm", periods=c["periods"],
+                   samples_per_period=c["samples_per_period"], rtol=c["rtol"])
+    coeffs = sweeps.fit_observed_curvature(opt, n_h)
+    act = sweeps.FourierCurvature(coeffs)
+    sb = sweeps.stiffness_sweep(p, E, actuation=act, **kw)
+    summary = {"a_peak_E": e_opt, "a_peak_U_over_Uw": sa.peak[1],
+               "a_alpha_hat_at_peak": float(sa.alpha_hat[sa.i_peak]),
+               "a_U_over_Uw_at_Emax": float(sa.U_over_Uw[-1]),
+               "b_peak_E": sb.peak[0], "b_peak_U_over_Uw": sb.peak[1],
+               "b_U_over_Uw_at_Emax": float(sb.U_over_Uw[-1]),
+               "total_wall_s": float(sa.wall_s.sum() + sb.wall_s.sum())}
+    log.info("fig12: %s", summary)
+    plt = _plt()
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    for ax, sw, lab in ((axes[0], sa, "(a) travelling-wave $\\kappa_i$"),
+                        (axes[1], sb, "(b) $\\kappa_i$ = kinematics observed at the optimum of (a)")):
+        ax.semilogx(sw.values, sw.U_over_Uw, "-s", color="C0", ms=4)
+        ax.set_xlabel("Young's modulus E (Pa)")
+        ax.set_ylabel(r"$U/U_{\rm w}$", color="C0")
+        tw = ax.twinx()
+        tw.semilogx(sw.values, sw.alpha_hat, "--s", color="C3", ms=4, mfc="none")
+        tw.set_ylabel(r"$\alpha/(Lf) = -\sum\langle v_i\phi_i\rangle/(N L f)$", color="C3")
+        ax.set_title(lab, loc="left", fontsize=9)
+    fig.tight_layout()
+    data = {"a": _sweep_data(sa, "Pa"), "b": _sweep_data(sb, "Pa"),
+            "observed_kappa": {"E_opt": e_opt, "coeffs_real": coeffs.real, "coeffs_imag": coeffs.imag,
+                               "units": {"E_opt": "Pa", "coeffs_real": "1/m", "coeffs_imag": "1/m"}},
+            "summary": summary}
+    return data, fig
+
+
+TARGETS = {"fig4": fig4, "fig5": fig5, "fig6": fig6, "fig7": fig7, "fig8": fig8, "fig9": fig9,
+           "fig12": fig12}
+
+
+def run_target(name: str, cfg: dict[str, Any] | None, png: str, pdf: str, h5: str) -> dict[str, Any]:
+    """Compute target ``name`` with config block ``cfg`` and write its PNG, PDF and HDF5.
+
+    Returns the target's summary dict.
+    """
+    from ._rma_io import save_figure, write_h5
+
+    if name not in TARGETS:
+        raise ParameterError(f"target must be one of {', '.join(TARGETS)}; got {name!r}")
+    t0 = time.perf_counter()
+    data, fig = TARGETS[name](cfg)
+    wall = time.perf_counter() - t0
+    data.setdefault("summary", {})["wall_s_total"] = wall
+    write_h5(h5, data, attrs={"target": name, "config": dict(cfg or {}),
+                              "source": "Bhalla, Griffith & Patankar (2013)"})
+    save_figure(fig, png, pdf)
+    log.info("%s done in %.1f s", name, wall)
+    return data["summary"]

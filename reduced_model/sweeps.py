@@ -1,0 +1,255 @@
+"""Parameter sweeps of the nonlinear PM chain (Bhalla et al. 2013, Figs. 9 and 12).
+
+* :func:`frequency_sweep` -- wave efficiency ``U/(L f)`` against the forcing frequency
+  (Fig. 9; Table 1 body, PM model, Taylor drag, travelling wave of Eq. 11, B = 2.5 cm),
+  with the body shapes of the last period kept for the insets.
+* :func:`stiffness_sweep` -- ``U/(L f)`` and ``alpha`` against Young's modulus E
+  (Fig. 12a with the travelling wave, Fig. 12b with the kinematics observed at the
+  optimum of 12a fed back as the preferred curvature, :class:`FourierCurvature`).
+
+Conventions: the chain swims toward -x (the wave runs head to tail, toward +x), so
+``U/(L f)`` is :meth:`ChainResult.U_over_Uw` (positive head-first) and we report
+``alpha`` *normalised and signed the same way*:
+``alpha_hat = -sum_i <v_i phi_i> / (N L f)`` (dimensionless; positive when, by Eq. 24, it
+drives head-first swimming).  ``alpha`` in m/s (signed +x, as :meth:`ChainResult.alpha`)
+is kept in the data too.  Averages are over the last simulated period.
+
+Observed kinematics (Fig. 12b, *our* reading of "the deformation kinematics at the optimal
+condition were noted"): the joint curvatures ``(phi_{j+1} - phi_j)/h`` over the last period
+of the optimal run, Fourier-fitted in time with harmonics ``0 .. n_harmonics`` of f, are
+the preferred curvature ``kappa_j(t)`` of the new runs (with the smooth start of
+:class:`~reduced_model.actuation.TravellingWave`).
+
+Points run serially by default; ``workers > 1`` runs them in a process pool (measured in
+``benchmarks/bench_sweep_parallel.py``).
+"""
+
+from __future__ import annotations
+
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from kinematics.validation import ParameterError, require_int, require_positive
+
+from .actuation import TravellingWave, smooth_ramp
+from .params import ChainParams
+
+__all__ = [
+    "FourierCurvature",
+    "SweepResult",
+    "body_frame_shapes",
+    "fit_observed_curvature",
+    "frequency_sweep",
+    "run_point",
+    "stiffness_sweep",
+]
+
+
+@dataclass(frozen=True)
+class FourierCurvature:
+    """Preferred curvature given by its Fourier series in time.
+
+    ``kappa_j(t) = Re(sum_n c[j, n] exp(i 2 pi n f t))`` with ``f = params.f``, times the
+    smooth start ``r(f t)`` of :func:`~reduced_model.actuation.smooth_ramp` if ``ramp``.
+
+    Attributes
+    ----------
+    coeffs : (N-1, n_harmonics + 1) complex (1/m); column 0 is the mean, columns n >= 1
+        are twice the one-sided FFT amplitude.
+    ramp : smooth start over the first period.
+    """
+
+    coeffs: np.ndarray
+    ramp: bool = True
+
+    def __post_init__(self) -> None:
+        c = np.asarray(self.coeffs, dtype=complex)
+        if c.ndim != 2 or c.shape[1] < 1 or not np.all(np.isfinite(c)):
+            raise ParameterError("coeffs must be a finite (N-1, n_harmonics+1) array")
+        c.setflags(write=False)
+        object.__setattr__(self, "coeffs", c)
+
+    def kappa_steady(self, params: ChainParams, t: float) -> np.ndarray:
+        """(N-1,) joint curvatures without the ramp (1/m)."""
+        if self.coeffs.shape[0] != params.N - 1:
+            raise ParameterError(
+                f"coeffs has {self.coeffs.shape[0]} joints, the chain has {params.N - 1}")
+        n = np.arange(self.coeffs.shape[1])
+        return np.real(self.coeffs @ np.exp(2j * np.pi * n * params.f * t))
+
+    def kappa(self, params: ChainParams, t: float) -> np.ndarray:
+        """(N-1,) joint curvatures at time t (1/m)."""
+        k = self.kappa_steady(params, t)
+        return k * smooth_ramp(params.f * t) if self.ramp else k
+
+    def describe(self) -> dict[str, Any]:
+        return {"kind": "fourier_curvature", "n_harmonics": self.coeffs.shape[1] - 1,
+                "ramp": self.ramp}
+
+
+def fit_observed_curvature(result, n_harmonics: int = 5) -> np.ndarray:
+    """Fourier coefficients of the joint curvatures over the last period of a run.
+
+    Parameters
+    ----------
+    result : ChainResult (its last period is sampled uniformly, ``samples_per_period``).
+    n_harmonics : highest harmonic kept (>= 1, < samples_per_period / 2).
+
+    Returns
+    -------
+    coeffs : (N-1, n_harmonics + 1) complex (1/m), for :class:`FourierCurvature`.
+    """
+    sl = result.last_period()
+    n_s = result.samples_per_period
+    n_harmonics = require_int("n_harmonics", n_harmonics, 1, n_s // 2 - 1)
+    h = result.params.h
+    kap = (np.diff(result.phi[sl][:-1], axis=1) / h)  # (n_s, N-1), one period, periodic
+    # sample k of the last period is at t = t0 + k/(f n_s); shift the phase to absolute time
+    t0 = result.t[sl][0]
+    spec = np.fft.rfft(kap, axis=0) / n_s  # (n_s//2+1, N-1)
+    c = np.empty((kap.shape[1], n_harmonics + 1), complex)
+    c[:, 0] = spec[0].real
+    n = np.arange(1, n_harmonics + 1)
+    phase = np.exp(-2j * np.pi * n * result.params.f * t0)
+    c[:, 1:] = (2 * spec[1:n_harmonics + 1].T) * phase
+    return c
+
+
+def body_frame_shapes(result, n_snap: int = 8) -> np.ndarray:
+    """Body shapes at ``n_snap`` instants of the last period, in the body frame.
+
+    Link centres minus the COM, rotated by minus the mass-weighted mean link angle.
+
+    Returns
+    -------
+    shapes : (n_snap, N, 2) (m): columns (axial, lateral).
+    """
+    n_snap = require_int("n_snap", n_snap, 1, result.samples_per_period)
+    sl = result.last_period()
+    idx = np.arange(sl.start, sl.stop - 1)[:: max(1, result.samples_per_period // n_snap)][:n_snap]
+    w = result.params.m / result.params.m.sum()
+    out = np.empty((idx.size, result.params.N, 2))
+    for k, i in enumerate(idx):
+        xc = result.x[i] - result.x[i] @ w
+        yc = result.y[i] - result.y[i] @ w
+        th = result.phi[i] @ w
+        c, s = np.cos(th), np.sin(th)
+        out[k, :, 0] = c * xc + s * yc
+        out[k, :, 1] = -s * xc + c * yc
+    return out
+
+
+@dataclass
+class SweepResult:
+    """One sweep of the PM chain.
+
+    Attributes
+    ----------
+    name : the swept field (``"f"`` or ``"E"``). values : (n,) its values (Hz or Pa).
+    U_over_Uw : (n,) U/(L f), positive head-first.  alpha : (n,) sum<v phi>/N (m/s, +x).
+    alpha_hat : (n,) ``-alpha / (L f)`` (dimensionless).
+    shapes : (n, n_snap, N, 2) last-period body shapes in the body frame (m).
+    wall_s : (n,) wall time of each point (s).  meta : settings.
+    """
+
+    name: str
+    values: np.ndarray
+    U_over_Uw: np.ndarray
+    alpha: np.ndarray
+    alpha_hat: np.ndarray
+    shapes: np.ndarray
+    wall_s: np.ndarray
+    meta: dict = field(default_factory=dict)
+
+    @property
+    def i_peak(self) -> int:
+        """Index of the largest U/(L f)."""
+        return int(np.argmax(self.U_over_Uw))
+
+    @property
+    def peak(self) -> tuple[float, float]:
+        """(value, U/(L f)) at the peak."""
+        i = self.i_peak
+        return float(self.values[i]), float(self.U_over_Uw[i])
+
+
+def run_point(params: ChainParams, actuation, periods: float, samples_per_period: int,
+              rtol: float, n_snap: int):
+    """Simulate one PM point; returns (U/(Lf), alpha (m/s), shapes, wall s, result)."""
+    import time
+
+    from .simulate import simulate
+
+    t0 = time.perf_counter()
+    res = simulate(params, model="pm", actuation=actuation, periods=periods,
+                   samples_per_period=samples_per_period, rtol=rtol)
+    return (res.U_over_Uw(), res.alpha(), body_frame_shapes(res, n_snap),
+            time.perf_counter() - t0, res)
+
+
+def _point_worker(args):
+    out = run_point(*args)
+    return out[:4]
+
+
+def _sweep(name, base: ChainParams, values, actuation, periods, samples_per_period, rtol,
+           n_snap, workers, progress) -> SweepResult:
+    from tqdm import tqdm
+
+    values = np.asarray(values, dtype=float)
+    if values.ndim != 1 or values.size < 1:
+        raise ParameterError(f"{name} values must be a non-empty 1-D list")
+    require_positive("periods", periods)
+    if periods < 2:
+        raise ParameterError(f"periods must be in [2, inf), got {periods!r}")
+    workers = require_int("workers", workers, 1, 64)
+    params = [base.replace(**{name: float(v)}) for v in values]  # validates every value first
+    jobs = [(p, actuation, periods, samples_per_period, rtol, n_snap) for p in params]
+    if workers == 1:
+        outs = [_point_worker(j) for j in tqdm(jobs, disable=(not progress) or None,
+                                               desc=f"sweep {name}", leave=False)]
+    else:
+        with ProcessPoolExecutor(max_workers=workers) as ex:
+            outs = list(tqdm(ex.map(_point_worker, jobs), total=len(jobs),
+                             disable=(not progress) or None, desc=f"sweep {name}", leave=False))
+    u = np.array([o[0] for o in outs])
+    al = np.array([o[1] for o in outs])
+    uw = np.array([p.U_w for p in params])
+    if not (np.all(np.isfinite(u)) and np.all(np.isfinite(al))):
+        bad = values[~(np.isfinite(u) & np.isfinite(al))]
+        raise RuntimeError(f"sweep over {name}: non-finite result at {name} = {bad.tolist()}")
+    return SweepResult(name=name, values=values, U_over_Uw=u, alpha=al, alpha_hat=-al / uw,
+                       shapes=np.stack([o[2] for o in outs]), wall_s=np.array([o[3] for o in outs]),
+                       meta={"periods": periods, "samples_per_period": samples_per_period,
+                             "rtol": rtol, "workers": workers,
+                             "actuation": getattr(actuation, "describe", lambda: {})()})
+
+
+def frequency_sweep(base: ChainParams, freqs, periods: float = 6, samples_per_period: int = 50,
+                    rtol: float = 1e-6, n_snap: int = 8, workers: int = 1,
+                    progress: bool = False) -> SweepResult:
+    """U/(L f) against the forcing frequency f (Fig. 9), travelling wave of amplitude ``base.B``.
+
+    Parameters
+    ----------
+    base : body (Table 1 for the paper); ``f`` is replaced by each value of ``freqs`` (Hz).
+    periods : simulated periods per point (>= 2); the average is over the last one.
+    """
+    return _sweep("f", base, freqs, TravellingWave(), periods, samples_per_period, rtol,
+                  n_snap, workers, progress)
+
+
+def stiffness_sweep(base: ChainParams, E_values, actuation=None, periods: float = 6,
+                    samples_per_period: int = 50, rtol: float = 1e-6, n_snap: int = 8,
+                    workers: int = 1, progress: bool = False) -> SweepResult:
+    """U/(L f) and alpha against Young's modulus E (Pa) (Fig. 12).
+
+    ``actuation`` defaults to the travelling wave (Fig. 12a); pass a
+    :class:`FourierCurvature` of the observed optimal kinematics for Fig. 12b.
+    """
+    act = TravellingWave() if actuation is None else actuation
+    return _sweep("E", base, E_values, act, periods, samples_per_period, rtol, n_snap,
+                  workers, progress)
