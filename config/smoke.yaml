@@ -10,6 +10,14 @@ kinematics:
   gaits: {frames: [head, momentum-free], n_lines: 4, vtk_n_s: 21, vtk_n_t: 6, vtk_periods: 1.0}
   extra_gaits:
     Gtest: [1.0, 1.0, 1.0, 1.0, 1.5]
+reduced_model:
+  fig4: {n_theta: 3, periods: 20}
+  fig5: {periods: 20}
+  fig6: {N: 10, periods: 2, samples_per_period: 32, n_snapshots: 3}
+  fig7: {N: 10}
+  fig8: {N: 10, periods: 2, samples_per_period: 20, n_modes: 4}
+  fig9: {N: 10, freqs: [2, 10, 30], periods: 2, samples_per_period: 20}
+  fig12: {N: 10, n_E: 3, periods: 2, samples_per_period: 20, n_harmonics: 3}
 ib_solver:
   common: {resolution: 2, time: {t_end: 1.0}}
   eel: {resolution: 16, time: {t_end: 0.1}}

@@ -74,7 +74,102 @@ properties:
           items: {type: number}
   reduced_model:
     type: object
+    # the section stays open for the chain-model targets' sub-keys; the analysis
+    # sub-keys below are closed (additionalProperties: false)
     additionalProperties: true
+    properties:
+      fig4:
+        type: object
+        description: 'Rigid link under F0 cos(Omega t) and tau0 cos(Omega t + theta) (Fig. 4). SI units.'
+        additionalProperties: false
+        properties:
+          L: {type: number, exclusiveMinimum: 0}
+          radius: {type: number, exclusiveMinimum: 0}
+          F0: {type: number, minimum: 0}
+          tau0: {type: number, minimum: 0}
+          Omega: {type: number, exclusiveMinimum: 0}
+          n_theta: {type: integer, minimum: 2, maximum: 1000}
+          periods: {type: integer, minimum: 2}
+          samples_per_period: {type: integer, minimum: 8}
+      fig5:
+        type: object
+        description: 'Rigid link in the travelling transverse flow of Eq. 34 (Fig. 5).'
+        additionalProperties: false
+        properties:
+          L: {type: number, exclusiveMinimum: 0}
+          radius: {type: number, exclusiveMinimum: 0}
+          A_f: {type: number, minimum: 0}
+          f: {type: number, exclusiveMinimum: 0}
+          wavelength_over_L: {type: number, exclusiveMinimum: 0}
+          periods: {type: integer, minimum: 2}
+          samples_per_period: {type: integer, minimum: 8}
+      fig6:
+        type: object
+        description: "Passive 40-link body in the flow (Fig. 6); E/delta null = the preset's."
+        additionalProperties: false
+        properties:
+          preset: {type: string, enum: [table1, table2]}
+          N: {type: integer, minimum: 2}
+          E: {type: [number, 'null'], minimum: 0}
+          delta: {type: [number, 'null'], minimum: 0}
+          lighthill_length: {type: string, enum: [body, link]}
+          A_f: {type: number, minimum: 0}
+          f: {type: number, exclusiveMinimum: 0}
+          wavelength_over_L: {type: number, exclusiveMinimum: 0}
+          periods: {type: number, exclusiveMinimum: 1}
+          samples_per_period: {type: integer, minimum: 4}
+          rtol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.1}
+          n_snapshots: {type: integer, minimum: 1, maximum: 100}
+      fig7:
+        type: object
+        description: 'Modal analysis of the linear chain (Fig. 7).'
+        additionalProperties: false
+        properties:
+          preset: {type: string, enum: [table1, table2]}
+          N: {type: integer, minimum: 2}
+          n_shapes: {type: integer, minimum: 1}
+          n_weights: {type: integer, minimum: 1}
+      fig8:
+        type: object
+        description: 'Free-free beam modes of the PM deformation (Fig. 8).'
+        additionalProperties: false
+        properties:
+          preset: {type: string, enum: [table1, table2]}
+          N: {type: integer, minimum: 4}
+          periods: {type: number, minimum: 2}
+          samples_per_period: {type: integer, minimum: 4}
+          rtol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.1}
+          n_modes: {type: integer, minimum: 1}
+      fig9:
+        type: object
+        description: 'U/(L f) against the forcing frequency (Hz) (Fig. 9).'
+        additionalProperties: false
+        properties:
+          preset: {type: string, enum: [table1, table2]}
+          N: {type: integer, minimum: 2}
+          B: {type: number, exclusiveMinimum: 0}
+          freqs: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}}
+          periods: {type: number, minimum: 2}
+          samples_per_period: {type: integer, minimum: 4}
+          rtol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.1}
+          workers: {type: integer, minimum: 1, maximum: 64}
+          n_insets: {type: integer, minimum: 0, maximum: 12}
+      fig12:
+        type: object
+        description: 'U/(L f) and alpha against E (Pa), log-spaced (Fig. 12).'
+        additionalProperties: false
+        properties:
+          preset: {type: string, enum: [table1, table2]}
+          N: {type: integer, minimum: 2}
+          B: {type: number, exclusiveMinimum: 0}
+          E_min: {type: number, exclusiveMinimum: 0}
+          E_max: {type: number, exclusiveMinimum: 0}
+          n_E: {type: integer, minimum: 2, maximum: 1000}
+          periods: {type: number, minimum: 2}
+          samples_per_period: {type: integer, minimum: 4}
+          rtol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.1}
+          workers: {type: integer, minimum: 1, maximum: 64}
+          n_harmonics: {type: integer, minimum: 1}
   ib_solver:
     type: object
     description: >
@@ -170,3 +265,6 @@ properties:
             properties:
               U_ref: {type: number, exclusiveMinimum: 0}
               t_avg: {type: number, minimum: 0}
+  comparison:
+    type: object
+    additionalProperties: true
