@@ -74,11 +74,11 @@ def random_solenoidal(grid, solver, seed=0):
     return solver.project(u)[0]
 
 
-def bench_periodic(n, repeat):
+def bench_periodic(n, repeat, workers=2):
     dim = len(n)
     g = Grid(n, (0.0,) * dim, tuple(m / n[0] for m in n), ("periodic",) * dim)
-    s = INSSolver(g, 1000.0, 1e-3, advection="koren")
-    P = FFTPoisson(g, workers=2)
+    s = INSSolver(g, 1000.0, 1e-3, advection="koren", workers=workers)
+    P = FFTPoisson(g, workers=workers)
     u = random_solenoidal(g, s)
     p = g.zeros_cell()
     f = np.random.default_rng(1).standard_normal(n)
@@ -140,17 +140,19 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="small grids (seconds)")
     ap.add_argument("--repeat", type=int, default=9)
+    ap.add_argument("--workers", type=int, default=2, help="scipy.fft threads (both sides)")
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args(argv)
     n2, n3, nc = ((256, 128), (48, 48, 48), (128, 64)) if a.quick else \
         ((1024, 512), (128, 128, 128), (512, 256))
-    r2 = bench_periodic(n2, a.repeat)
-    r3 = bench_periodic(n3, max(3, a.repeat // 2))
+    r2 = bench_periodic(n2, a.repeat, a.workers)
+    r3 = bench_periodic(n3, max(3, a.repeat // 2), a.workers)
     rc = bench_channel(nc, max(3, a.repeat // 2))
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0  # KiB on Linux
     result = {"periodic_2d": r2, "periodic_3d": r3, "channel_2d_multigrid": rc,
-              "ru_maxrss_MiB": rss, "numba_threading_layer": os.environ["NUMBA_THREADING_LAYER"]}
-    lines = []
+              "ru_maxrss_MiB": rss, "numba_threading_layer": os.environ["NUMBA_THREADING_LAYER"],
+              "fft_workers": a.workers, "load_average": os.getloadavg()}
+    lines = [f"scipy.fft workers {a.workers}; load average {os.getloadavg()[0]:.1f}"]
     for name, r in (("2-D periodic", r2), ("3-D periodic", r3)):
         lines.append(
             f"{name} {r['grid']}: step {r['t_step_s'] * 1e3:.1f} ms, FFT Poisson "
