@@ -28,8 +28,19 @@ body force ``f`` is taken as given by the caller (it should be centred at ``t^{n
 
 Conventions: velocity ``u[d]`` on faces (shape ``grid.face_shape(d)``), pressure ``p`` at
 cell centres (shape ``grid.n``), both float64; ``p`` returned by :meth:`INSSolver.advance` is
-``p^{n+1/2}`` [Pa].  Vorticity is returned at cell centres (average of the edge/corner values
+``p^{n+1/2}`` [Pa].  Its additive constant: zero mean on periodic grids; with walls only it
+is the previous pressure plus a zero-mean increment; with an outflow the increments vanish on
+the outflow face, so the level is fixed by the start-up steps (a constant offset of order
+``h dp/dx`` of the first step remains -- harmless for an incompressible flow, where only
+``G p`` enters).  Vorticity is returned at cell centres (average of the edge/corner values
 ``dv/dx - du/dy`` computed with the MAC differences).
+
+Advection scheme (our choice, see :mod:`ib_solver.advection`): default ``"koren"``, the
+kappa = 1/3 upwind-biased reconstruction with the Koren TVD limiter -- bounded, free of
+grid-scale oscillation in the Re = 5600 thin-shear-layer test of
+``tests/ib_solver/test_fluid_navier_stokes.py``; second order in L1 and first order in the
+maximum norm near smooth extrema (where the limiter clips).  ``"upwind3"`` (unlimited,
+second order in the maximum norm) is the choice for smooth flows.
 """
 
 from __future__ import annotations
