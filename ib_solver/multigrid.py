@@ -134,36 +134,95 @@ def residual(u, f, alpha, beta, h, lo, hi, first, out):
 
 
 # ---------------------------------------------------------------------------- transfers
-def _restrict_axis(r, axis, centring):
-    r = np.moveaxis(r, axis, 0)
-    if centring == "cell":
-        c = 0.5 * (r[0::2] + r[1::2])
-    else:
-        c = 0.25 * r[0:-2:2] + 0.5 * r[1:-1:2] + 0.25 * r[2::2]
-    return np.moveaxis(c, 0, axis)
+@numba.njit(cache=True)
+def restrict_kernel(r, out, ri0, rw0, ri1, rw1, ri2, rw2):
+    """Tensor-product restriction of the fine residual ``r`` into ``out`` (3-D views).
+
+    ``ri*[t, I]``/``rw*[t, I]``: fine index and weight of tap ``t`` (3 taps) for coarse
+    index ``I`` along each axis (see :func:`_restriction_taps`; unused taps have weight 0 and
+    a valid index).
+    """
+    n0, n1, n2 = out.shape
+    out[...] = 0.0
+    for I in range(n0):
+        for J in range(n1):
+            for a in range(3):
+                for b in range(3):
+                    wab = rw0[a, I] * rw1[b, J]
+                    if wab == 0.0:
+                        continue
+                    row = r[ri0[a, I], ri1[b, J]]
+                    o = out[I, J]
+                    for K in range(n2):
+                        o[K] += wab * (rw2[0, K] * row[ri2[0, K]] + rw2[1, K] * row[ri2[1, K]]
+                                       + rw2[2, K] * row[ri2[2, K]])
 
 
-def _prolong_axis(c, axis, centring, lo, hi):
-    c = np.moveaxis(c, axis, 0)
-    if centring == "cell":
-        if lo == PERIODIC:
-            glo, ghi = c[-1:], c[:1]
-        else:
-            glo = (-1.0 if lo == DIRICHLET else 1.0) * c[:1]
-            ghi = (-1.0 if hi == DIRICHLET else 1.0) * c[-1:]
-        cp = np.concatenate([glo, c, ghi])
-        f = np.empty((2 * c.shape[0],) + c.shape[1:])
-        f[0::2] = 0.75 * cp[1:-1] + 0.25 * cp[:-2]
-        f[1::2] = 0.75 * cp[1:-1] + 0.25 * cp[2:]
+@numba.njit(cache=True)
+def prolong_add_kernel(coarse, fine, pi0, pw0, pi1, pw1, pi2, pw2, g0):
+    """Add the tensor-product interpolation of the padded coarse correction to the padded
+    fine iterate (its interior; ``g0`` = 1 in 3-D, 0 for the inactive axis in 2-D).
+
+    ``pi*[t, f]``/``pw*[t, f]``: padded coarse index and weight of tap ``t`` (2 taps) for
+    fine unknown ``f`` along each axis (see :func:`_prolongation_taps`; unused taps have
+    weight 0 and a valid index).  The coarse halo must be filled (boundary-consistent ghost
+    values).
+    """
+    n0 = fine.shape[0] - 2 * g0
+    n1 = fine.shape[1] - 2
+    n2 = fine.shape[2] - 2
+    for i in range(n0):
+        for j in range(n1):
+            for a in range(2):
+                ia = pi0[a, i]
+                for b in range(2):
+                    ib = pi1[b, j]
+                    wab = pw0[a, i] * pw1[b, j]
+                    if wab == 0.0:
+                        continue
+                    row = coarse[ia, ib]
+                    out = fine[i + g0, j + 1]
+                    for k in range(n2):
+                        out[k + 1] += wab * (pw2[0, k] * row[pi2[0, k]]
+                                             + pw2[1, k] * row[pi2[1, k]])
+
+
+def _restriction_taps(centring, mc):
+    """Per coarse unknown: 3 (fine unknown index, weight) taps along one axis."""
+    idx = np.zeros((3, mc), dtype=np.int64)
+    w = np.zeros((3, mc))
+    I = np.arange(mc)
+    if centring == "cell":  # average of the two children
+        idx[0], idx[1] = 2 * I, 2 * I + 1
+        w[0], w[1] = 0.5, 0.5
+    elif centring == "node":  # full weighting around the coincident fine node
+        idx[0], idx[1], idx[2] = 2 * I, 2 * I + 1, 2 * I + 2
+        w[0], w[1], w[2] = 0.25, 0.5, 0.25
+    else:  # inactive axis of a 2-D view
+        w[0] = 1.0
+    return idx, w
+
+
+def _prolongation_taps(centring, mf):
+    """Per fine unknown: 2 (padded coarse index, weight) taps along one axis."""
+    idx = np.zeros((2, mf), dtype=np.int64)
+    w = np.zeros((2, mf))
+    f = np.arange(mf)
+    if centring == "cell":  # linear: 3/4 of the parent, 1/4 of the neighbour (halo at ends)
+        parent = f // 2 + 1  # padded index of the parent cell
+        idx[0] = parent
+        idx[1] = np.where(f % 2 == 0, parent - 1, parent + 1)
+        w[0], w[1] = 0.75, 0.25
+    elif centring == "node":  # padded index == node index; fine node f + 1
+        nf = f + 1
+        even = nf % 2 == 0
+        idx[0] = np.where(even, nf // 2, (nf - 1) // 2)
+        idx[1] = np.where(even, 0, (nf + 1) // 2)
+        w[0] = np.where(even, 1.0, 0.5)
+        w[1] = np.where(even, 0.0, 0.5)
     else:
-        z = np.zeros((1,) + c.shape[1:])
-        cp = np.concatenate([z, c, z])  # nodes 0 .. nc
-        nf = 2 * (cp.shape[0] - 1)
-        full = np.empty((nf + 1,) + c.shape[1:])
-        full[0::2] = cp
-        full[1::2] = 0.5 * (cp[:-1] + cp[1:])
-        f = full[1:-1]
-    return np.moveaxis(f, 0, axis)
+        w[0] = 1.0
+    return idx, w
 
 
 class _Level:
@@ -261,6 +320,16 @@ class Multigrid:
             if not ok or len(self.levels) > 20:
                 break
             m, hh = tuple(nxt), 2 * hh
+        cen3 = ("inactive",) * (3 - self.dim) + self.centring
+        for k in range(len(self.levels) - 1):
+            fine, co = self.levels[k], self.levels[k + 1]
+            mf = _Level.m3(fine.m, self.dim)
+            mc = _Level.m3(co.m, self.dim)
+            fine.rtaps = []
+            fine.ptaps = []
+            for a in range(3):
+                fine.rtaps.extend(_restriction_taps(cen3[a], mc[a]))
+                fine.ptaps.extend(_prolongation_taps(cen3[a], mf[a]))
         self._bottom_pinv = None
         bot = self.levels[-1]
         nb = int(np.prod(bot.m))
@@ -302,18 +371,12 @@ class Multigrid:
             return
         self._smooth(lev, self.nu1)
         residual(lev.u, lev.f, self.alpha, self.beta, lev.h, self.lo, self.hi, self.first, lev.r)
-        r = lev.r if self.dim == 3 else lev.r[0]
-        for a in range(self.dim):
-            r = _restrict_axis(r, a, self.centring[a])
         co = self.levels[k + 1]
-        co.f[...] = r if self.dim == 3 else r[None]
+        restrict_kernel(lev.r, co.f, *lev.rtaps)
         co.u[...] = 0.0
         self._vcycle(k + 1)
-        e = self._interior(co, co.u)
-        for a in range(self.dim):
-            e = _prolong_axis(e, a, self.centring[a], self.lo[a + self.first],
-                              self.hi[a + self.first])
-        self._interior(lev, lev.u)[...] += e
+        fill_halo(co.u, self.lo, self.hi, self.first)
+        prolong_add_kernel(co.u, lev.u, *lev.ptaps, 1 - self.first)
         self._smooth(lev, self.nu2)
 
     def residual_norm(self) -> float:
