@@ -138,3 +138,24 @@ def test_restart_bit_for_bit_bounded():
         ub, pb = b.advance(ub, pb, 0.025)
     assert all(np.array_equal(ua[d], ub[d]) for d in range(2))
     assert np.array_equal(pa, pb)
+
+
+def slip_channel_error(ny):
+    """Slip walls y = 0, 1, periodic x, force f = cos(pi y): steady u = cos(pi y)/(mu pi^2)."""
+    h = 1.0 / ny
+    g = Grid((4, ny), (0.0, 0.0), (4 * h, 1.0), ("periodic", "slip"))
+    mu = 1.0
+    s = INSSolver(g, 1.0, mu)
+    u = g.zeros_velocity()
+    p = g.zeros_cell()
+    f = g.zeros_velocity()
+    y = g.face_coords(0, 1)
+    f[0][...] = np.cos(np.pi * y)[None, :]
+    for _ in range(250):
+        u, p = s.advance(u, p, 0.02, force=f)
+    return float(np.max(np.abs(u[0] - np.cos(np.pi * y)[None, :] / (mu * np.pi**2))))
+
+
+def test_slip_channel_second_order():
+    e = [slip_channel_error(ny) for ny in (8, 16)]
+    assert abs(np.log2(e[0] / e[1]) - 2.0) < 0.1, e
