@@ -71,6 +71,18 @@ def test_link_in_flow_eq41(link):
     assert abs(closed - run.U) < 5e-4 * abs(run.U)  # trapezoid quadrature of the products
 
 
+def test_flexible_body_in_flow_eq45_budget():
+    """Eq. 45 from the run's averages, plus the axial inertia term, gives the simulated speed."""
+    from reduced_model.params import TABLE1
+
+    flow = ExternalFlow(A_f=0.1, f=1 / (2 * math.pi), wavelength=0.1)
+    run = passive.flexible_body_in_flow(TABLE1.replace(N=10, drag="lighthill"), flow, periods=3,
+                                        samples_per_period=128)
+    assert run.U > 0  # the body drifts along with the flow wave (+x)
+    assert abs(run.U_eq45 - run.inertia_term - run.U) < 5e-4 * abs(run.U)
+    assert run.result.params.f == flow.f
+
+
 def test_flow_terms_match_quadrature(link):
     """Eq. 36 and 37 closed forms (flow module) against direct quadrature over the link."""
     flow = ExternalFlow(A_f=0.1, f=0.3, wavelength=0.37)

@@ -79,14 +79,14 @@ def test_body_frame_shapes_of_a_rotated_straight_chain():
 
 
 def test_sweep_serial_equals_parallel_and_reports_alpha():
-    p = TABLE1.replace(N=4)
-    kw = {"periods": 2, "samples_per_period": 16, "n_snap": 2}
+    p = TABLE1.replace(N=20)
+    kw = {"periods": 2, "samples_per_period": 10, "n_snap": 2}
     a = sweeps.frequency_sweep(p, [2.0, 6.0], workers=1, **kw)
     b = sweeps.frequency_sweep(p, [2.0, 6.0], workers=2, **kw)
     np.testing.assert_allclose(a.U_over_Uw, b.U_over_Uw, rtol=1e-12)
     np.testing.assert_allclose(a.alpha, b.alpha, rtol=1e-12)
     np.testing.assert_allclose(a.alpha_hat, -a.alpha / (p.L * a.values))
-    assert a.shapes.shape == (2, 2, 4, 2)
+    assert a.shapes.shape == (2, 2, 20, 2)
     assert a.i_peak in (0, 1)
 
 
@@ -119,3 +119,15 @@ def test_target_writes_data_and_refuses_unknown_keys(tmp_path):
         run_target("fig7", {"n_wieghts": 3}, out["png"], out["pdf"], out["h5"])
     with pytest.raises(ParameterError, match="preset"):
         run_target("fig7", {"preset": "table9"}, out["png"], out["pdf"], out["h5"])
+
+
+@pytest.mark.slow
+def test_six_periods_reach_the_steady_speed():
+    """The default sweeps average the 6th period: compare with the 12th (Table 1, PM)."""
+    from reduced_model.simulate import simulate
+
+    for change in ({"f": 1.0}, {"f": 8.0}, {"E": 1e4}):
+        p = TABLE1.replace(**change)
+        six = simulate(p, model="pm", periods=6, samples_per_period=50)
+        twelve = simulate(p, model="pm", periods=12, samples_per_period=50)
+        assert abs(six.U_over_Uw() - twelve.U_over_Uw()) < 0.02 * abs(twelve.U_over_Uw())
