@@ -191,3 +191,17 @@ def test_bad_parameters_are_refused_by_name():
         modal.euler_bernoulli_roots(0)
     with pytest.raises(ParameterError, match="params"):
         modal.modal_analysis({"N": 3})
+
+
+def test_forced_response_agrees_with_the_banded_frequency_solver():
+    """Our state-space response against reduced_model.frequency's banded (y, phi) solve."""
+    from reduced_model.frequency import periodic_response
+
+    p = TABLE2.replace(N=12)
+    res = modal.modal_analysis(p)
+    yh = modal.forced_response(res, 2 * np.pi * p.f, modal.travelling_wave_kappa_hat(p))
+    other = periodic_response(p)
+    k = list(other.harmonics).index(1)
+    np.testing.assert_allclose(yh[: p.N], other.y_hat[k], rtol=1e-8, atol=1e-10 * np.abs(yh[: p.N]).max())
+    np.testing.assert_allclose(yh[p.N: 2 * p.N], other.phi_hat[k], rtol=1e-8,
+                               atol=1e-10 * np.abs(yh[p.N: 2 * p.N]).max())
