@@ -55,7 +55,7 @@ ib_solver:
   # each shipped case (ib_solver.cases): `common` to every case, `eel` to the
   # eel2d runs, `cases.<name>` to one case.  Sized for 2 cores: each run minutes.
   common: {}
-  eel: {resolution: 64, time: {t_end: 6.0}}
+  eel: {resolution: 64, time: {t_end: 10.0}}   # steady swimming within ~2% by t = 10/f
   cases:
     cylinder-re20: {resolution: 16}
     cylinder-re40: {resolution: 16}
