@@ -51,7 +51,7 @@ def _eel(gait: str) -> dict:
         "fringe": {"enabled": False},
         "body": {"type": "eel", "centre": [5.0, 2.0], "gait": gait, "length": 1.0,
                  "tail_beat_frequency": 1.0, "ramp": True, "profile": "ibamr"},
-        "time": {"t_end": 6.0, "dt_max": 0.01},
+        "time": {"t_end": 10.0, "dt_max": 0.01},
         "analysis": {"U_ref": 1.0, "t_avg": 5.0},
     }
 
