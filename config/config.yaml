@@ -43,6 +43,10 @@ reduced_model:
   # Analyses (Figs. 4-9, 12; reduced_model.{passive,modal,sweeps}).  Each block may
   # omit keys (the code's defaults); unknown keys are errors.  Chain-model targets
   # (Figs. 2-3, Table 3) have their own sub-keys.
+  # Chain-model targets (reduced_model.targets): Figs. 2-3, Table 3.
+  fig2: {N: 40, amplitudes: [0.025, 0.035], periods: 8, samples_per_period: 100, rtol: 1.0e-6, vtk_every: 2}
+  fig3: {N: 40, B: 0.00123, periods: 5, samples_per_period: 100, rtol: 1.0e-6, vtk_every: 2}
+  table3: {N: 40, B: 0.025, E: [5.0e+3, 7.0e+3, 2.0e+4, 4.0e+4, 9.0e+4, 2.0e+5], periods: 20, samples_per_period: 200, rtol: 1.0e-6}
   fig4: {L: 0.2, radius: 0.01, F0: 0.01, tau0: 1.0e-5, Omega: 1.0, n_theta: 13, periods: 160, samples_per_period: 32}
   fig5: {L: 0.2, radius: 0.01, A_f: 0.1, f: 0.15915494309189535, wavelength_over_L: 10.0, periods: 160, samples_per_period: 64}
   fig6: {preset: table1, N: 40, lighthill_length: body, A_f: 0.1, f: 0.15915494309189535, wavelength_over_L: 0.5, periods: 10, samples_per_period: 64, rtol: 1.0e-6, n_snapshots: 8}
@@ -63,3 +67,20 @@ ib_solver:
     cylinder-re200: {resolution: 12}
     oscillating-cylinder: {resolution: 16}
     sphere-re100: {resolution: 8}
+comparison:
+  # Reduced chain-link model vs resolved 2D eel for the same gaits (Figs. 10-11).
+  # Sized for 2 cores: 4 gaits x 3 resolutions of the 2D eel, ~15-25 min in all.
+  gaits: null            # null: G0, G1, G2, Gglobal and kinematics.extra_gaits
+  rank_frame: head       # frame of the alpha that is ranked (the optimiser's)
+  resolved:
+    resolutions: [32, 64, 128]   # cells per L; the finest is compared
+    t_end: 10.0                  # s (10 periods: steady swimming within ~2%)
+    snapshot_time: 5.0           # the paper's t = 5/f
+    field_interval: 1.0          # s between field frames (divides snapshot_time)
+    tolerance: 0.05              # relative change of U between the two finest grids
+    overrides: {}
+  resolved_3d: {enabled: true, resolution: 16, t_end: 0.5}
+  reduced: {model: pm, N: 40, EJ: 10.0, damping_time: 0.01, K: 1.0e+5, C_N: 1.0,
+            min_radius: 0.004, periods: 10, samples_per_period: 50, rtol: 1.0e-6,
+            max_kappa_error: 0.15}
+  wake: {threshold: 4.0, min_cells: 4, exclusion: 0.05}

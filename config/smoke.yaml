@@ -11,6 +11,9 @@ kinematics:
   extra_gaits:
     Gtest: [1.0, 1.0, 1.0, 1.0, 1.5]
 reduced_model:
+  fig2: {N: 8, periods: 2, samples_per_period: 20, vtk_every: 4}
+  fig3: {N: 8, periods: 2, samples_per_period: 20, vtk_every: 4}
+  table3: {N: 8, E: [2.0e+4, 2.0e+5], periods: 2, samples_per_period: 40}
   fig4: {n_theta: 3, periods: 20}
   fig5: {periods: 20}
   fig6: {N: 10, periods: 2, samples_per_period: 32, n_snapshots: 3}
@@ -28,3 +31,9 @@ ib_solver:
     cylinder-re200: {resolution: 2}
     oscillating-cylinder: {resolution: 2}
     sphere-re100: {resolution: 2, time: {t_end: 0.3}}
+comparison:
+  resolved: {resolutions: [8, 12, 16], t_end: 0.1, snapshot_time: 0.1, field_interval: 0.05,
+             tolerance: 0.5}
+  resolved_3d: {enabled: true, resolution: 8, t_end: 0.03}
+  reduced: {N: 8, periods: 2, samples_per_period: 16, rtol: 1.0e-4, max_kappa_error: 10.0}
+  wake: {threshold: 0.5, min_cells: 1}

@@ -1,3 +1,70 @@
+# ---- chain models of reduced_model (PM, constrained, leading order): Figs. 2-3, Table 3 ----
+# Science in reduced_model/targets.py; thin scripts workflow/scripts/rm_*.py.
+
+
+def _rm_cfg(name):
+    return lambda wc: (config.get("reduced_model") or {}).get(name) or {}
+
+
+rule fig2:
+    # Table 1 body, Taylor drag, B = 2.5 and 3.5 cm: PM (solid) vs constrained (dashed)
+    output:
+        png=f"{RESULTS}/reduced_model/fig2.png",
+        pdf=f"{RESULTS}/reduced_model/fig2.pdf",
+        h5=f"{RESULTS}/reduced_model/fig2.h5",
+        vtk=f"{RESULTS}/reduced_model/fig2_chain.vtkhdf",
+    params:
+        cfg=_rm_cfg("fig2"),
+    log:
+        log_path("fig2"),
+    benchmark:
+        bench_path("fig2")
+    script:
+        "../scripts/rm_fig2.py"
+
+
+TARGETS["fig2"] = rules.fig2.output
+
+
+rule fig3:
+    # Table 2 body, Lighthill drag: constrained, PM and leading-order models
+    output:
+        png=f"{RESULTS}/reduced_model/fig3.png",
+        pdf=f"{RESULTS}/reduced_model/fig3.pdf",
+        h5=f"{RESULTS}/reduced_model/fig3.h5",
+        vtk=f"{RESULTS}/reduced_model/fig3_chain.vtkhdf",
+    params:
+        cfg=_rm_cfg("fig3"),
+    log:
+        log_path("fig3"),
+    benchmark:
+        bench_path("fig3")
+    script:
+        "../scripts/rm_fig3.py"
+
+
+TARGETS["fig3"] = rules.fig3.output
+
+
+rule table3:
+    # power budget (Eqs. 46-48) of the PM chain against Young's modulus
+    output:
+        csv=f"{RESULTS}/reduced_model/table3.csv",
+        h5=f"{RESULTS}/reduced_model/table3.h5",
+        png=f"{RESULTS}/reduced_model/table3.png",
+        pdf=f"{RESULTS}/reduced_model/table3.pdf",
+    params:
+        cfg=_rm_cfg("table3"),
+    log:
+        log_path("table3"),
+    benchmark:
+        bench_path("table3")
+    script:
+        "../scripts/rm_table3.py"
+
+
+TARGETS["table3"] = rules.table3.output
+
 
 
 # ---- analyses of reduced_model (modal, passive, sweeps): Figs. 4-9 and 12 ----

@@ -74,10 +74,41 @@ properties:
           items: {type: number}
   reduced_model:
     type: object
-    # the section stays open for the chain-model targets' sub-keys; the analysis
-    # sub-keys below are closed (additionalProperties: false)
-    additionalProperties: true
+    additionalProperties: false
     properties:
+      fig2:
+        type: object
+        description: 'Fig. 2: Table 1 body, Taylor drag, PM vs constrained, per travelling-wave amplitude B (m).'
+        additionalProperties: false
+        properties:
+          N: {type: integer, minimum: 2}
+          amplitudes: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}}
+          periods: {type: number, minimum: 2}
+          samples_per_period: {type: integer, minimum: 4}
+          rtol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.1}
+          vtk_every: {type: integer, minimum: 1}
+      fig3:
+        type: object
+        description: 'Fig. 3: Table 2 body, Lighthill drag, constrained / PM / leading-order; B in m.'
+        additionalProperties: false
+        properties:
+          N: {type: integer, minimum: 2}
+          B: {type: number, exclusiveMinimum: 0}
+          periods: {type: number, minimum: 2}
+          samples_per_period: {type: integer, minimum: 4}
+          rtol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.1}
+          vtk_every: {type: integer, minimum: 1}
+      table3:
+        type: object
+        description: "Table 3: PM power budget (W) for each Young's modulus E (Pa); B in m."
+        additionalProperties: false
+        properties:
+          N: {type: integer, minimum: 2}
+          B: {type: number, exclusiveMinimum: 0}
+          E: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}}
+          periods: {type: number, minimum: 2}
+          samples_per_period: {type: integer, minimum: 4}
+          rtol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.1}
       fig4:
         type: object
         description: 'Rigid link under F0 cos(Omega t) and tau0 cos(Omega t + theta) (Fig. 4). SI units.'
@@ -267,4 +298,56 @@ properties:
               t_avg: {type: number, minimum: 0}
   comparison:
     type: object
-    additionalProperties: true
+    additionalProperties: false
+    description: Reduced model against the resolved eel for the same gaits (comparison package).
+    properties:
+      gaits:
+        type: ["array", "null"]
+        minItems: 1
+        uniqueItems: true
+        items: {type: string}
+        description: gait names (G0, G1, G2, Gglobal or kinematics.extra_gaits); null = all
+      rank_frame: {enum: [head, com, momentum-free]}
+      resolved:
+        type: object
+        additionalProperties: false
+        properties:
+          resolutions:
+            type: array
+            minItems: 1
+            items: {type: integer, minimum: 4}
+            description: cells per body length, ascending; the finest is compared
+          t_end: {type: number, exclusiveMinimum: 0, description: simulated time (s)}
+          snapshot_time: {type: number, minimum: 0, description: vorticity snapshot time (s)}
+          field_interval: {type: number, exclusiveMinimum: 0, description: s between field frames}
+          tolerance: {type: number, exclusiveMinimum: 0, description: grid-convergence tolerance}
+          overrides: {type: object, description: extra ib_solver overrides}
+      resolved_3d:
+        type: object
+        additionalProperties: false
+        properties:
+          enabled: {type: boolean}
+          resolution: {type: integer, minimum: 4}
+          t_end: {type: number, exclusiveMinimum: 0}
+      reduced:
+        type: object
+        additionalProperties: false
+        properties:
+          model: {enum: [pm, constrained]}
+          N: {type: integer, minimum: 4}
+          EJ: {type: number, exclusiveMinimum: 0, description: bending stiffness (N m^2)}
+          damping_time: {type: number, minimum: 0, description: delta = EJ * damping_time (s)}
+          K: {type: number, exclusiveMinimum: 0, description: joint penalty stiffness (N/m)}
+          C_N: {type: number, exclusiveMinimum: 0}
+          min_radius: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: units of L}
+          periods: {type: number, minimum: 2}
+          samples_per_period: {type: integer, minimum: 8}
+          rtol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.1}
+          max_kappa_error: {type: number, exclusiveMinimum: 0}
+      wake:
+        type: object
+        additionalProperties: false
+        properties:
+          threshold: {type: number, exclusiveMinimum: 0, description: "|omega| level in units of f"}
+          min_cells: {type: integer, minimum: 1}
+          exclusion: {type: number, minimum: 0, description: body exclusion distance (units of L)}

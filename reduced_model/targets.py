@@ -1,0 +1,205 @@
+"""The chain-model artefacts of the paper: Fig. 2, Fig. 3 and Table 3.
+
+Each ``make_*`` function takes the target's config block (``reduced_model:
+fig2|fig3|table3`` of ``config/config.yaml``; omitted keys take the defaults
+below), runs the study, draws the figure and writes the outputs through
+:mod:`reduced_model.io`. Speeds in the figures are the COM velocities over
+the wave speed L f, the forward one positive head-first (``U = -u_com``),
+against t f.
+
+* Fig. 2: Table 1 body, Taylor drag, travelling wave B = 2.5 and 3.5 cm;
+  PM (solid) and constrained (dashed).
+* Fig. 3: Table 2 body, Lighthill ("leading-order") drag in all three models:
+  constrained (solid), PM (circles), leading order (dashed).
+* Table 3: PM, Table 1 body, B = 2.5 cm, Taylor drag; the six cycle-averaged
+  power terms of Eqs. 46-48 for each Young's modulus.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from typing import Any
+
+import numpy as np
+
+from kinematics.validation import ParameterError, reject_unknown_keys
+
+from . import io
+from .actuation import TravellingWave
+from .params import TABLE1, TABLE2
+from .power import TERMS, power_budget
+from .simulate import simulate
+
+log = logging.getLogger(__name__)
+
+DEFAULTS = {
+    "fig2": {"N": 40, "amplitudes": [0.025, 0.035], "periods": 8, "samples_per_period": 100,
+             "rtol": 1e-6, "vtk_every": 2},
+    "fig3": {"N": 40, "B": 0.00123, "periods": 5, "samples_per_period": 100, "rtol": 1e-6,
+             "vtk_every": 2},
+    "table3": {"N": 40, "B": 0.025, "E": [0.5e4, 0.7e4, 0.2e5, 0.4e5, 0.9e5, 0.2e6],
+               "periods": 20, "samples_per_period": 200, "rtol": 1e-6},
+}
+
+
+def _cfg(name: str, cfg: dict[str, Any] | None) -> dict[str, Any]:
+    cfg = dict(cfg or {})
+    reject_unknown_keys(f"reduced_model.{name}", cfg, DEFAULTS[name])
+    out = dict(DEFAULTS[name])
+    out.update(cfg)
+    if out["periods"] < 2:
+        raise ParameterError(f"reduced_model.{name}.periods must be >= 2, got {out['periods']!r}")
+    return out
+
+
+def _speeds(res) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    uw = res.params.U_w
+    return res.t * res.params.f, -res.com_u / uw, res.com_v / uw
+
+
+def _run(params, model, c, progress=True):
+    t0 = time.perf_counter()
+    res = simulate(params, model, actuation=TravellingWave(), periods=c["periods"],
+                   samples_per_period=int(c["samples_per_period"]), rtol=float(c["rtol"]),
+                   progress=progress)
+    log.info("%s N=%d B=%.4g E=%.4g drag=%s: U/(Lf) = %.5f (%.1f s)", model, params.N, params.B,
+             float(np.mean(params.E_arr)), params.drag, res.U_over_Uw(), time.perf_counter() - t0)
+    return res
+
+
+# ------------------------------------------------------------------ Fig. 2
+def fig2_data(cfg: dict[str, Any] | None = None):
+    """Runs of Fig. 2: {"B=0.025/pm": ChainResult, "B=0.025/constrained": ..., ...}."""
+    c = _cfg("fig2", cfg)
+    runs = {}
+    for B in c["amplitudes"]:
+        p = TABLE1.replace(N=int(c["N"]), B=float(B))
+        for model in ("pm", "constrained"):
+            runs[f"B={B:g}/{model}"] = _run(p, model, c)
+    return c, runs
+
+
+def plot_fig2(c, runs):
+    import matplotlib.pyplot as plt
+
+    amps = c["amplitudes"]
+    fig, axes = plt.subplots(1, len(amps), figsize=(5.2 * len(amps), 4.0), sharey=True, squeeze=False)
+    for ax, B, tag in zip(axes[0], amps, "abcdefgh", strict=False):
+        for model, ls in (("pm", "-"), ("constrained", "--")):
+            tf, U, V = _speeds(runs[f"B={B:g}/{model}"])
+            lab = "PM" if model == "pm" else "constrained [28]"
+            ax.plot(tf, U, ls, color="k", lw=1.2, label=f"U/U$_w$ {lab}")
+            ax.plot(tf, V, ls, color="tab:blue", lw=1.0, label=f"V/U$_w$ {lab}")
+        ax.set_title(f"({tag}) B = {100 * B:g} cm")
+        ax.set_xlabel("t f")
+        ax.axhline(0, color="0.8", lw=0.5)
+    axes[0, 0].set_ylabel("COM velocity / U$_w$")
+    axes[0, -1].legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    return fig
+
+
+def make_fig2(cfg, png, pdf, h5, vtk=None) -> dict[str, float]:
+    """Fig. 2: compute, draw, write PNG, PDF, HDF5 (and the PM chain motion as VTKHDF)."""
+    c, runs = fig2_data(cfg)
+    summary = {k: r.U_over_Uw() for k, r in runs.items()}
+    fig = plot_fig2(c, runs)
+    io.save_figure(fig, png, pdf)
+    io.write_results_h5(h5, {k.replace("/", "_"): r for k, r in runs.items()},
+                        attrs={"figure": "Fig. 2", "config": c, "U_over_Uw": summary})
+    if vtk:
+        io.write_chain_vtkhdf(vtk, runs[f"B={c['amplitudes'][0]:g}/pm"], every=c["vtk_every"])
+    return summary
+
+
+# ------------------------------------------------------------------ Fig. 3
+def fig3_data(cfg: dict[str, Any] | None = None):
+    c = _cfg("fig3", cfg)
+    p = TABLE2.replace(N=int(c["N"]), B=float(c["B"]), drag="lighthill")
+    runs = {m: _run(p, m, c) for m in ("constrained", "pm", "leading-order")}
+    return c, runs
+
+
+def plot_fig3(c, runs):
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(5.6, 4.0))
+    styles = {"constrained": dict(ls="-", marker=None, label="nonlinear, constrained [28]"),
+              "pm": dict(ls="none", marker="o", label="nonlinear PM"),
+              "leading-order": dict(ls="--", marker=None, label="leading-order PM")}
+    for model, st in styles.items():
+        tf, U, V = _speeds(runs[model])
+        every = max(1, len(tf) // 60) if st["marker"] else 1
+        kw = dict(ls=st["ls"], marker=st["marker"], markevery=every, mfc="none", ms=4)
+        ax.plot(tf, U, color="k", label=f"U/U$_w$ {st['label']}", **kw)
+        ax.plot(tf, V, color="tab:blue", label=f"V/U$_w$ {st['label']}", **kw)
+    ax.set_xlabel("t f")
+    ax.set_ylabel("COM velocity / U$_w$")
+    ax.axhline(0, color="0.8", lw=0.5)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def make_fig3(cfg, png, pdf, h5, vtk=None) -> dict[str, float]:
+    """Fig. 3: the three models on the Table 2 body with Lighthill drag."""
+    from .frequency import periodic_response
+
+    c, runs = fig3_data(cfg)
+    summary = {k: r.U_over_Uw() for k, r in runs.items()}
+    summary["leading-order eq24 (own v, phi)"] = -runs["leading-order"].alpha_eq24() / runs["pm"].params.U_w
+    summary["leading-order frequency domain"] = periodic_response(runs["pm"].params).U_over_Uw()
+    fig = plot_fig3(c, runs)
+    io.save_figure(fig, png, pdf)
+    io.write_results_h5(h5, {k.replace("-", "_"): r for k, r in runs.items()},
+                        attrs={"figure": "Fig. 3", "config": c, "U_over_Uw": summary})
+    if vtk:
+        io.write_chain_vtkhdf(vtk, runs["pm"], every=c["vtk_every"])
+    return summary
+
+
+# ------------------------------------------------------------------ Table 3
+def table3_data(cfg: dict[str, Any] | None = None):
+    c = _cfg("table3", cfg)
+    rows = []
+    for E in c["E"]:
+        p = TABLE1.replace(N=int(c["N"]), B=float(c["B"]), E=float(E))
+        res = _run(p, "pm", c)
+        pb = power_budget(res)
+        pb["U_over_Uw"] = res.U_over_Uw()
+        pb["E"] = float(E)
+        rows.append(pb)
+    return c, rows
+
+
+TABLE3_COLUMNS = ("E",) + TERMS + ("U_over_Uw", "dKE_omega", "dKE_y", "dKE_x")
+
+
+def plot_table3(rows):
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(9.0, 0.45 * (len(rows) + 2)))
+    ax.axis("off")
+    head = ["E (N/m$^2$)", "P$_m$", "P$_{e,\\omega}$", "P$_{d,y}$", "P$_{e,y}$", "P$_{d,x}$",
+            "P$_{e,x}$"]
+    cells = [[f"{r['E']:.1e}"] + [f"{r[k]:.3e}" for k in TERMS] for r in rows]
+    tab = ax.table(cellText=cells, colLabels=head, loc="center", cellLoc="center")
+    tab.auto_set_font_size(False)
+    tab.set_fontsize(8)
+    tab.scale(1.0, 1.3)
+    ax.set_title("Power (W) over a steady cycle, PM, Table 1 body, B = 2.5 cm", fontsize=9)
+    return fig
+
+
+def make_table3(cfg, csv, h5, png=None, pdf=None) -> list[dict[str, float]]:
+    """Table 3: CSV + HDF5 (+ rendered PNG/PDF) of the power budget against E."""
+    c, rows = table3_data(cfg)
+    io.write_csv(csv, TABLE3_COLUMNS, [[r[k] for k in TABLE3_COLUMNS] for r in rows])
+    arr = np.array([[r[k] for k in TABLE3_COLUMNS] for r in rows])
+    io.write_results_h5(h5, {}, attrs={"table": "Table 3", "config": c,
+                                       "columns": list(TABLE3_COLUMNS), "units": "E in Pa, powers in W"},
+                        tables={"table3": arr})
+    if png or pdf:
+        io.save_figure(plot_table3(rows), png, pdf)
+    return rows

@@ -1,0 +1,15 @@
+"""Snakemake script of target `fig2`: reduced_model.targets.make_fig2 (thin)."""
+
+import logging
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+from reduced_model.targets import make_fig2  # noqa: E402
+
+logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, force=True,
+                    format="%(asctime)s %(name)s %(message)s")
+out = snakemake.output
+summary = make_fig2(snakemake.params.cfg, png=out.png, pdf=out.pdf, h5=out.h5, vtk=out.vtk)
+logging.getLogger("rm_fig2").info("U/(Lf): %s", summary)
