@@ -32,7 +32,9 @@ from typing import Any
 
 import numpy as np
 
-from kinematics.validation import ParameterError, require_positive
+from kinematics.curvature_law import CurvatureLaw, Gait, get_gait
+from kinematics.travelling_wave import preferred_curvature
+from kinematics.validation import require_positive
 
 from .params import ChainParams
 
@@ -49,20 +51,8 @@ def joint_arclength(params: ChainParams) -> np.ndarray:
 
 
 def _travelling_wave_curvature(x, t, B, L, f, exact=False):
-    """Curvature of y0 = B cos(2 pi x/L - 2 pi f t) (1/m); y0'' or the exact one."""
-    try:  # the kinematics package's implementation when it is there
-        from kinematics.travelling_wave import preferred_curvature
-    except ImportError:
-        preferred_curvature = None
-    if preferred_curvature is not None:
-        return preferred_curvature(x, t, B, L, f, exact=exact)
-    k = 2.0 * np.pi / L
-    th = k * np.asarray(x) - 2.0 * np.pi * f * t
-    ypp = -B * k**2 * np.cos(th)
-    if not exact:
-        return ypp
-    yp = -B * k * np.sin(th)
-    return ypp / (1.0 + yp**2) ** 1.5
+    """Curvature of y0 = B cos(2 pi x/L - 2 pi f t) (1/m): y0'' or the exact one."""
+    return preferred_curvature(x, t, B, L, f, exact=exact)
 
 
 @dataclass(frozen=True)
@@ -104,36 +94,16 @@ class TravellingWave:
         return {"kind": "travelling_wave", "B": self.B, "exact": self.exact, "ramp": self.ramp}
 
 
-_G = {"G0": (1.29, 0.52, 5.43, 4.28, 1.52), "G1": (1.51, 0.48, 5.74, 2.73, 1.44)}
-
-
 @lru_cache(maxsize=64)
 def _law(gait, L, f, ramp):
-    """kinematics.curvature_law.CurvatureLaw, or an inline Eq. 55 if absent."""
-    try:
-        from kinematics.curvature_law import CurvatureLaw, get_gait
-    except ImportError:
-        CurvatureLaw = None
-    if CurvatureLaw is not None:
-        g = get_gait(gait) if isinstance(gait, str) else gait
-        return CurvatureLaw(g, L=L, f=f, ramp=ramp)
+    """The kinematics package's Eq. 55 law for a gait name, Gait or 5 numbers."""
     if isinstance(gait, str):
-        if gait not in _G:
-            raise ParameterError(f"gait must be one of {', '.join(_G)}; got {gait!r}")
-        gait = _G[gait]
-    K0, K1, K2, K3, tau_tail = (float(v) for v in getattr(gait, "params", gait))
-
-    class _Inline:
-        def kappa(self, s, t):
-            s = np.asarray(s, dtype=float)
-            # cubic through (0, K0), (L/3, K1), (2L/3, K2), (L, K3), K in 1/L
-            xs = np.array([0.0, 1 / 3, 2 / 3, 1.0])
-            coef = np.polyfit(xs, np.array([K0, K1, K2, K3]), 3)
-            Ks = np.polyval(coef, s / L) / L
-            r = np.tanh(np.pi * f * t) if ramp else 1.0
-            return Ks * np.sin(2 * np.pi * (f * t - s * tau_tail / L)) * r
-
-    return _Inline()
+        g = get_gait(gait)
+    elif isinstance(gait, Gait):
+        g = gait
+    else:
+        g = Gait.from_params(gait)
+    return CurvatureLaw(g, L=L, f=f, ramp=ramp)
 
 
 @dataclass(frozen=True)
@@ -142,8 +112,8 @@ class CurvatureLawActuation:
 
     Attributes
     ----------
-    gait : a gait name (``"G0"``, ``"G1"``, or one the kinematics package
-        knows) or a ``kinematics.curvature_law.Gait``.
+    gait : a gait name (``"G0"``, ``"G1"``), a ``kinematics.curvature_law.Gait``
+        or the five numbers (K0, K1, K2, K3, tau_tail).
     ramp : the law's tanh(pi f t) start (default True).
     """
 

@@ -89,3 +89,23 @@ def test_cli_refuses_unknown_key_and_bad_value_naming_it():
     assert proc.returncode != 0 and "stiffness" in json.loads(proc.stdout)["error"]
     proc = _cli("run", "--set", "E=-5", "--json")
     assert proc.returncode != 0 and "E must be" in json.loads(proc.stdout)["error"]
+
+
+def test_actuations_sample_the_kinematics_laws_at_the_joints():
+    from kinematics.curvature_law import GAITS, CurvatureLaw
+    from reduced_model.actuation import CurvatureLawActuation, NoActuation, TravellingWave
+
+    p = TABLE1.replace(N=10)
+    s = p.h * np.arange(1, p.N)  # joint j at s = (j+1) h
+    t = 0.3 / p.f
+    law = CurvatureLaw(GAITS["G1"], L=p.L, f=p.f, ramp=False)
+    act = CurvatureLawActuation("G1", ramp=False)
+    assert np.allclose(act.kappa(p, t), law.kappa(s, t), rtol=1e-13, atol=0)
+    assert np.allclose(CurvatureLawActuation(GAITS["G1"].params, ramp=False).kappa(p, t), law.kappa(s, t))
+    k = 2 * np.pi / p.L  # y0'' of Eq. 11 by hand
+    assert np.allclose(TravellingWave(ramp=False).kappa(p, t),
+                       -p.B * k**2 * np.cos(k * s - 2 * np.pi * p.f * t), rtol=1e-13)
+    # the smooth start: zero at t = 0, full after one period
+    assert np.all(TravellingWave().kappa(p, 0.0) == 0)
+    assert np.allclose(TravellingWave().kappa(p, 1.0 / p.f + t), TravellingWave(ramp=False).kappa(p, t))
+    assert np.all(NoActuation().kappa(p, t) == 0)
