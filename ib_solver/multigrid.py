@@ -19,9 +19,10 @@ Cycle (our choices): V(2,2) with red–black Gauss–Seidel smoothing; restricti
 (cell axes: weights 3/4, 1/4 using the boundary-consistent halo; node axes: injection at
 coincident nodes, mean of the two neighbours in between).  All axes are coarsened together
 (isotropic spacing stays isotropic) while every axis can be halved and keeps at least 2
-unknowns; the coarsest level is solved directly (pseudo-inverse, which also handles the
-singular all-Neumann/periodic Poisson problem) when it has at most 1024 unknowns, otherwise
-by 100 smoothing sweeps.  A singular problem (``alpha == 0`` and no Dirichlet side) is made
+unknowns; the coarsest level is solved directly (eigen-decomposition of its Laplacian, computed once, so
+:meth:`Multigrid.set_coefficients` is free; the null mode of the singular all-Neumann/periodic
+Poisson problem is dropped) when it has at most 1024 unknowns, otherwise by conjugate
+gradients to a relative residual of 1e-12 (slower: choose ``n = c 2^k`` with a small ``c``).  A singular problem (``alpha == 0`` and no Dirichlet side) is made
 solvable by removing the mean of ``f``; the zero-mean solution is returned.
 
 References: Trottenberg, Oosterlee & Schüller, *Multigrid* (2001), ch. 2 and 5 (cell-centred
@@ -301,8 +302,8 @@ class Multigrid:
         self.first = 3 - self.dim  # first active axis of the 3-D view
         self.lo = np.array(pad + lo, dtype=np.int64)
         self.hi = np.array(pad + hi, dtype=np.int64)
-        self.singular = self.alpha == 0.0 and all(
-            k in (PERIODIC, NEUMANN) for k in lo + hi)
+        self._no_dirichlet = all(k in (PERIODIC, NEUMANN) for k in lo + hi)
+        self.singular = self.alpha == 0.0 and self._no_dirichlet
         # hierarchy
         self.levels = []
         m, hh = self.shape, self.h
@@ -330,7 +331,10 @@ class Multigrid:
             for a in range(3):
                 fine.rtaps.extend(_restriction_taps(cen3[a], mc[a]))
                 fine.ptaps.extend(_prolongation_taps(cen3[a], mf[a]))
-        self._bottom_pinv = None
+        # Coarsest level: eigen-decomposition of its (symmetric) Laplacian, once; any
+        # (alpha, beta) is then solved as V diag(1/(alpha - beta lam)) V^T f (zero-mode
+        # dropped when singular), so changing the coefficients costs nothing.
+        self._bottom_eig = None
         bot = self.levels[-1]
         nb = int(np.prod(bot.m))
         if nb <= 1024:
@@ -342,10 +346,18 @@ class Multigrid:
                 e.flat[col] = 1.0
                 bot.u[...] = 0.0
                 self._interior(bot, bot.u)[...] = e
-                residual(bot.u, zero, self.alpha, self.beta, bot.h, self.lo, self.hi, self.first,
-                         bot.r)
-                A[:, col] = -bot.r.ravel()
-            self._bottom_pinv = np.linalg.pinv(A)
+                # residual of (0 - 1 L) e with f = 0 is  L e
+                residual(bot.u, zero, 0.0, 1.0, bot.h, self.lo, self.hi, self.first, bot.r)
+                A[:, col] = bot.r.ravel()
+            lam, V = np.linalg.eigh(0.5 * (A + A.T))
+            self._bottom_eig = (lam, V)
+            bot.u[...] = 0.0
+
+    def set_coefficients(self, alpha: float, beta: float) -> None:
+        """Change ``alpha`` and ``beta`` without rebuilding the hierarchy."""
+        self.alpha = require_nonnegative("alpha", alpha)
+        self.beta = require_positive("beta", beta)
+        self.singular = self.alpha == 0.0 and self._no_dirichlet
 
     def _interior(self, lev, a):
         return lev.interior(a)
@@ -362,12 +374,17 @@ class Multigrid:
     def _vcycle(self, k):
         lev = self.levels[k]
         if k == len(self.levels) - 1:
-            if self._bottom_pinv is not None:
-                sol = self._bottom_pinv @ lev.f.ravel()
+            if self._bottom_eig is not None:
+                lam, V = self._bottom_eig
+                den = self.alpha - self.beta * lam
+                tiny = 1e-12 * (self.alpha + self.beta * float(np.abs(lam).max()))
+                ok = np.abs(den) > tiny  # drops the null mode of a singular problem
+                inv = np.where(ok, 1.0 / np.where(ok, den, 1.0), 0.0)
+                sol = V @ (inv * (V.T @ lev.f.ravel()))
                 self._interior(lev, lev.u)[...] = sol.reshape(lev.m)
                 fill_halo(lev.u, self.lo, self.hi, self.first)
             else:
-                self._smooth(lev, 100)
+                self._bottom_cg(lev)
             return
         self._smooth(lev, self.nu1)
         residual(lev.u, lev.f, self.alpha, self.beta, lev.h, self.lo, self.hi, self.first, lev.r)
@@ -378,6 +395,41 @@ class Multigrid:
         fill_halo(co.u, self.lo, self.hi, self.first)
         prolong_add_kernel(co.u, lev.u, *lev.ptaps, 1 - self.first)
         self._smooth(lev, self.nu2)
+
+    def _bottom_cg(self, lev, rtol=1e-12):
+        """Conjugate gradients on a coarsest level too large for the direct solve.
+
+        ``alpha - beta L`` is symmetric positive (semi-)definite; for the singular problem the
+        right-hand side has zero sum and the mean of the residual is removed every iteration.
+        """
+        x = np.zeros(lev.f.shape)
+        r = lev.f.copy()
+        if self.singular:
+            r -= r.mean()
+        pv = r.copy()
+        rs = float(np.sum(r * r))
+        rs0 = rs
+        Ap = np.empty_like(r)
+        zero = np.zeros_like(r)
+        for _ in range(2000):
+            if rs <= (rtol * rtol) * rs0 or rs == 0.0:
+                break
+            lev.u[...] = 0.0
+            self._interior(lev, lev.u)[...] = pv if self.dim == 3 else pv[0]
+            residual(lev.u, zero, self.alpha, self.beta, lev.h, self.lo, self.hi, self.first,
+                     Ap)
+            Ap *= -1.0
+            a = rs / float(np.sum(pv * Ap))
+            x += a * pv
+            r -= a * Ap
+            if self.singular:
+                r -= r.mean()
+            rs_new = float(np.sum(r * r))
+            pv = r + (rs_new / rs) * pv
+            rs = rs_new
+        lev.u[...] = 0.0
+        self._interior(lev, lev.u)[...] = x if self.dim == 3 else x[0]
+        fill_halo(lev.u, self.lo, self.hi, self.first)
 
     def residual_norm(self) -> float:
         """2-norm of the current fine-level residual."""

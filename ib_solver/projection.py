@@ -110,12 +110,14 @@ class BoundedStokes:
 
     # ------------------------------------------------------------------ pieces
     def _velocity_mg(self, d, alpha, beta):
-        if self._vel_coef[d] != (alpha, beta):
+        if self._vel_mg[d] is None:
             cen, lo, hi = _velocity_bcs(self.grid, d)
             shape = tuple(s.stop - s.start for s in self._unk[d])
             self._vel_mg[d] = Multigrid(shape, self.h, cen, lo, hi, alpha, beta, tol=self.tol,
                                         max_cycles=100)
-            self._vel_coef[d] = (alpha, beta)
+        elif self._vel_coef[d] != (alpha, beta):
+            self._vel_mg[d].set_coefficients(alpha, beta)
+        self._vel_coef[d] = (alpha, beta)
         return self._vel_mg[d]
 
     def gradient(self, p, d, out=None):

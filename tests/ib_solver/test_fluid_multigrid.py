@@ -57,13 +57,15 @@ def test_multigrid_manufactured_second_order(dim, centring, kind, alpha):
      ("periodic", "dirichlet", "neumann"), 0.0),
     ((32, 32, 32), ("cell",) * 3, ("neumann",) * 3, ("neumann",) * 3, 0.0),
     ((64, 64), ("cell", "cell"), ("dirichlet",) * 2, ("dirichlet",) * 2, 4096.0),
+    # awkward size: coarsest level 50 x 25 > 1024 unknowns, solved by conjugate gradients
+    ((100, 50), ("cell", "cell"), ("neumann",) * 2, ("neumann",) * 2, 0.0),
 ])
 def test_vcycle_convergence_factor(shape, centring, lo, hi, alpha):
     """Residual reduction per V(2,2) cycle from a random guess, geometric mean of cycles 3-12."""
     rng = np.random.default_rng(3)
     h = 1.0 / shape[0]
     mg = Multigrid(shape, h, centring, lo, hi, alpha, 1.0)
-    assert mg.n_levels >= 4
+    assert mg.n_levels >= (2 if shape == (100, 50) else 4)
     mg.set_problem(rng.standard_normal(shape) if alpha else np.zeros(shape),
                    rng.standard_normal(shape))
     r = [mg.residual_norm()]
@@ -88,3 +90,16 @@ def test_multigrid_rejects_bad_setup():
     mg = Multigrid((8, 8), 0.1, ("cell",) * 2, ("neumann",) * 2, ("neumann",) * 2)
     with pytest.raises(ParameterError, match="shape"):
         mg.solve(np.zeros((8, 4)))
+
+
+def test_set_coefficients_matches_fresh_solver():
+    rng = np.random.default_rng(5)
+    f = rng.standard_normal((32, 31))
+    args = ((32, 31), 1.0 / 32, ("cell", "node"), ("neumann", "dirichlet"),
+            ("dirichlet", "dirichlet"))
+    mg = Multigrid(*args, alpha=1.0, beta=1.0)
+    mg.solve(f)
+    mg.set_coefficients(250.0, 0.5)
+    a, _ = mg.solve(f)
+    b, _ = Multigrid(*args, alpha=250.0, beta=0.5).solve(f)
+    assert np.max(np.abs(a - b)) < 1e-10 * np.max(np.abs(b))
