@@ -125,3 +125,49 @@ def test_energy_is_conserved_without_drag_and_damping(model):
     assert np.abs(energy - energy[0]).max() <= 1e-6 * energy[0]
     # no external force: the COM does not move, the momentum stays zero
     assert np.abs(r.com_u).max() < 1e-9 and np.abs(r.com_v).max() < 1e-9
+
+
+def test_leading_order_axial_spring_keeps_the_half_of_eq12():
+    # With Eq. 12's 1/2 the leading-order axial spring force differs from the nonlinear one
+    # by O(phi^4); Eq. 20 as printed (no 1/2) would leave an O(phi^2) error.
+    p = TABLE2.replace(N=6)
+    pm = ChainODE(p, "pm", NoActuation())
+    lo = ChainODE(p, "leading-order", NoActuation())
+    rng = np.random.default_rng(3)
+    shape = rng.normal(size=p.N)
+    diffs = []
+    for eps in (0.02, 0.01):
+        s = np.zeros((p.N, 6))
+        s[:, 0] = (np.arange(p.N) + 0.5) * p.h
+        s[:, 2] = eps * shape  # angles only: joints open, x springs act through cos(phi)
+        s = s.reshape(-1)
+        a_pm = pm.rhs(0.0, s)[3::6] * p.m  # axial force on each link (N)
+        a_lo = lo.rhs(0.0, s)[3::6] * p.m
+        diffs.append(np.abs(a_pm - a_lo).max())
+        assert np.abs(a_lo).max() > 10 * diffs[-1]  # the source term itself is O(phi^2)
+    order = np.log2(diffs[0] / diffs[1])
+    assert 3.8 < order < 4.2
+
+
+def test_chain_motion_vtkhdf_reads_back_in_vtk(tmp_path):
+    import vtk
+
+    from reduced_model.io import chain_points, write_chain_vtkhdf
+
+    p = TABLE2.replace(N=5)
+    r = simulate(p, "pm", periods=0.5, samples_per_period=8, rtol=1e-6)
+    path = write_chain_vtkhdf(tmp_path / "chain.vtkhdf", r)
+    reader = vtk.vtkHDFReader()
+    reader.SetFileName(str(path))
+    reader.UpdateInformation()
+    reader.SetStep(3)
+    reader.Update()
+    out = reader.GetOutput()
+    assert out.GetNumberOfPoints() == p.N + 1 and out.GetNumberOfLines() == 1
+    pts, _ = chain_points(r)
+    got = np.array([out.GetPoint(i)[:2] for i in range(p.N + 1)])
+    assert np.allclose(got, pts[3])
+    # the joint points are where the two links' ends meet (PM springs nearly closed)
+    h2 = 0.5 * p.h
+    tail0 = np.array([r.x[3, 0] + h2 * np.cos(r.phi[3, 0]), r.y[3, 0] + h2 * np.sin(r.phi[3, 0])])
+    assert np.linalg.norm(got[1] - tail0) < 1e-3 * p.h
