@@ -86,11 +86,13 @@ def plot_fig2(c, runs):
     amps = c["amplitudes"]
     fig, axes = plt.subplots(1, len(amps), figsize=(5.2 * len(amps), 4.0), sharey=True, squeeze=False)
     for ax, B, tag in zip(axes[0], amps, "abcdefgh", strict=False):
-        for model, ls in (("pm", "-"), ("constrained", "--")):
+        # PM: wide pale solid lines; constrained: thin dark dashed lines drawn on top
+        for model, ls, lw, cu, cv in (("pm", "-", 2.6, "0.6", "lightsteelblue"),
+                                      ("constrained", "--", 1.0, "k", "tab:blue")):
             tf, U, V = _speeds(runs[f"B={B:g}/{model}"])
             lab = "PM" if model == "pm" else "constrained [28]"
-            ax.plot(tf, U, ls, color="k", lw=1.2, label=f"U/U$_w$ {lab}")
-            ax.plot(tf, V, ls, color="tab:blue", lw=1.0, label=f"V/U$_w$ {lab}")
+            ax.plot(tf, U, ls, color=cu, lw=lw, label=f"U/U$_w$ {lab}")
+            ax.plot(tf, V, ls, color=cv, lw=lw, label=f"V/U$_w$ {lab}")
         ax.set_title(f"({tag}) B = {100 * B:g} cm")
         ax.set_xlabel("t f")
         ax.axhline(0, color="0.8", lw=0.5)
