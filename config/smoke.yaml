@@ -19,8 +19,8 @@ reduced_model:
   fig6: {N: 10, periods: 2, samples_per_period: 32, n_snapshots: 3}
   fig7: {N: 10}
   fig8: {N: 10, periods: 2, samples_per_period: 20, n_modes: 4}
-  fig9: {N: 10, freqs: [2, 10, 30], periods: 2, samples_per_period: 20}
-  fig12: {N: 10, n_E: 3, periods: 2, samples_per_period: 20, n_harmonics: 3}
+  fig9: {N: 10, freqs: [2, 10, 30], periods: 2, max_periods: 2, samples_per_period: 20}
+  fig12: {N: 10, n_E: 3, periods: 2, max_periods: 2, samples_per_period: 20, n_harmonics: 3}
 ib_solver:
   common: {resolution: 2, time: {t_end: 1.0}}
   eel: {resolution: 16, time: {t_end: 0.1}}

@@ -289,12 +289,14 @@ def fig8(cfg=None):
 # ----------------------------------------------------------------------------- Figs. 9, 12
 FIG9 = {"preset": "table1", "N": 40, "B": 0.025,
         "freqs": [1, 2, 4, 6, 8, 10, 12, 15, 20, 25, 30, 35, 40, 50, 60],
-        "periods": 6, "samples_per_period": 50, "rtol": 1e-6, "workers": 1, "n_insets": 4}
+        "periods": 6, "max_periods": 30, "tol": 1e-3, "samples_per_period": 50, "rtol": 1e-6,
+        "workers": 1, "n_insets": 4}
 
 
 def _sweep_data(sw: sweeps.SweepResult, unit: str) -> dict[str, Any]:
     return {"values": sw.values, "U_over_Uw": sw.U_over_Uw, "alpha": sw.alpha,
             "alpha_hat": sw.alpha_hat, "shapes": sw.shapes, "wall_s": sw.wall_s,
+            "periods_run": sw.periods_run, "last_change": sw.last_change,
             "name": sw.name, "meta": {k: v for k, v in sw.meta.items() if k != "actuation"},
             "units": {"values": unit, "U_over_Uw": "1", "alpha": "m/s", "alpha_hat": "1",
                       "shapes": "m", "wall_s": "s"}}
@@ -307,9 +309,10 @@ def fig9(cfg=None):
     n_ins = require_int("reduced_model.fig9.n_insets", c["n_insets"], 0, 12)
     sw = sweeps.frequency_sweep(p, c["freqs"], periods=c["periods"],
                                 samples_per_period=c["samples_per_period"], rtol=c["rtol"],
-                                workers=c["workers"])
+                                workers=c["workers"], max_periods=c["max_periods"], tol=c["tol"])
     fpk, upk = sw.peak
-    summary = {"peak_f_hz": fpk, "peak_U_over_Uw": upk, "total_wall_s": float(sw.wall_s.sum())}
+    summary = {"peak_f_hz": fpk, "peak_U_over_Uw": upk, "total_wall_s": float(sw.wall_s.sum()),
+               "max_periods_run": float(sw.periods_run.max())}
     log.info("fig9: %s", summary)
     plt = _plt()
     fig, ax = plt.subplots(figsize=(6, 4.2))
@@ -333,12 +336,13 @@ def fig9(cfg=None):
 
 
 FIG12 = {"preset": "table1", "N": 40, "B": 0.025, "E_min": 1e3, "E_max": 1e7, "n_E": 11,
-         "periods": 6, "samples_per_period": 50, "rtol": 1e-6, "workers": 1, "n_harmonics": 5}
+         "periods": 6, "max_periods": 30, "tol": 1e-3, "samples_per_period": 50, "rtol": 1e-6,
+         "workers": 1, "n_harmonics": 5}
 
 
 def fig12(cfg=None):
     """U/(L f) and alpha against E: travelling wave (a), observed optimal kinematics (b)."""
-    from .simulate import simulate
+    from .actuation import TravellingWave
 
     c = _cfg("fig12", cfg, FIG12)
     p = _preset("fig12", "preset", c["preset"], {"N": c["N"], "B": c["B"]})
@@ -349,11 +353,12 @@ def fig12(cfg=None):
                       c["samples_per_period"] // 2 - 1)
     E = np.logspace(math.log10(e_min), math.log10(e_max), n_e)
     kw = {"periods": c["periods"], "samples_per_period": c["samples_per_period"],
-          "rtol": c["rtol"], "workers": c["workers"]}
+          "rtol": c["rtol"], "workers": c["workers"], "max_periods": c["max_periods"],
+          "tol": c["tol"]}
     sa = sweeps.stiffness_sweep(p, E, **kw)
     e_opt = sa.peak[0]
-    opt = simulate(p.replace(E=e_opt), model="pm", periods=c["periods"],
-                   samples_per_period=c["samples_per_period"], rtol=c["rtol"])
+    opt = sweeps.run_point(p.replace(E=e_opt), TravellingWave(), c["periods"],
+                           c["samples_per_period"], c["rtol"], 2, c["max_periods"], c["tol"])[-1]
     coeffs = sweeps.fit_observed_curvature(opt, n_h)
     act = sweeps.FourierCurvature(coeffs)
     sb = sweeps.stiffness_sweep(p, E, actuation=act, **kw)

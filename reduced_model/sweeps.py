@@ -152,7 +152,10 @@ class SweepResult:
     U_over_Uw : (n,) U/(L f), positive head-first.  alpha : (n,) sum<v phi>/N (m/s, +x).
     alpha_hat : (n,) ``-alpha / (L f)`` (dimensionless).
     shapes : (n, n_snap, N, 2) last-period body shapes in the body frame (m).
-    wall_s : (n,) wall time of each point (s).  meta : settings.
+    wall_s : (n,) wall time of each point (s).
+    periods_run : (n,) periods simulated per point.
+    last_change : (n,) |change of the per-period U/(L f)| over the last period.
+    meta : settings.
     """
 
     name: str
@@ -162,6 +165,8 @@ class SweepResult:
     alpha_hat: np.ndarray
     shapes: np.ndarray
     wall_s: np.ndarray
+    periods_run: np.ndarray
+    last_change: np.ndarray
     meta: dict = field(default_factory=dict)
 
     @property
@@ -176,9 +181,31 @@ class SweepResult:
         return float(self.values[i]), float(self.U_over_Uw[i])
 
 
+def _period_speeds(res) -> np.ndarray:
+    """U/(L f) of every full period of a run (head-first positive)."""
+    n = res.samples_per_period
+    xc = res.com_x[::n]
+    return -np.diff(xc) * res.params.f / res.params.U_w
+
+
 def run_point(params: ChainParams, actuation, periods: float, samples_per_period: int,
-              rtol: float, n_snap: int):
-    """Simulate one PM point; returns (U/(Lf), alpha (m/s), shapes, wall s, result)."""
+              rtol: float, n_snap: int, max_periods: float | None = None, tol: float = 1e-3,
+              chunk: int = 4):
+    """Simulate one PM point until its per-period speed settles.
+
+    Runs ``periods`` periods from rest (with the actuation's smooth start), then, while the
+    per-period U/(L f) of the last two periods differ by more than
+    ``tol * max(|U/(L f)|, 1e-3)`` and fewer than ``max_periods`` periods have run, continues
+    ``chunk`` periods at a time from the last state (the actuation without its ramp, which
+    is periodic, so restarting the clock at a whole period changes nothing).  The
+    averages are those of the last period.  ``max_periods=None`` means ``periods`` (no
+    continuation).
+
+    Returns
+    -------
+    (U/(Lf), alpha (m/s), shapes, wall s, periods run, last per-period change, result)
+    """
+    import dataclasses
     import time
 
     from .simulate import simulate
@@ -186,17 +213,30 @@ def run_point(params: ChainParams, actuation, periods: float, samples_per_period
     t0 = time.perf_counter()
     res = simulate(params, model="pm", actuation=actuation, periods=periods,
                    samples_per_period=samples_per_period, rtol=rtol)
+    total = float(periods)
+    max_periods = total if max_periods is None else float(max_periods)
+    steady_act = (dataclasses.replace(actuation, ramp=False)
+                  if dataclasses.is_dataclass(actuation) and hasattr(actuation, "ramp") else actuation)
+    us = _period_speeds(res)
+    change = float(abs(us[-1] - us[-2])) if us.size > 1 else float("inf")
+    while change > tol * max(abs(us[-1]), 1e-3) and total + chunk <= max_periods:
+        res = simulate(params, model="pm", actuation=steady_act, periods=chunk,
+                       samples_per_period=samples_per_period, rtol=rtol, initial=res.state(-1))
+        total += chunk
+        prev = us[-1]
+        us = _period_speeds(res)
+        change = float(abs(us[-1] - (us[-2] if us.size > 1 else prev)))
     return (res.U_over_Uw(), res.alpha(), body_frame_shapes(res, n_snap),
-            time.perf_counter() - t0, res)
+            time.perf_counter() - t0, total, change, res)
 
 
 def _point_worker(args):
     out = run_point(*args)
-    return out[:4]
+    return out[:6]
 
 
 def _sweep(name, base: ChainParams, values, actuation, periods, samples_per_period, rtol,
-           n_snap, workers, progress) -> SweepResult:
+           n_snap, workers, progress, max_periods=None, tol=1e-3) -> SweepResult:
     from tqdm import tqdm
 
     values = np.asarray(values, dtype=float)
@@ -206,8 +246,12 @@ def _sweep(name, base: ChainParams, values, actuation, periods, samples_per_peri
     if periods < 2:
         raise ParameterError(f"periods must be in [2, inf), got {periods!r}")
     workers = require_int("workers", workers, 1, 64)
+    if max_periods is not None and max_periods < periods:
+        raise ParameterError(f"max_periods must be >= periods ({periods!r}), got {max_periods!r}")
+    tol = require_positive("tol", tol)
     params = [base.replace(**{name: float(v)}) for v in values]  # validates every value first
-    jobs = [(p, actuation, periods, samples_per_period, rtol, n_snap) for p in params]
+    jobs = [(p, actuation, periods, samples_per_period, rtol, n_snap, max_periods, tol)
+            for p in params]
     if workers == 1:
         outs = [_point_worker(j) for j in tqdm(jobs, disable=(not progress) or None,
                                                desc=f"sweep {name}", leave=False)]
@@ -223,28 +267,35 @@ def _sweep(name, base: ChainParams, values, actuation, periods, samples_per_peri
         raise RuntimeError(f"sweep over {name}: non-finite result at {name} = {bad.tolist()}")
     return SweepResult(name=name, values=values, U_over_Uw=u, alpha=al, alpha_hat=-al / uw,
                        shapes=np.stack([o[2] for o in outs]), wall_s=np.array([o[3] for o in outs]),
-                       meta={"periods": periods, "samples_per_period": samples_per_period,
+                       periods_run=np.array([o[4] for o in outs]),
+                       last_change=np.array([o[5] for o in outs]),
+                       meta={"periods": periods, "max_periods": max_periods, "tol": tol,
+                             "samples_per_period": samples_per_period,
                              "rtol": rtol, "workers": workers,
                              "actuation": getattr(actuation, "describe", lambda: {})()})
 
 
 def frequency_sweep(base: ChainParams, freqs, periods: float = 6, samples_per_period: int = 50,
                     rtol: float = 1e-6, n_snap: int = 8, workers: int = 1,
-                    progress: bool = False) -> SweepResult:
+                    progress: bool = False, max_periods: float | None = None,
+                    tol: float = 1e-3) -> SweepResult:
     """U/(L f) against the forcing frequency f (Fig. 9), travelling wave of amplitude ``base.B``.
 
     Parameters
     ----------
     base : body (Table 1 for the paper); ``f`` is replaced by each value of ``freqs`` (Hz).
     periods : simulated periods per point (>= 2); the average is over the last one.
+    max_periods, tol : continue each point up to ``max_periods`` periods until its
+        per-period speed changes by less than ``tol`` (relative), see :func:`run_point`.
     """
     return _sweep("f", base, freqs, TravellingWave(), periods, samples_per_period, rtol,
-                  n_snap, workers, progress)
+                  n_snap, workers, progress, max_periods, tol)
 
 
 def stiffness_sweep(base: ChainParams, E_values, actuation=None, periods: float = 6,
                     samples_per_period: int = 50, rtol: float = 1e-6, n_snap: int = 8,
-                    workers: int = 1, progress: bool = False) -> SweepResult:
+                    workers: int = 1, progress: bool = False, max_periods: float | None = None,
+                    tol: float = 1e-3) -> SweepResult:
     """U/(L f) and alpha against Young's modulus E (Pa) (Fig. 12).
 
     ``actuation`` defaults to the travelling wave (Fig. 12a); pass a
@@ -252,4 +303,4 @@ def stiffness_sweep(base: ChainParams, E_values, actuation=None, periods: float 
     """
     act = TravellingWave() if actuation is None else actuation
     return _sweep("E", base, E_values, act, periods, samples_per_period, rtol, n_snap,
-                  workers, progress)
+                  workers, progress, max_periods, tol)

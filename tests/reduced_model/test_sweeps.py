@@ -121,13 +121,32 @@ def test_target_writes_data_and_refuses_unknown_keys(tmp_path):
         run_target("fig7", {"preset": "table9"}, out["png"], out["pdf"], out["h5"])
 
 
-@pytest.mark.slow
-def test_six_periods_reach_the_steady_speed():
-    """The default sweeps average the 6th period: compare with the 12th (Table 1, PM)."""
+def test_continuing_from_the_last_state_equals_one_long_run():
+    """run_point's restart (unramped actuation from the last state) changes nothing."""
+    from reduced_model.actuation import TravellingWave
     from reduced_model.simulate import simulate
 
-    for change in ({"f": 1.0}, {"f": 8.0}, {"E": 1e4}):
+    p = TABLE1.replace(N=10)
+    long = simulate(p, model="pm", periods=3, samples_per_period=10, rtol=1e-7)
+    first = simulate(p, model="pm", periods=1, samples_per_period=10, rtol=1e-7)
+    rest = simulate(p, model="pm", actuation=TravellingWave(ramp=False), periods=2,
+                    samples_per_period=10, rtol=1e-7, initial=first.state(-1))
+    np.testing.assert_allclose(rest.x, long.x[10:], atol=1e-6 * p.L)
+    np.testing.assert_allclose(rest.phi, long.phi[10:], atol=1e-5)
+    out = sweeps.run_point(p, TravellingWave(), 2, 10, 1e-6, 2, max_periods=14, tol=1e-2)
+    u, periods_run, change = out[0], out[4], out[5]
+    assert periods_run > 2 and change <= 1e-2 * abs(u)
+
+
+@pytest.mark.slow
+def test_sweep_points_reach_the_steady_speed():
+    """The default sweep settings (6 periods, continued to a 1e-3 per-period change) against
+    30 periods (Table 1, PM), for the slowest-settling points we found."""
+    from reduced_model.actuation import TravellingWave
+    from reduced_model.simulate import simulate
+
+    for change in ({"f": 1.0}, {"f": 35.0}, {"E": 1e4}):
         p = TABLE1.replace(**change)
-        six = simulate(p, model="pm", periods=6, samples_per_period=50)
-        twelve = simulate(p, model="pm", periods=12, samples_per_period=50)
-        assert abs(six.U_over_Uw() - twelve.U_over_Uw()) < 0.02 * abs(twelve.U_over_Uw())
+        u = sweeps.run_point(p, TravellingWave(), 6, 50, 1e-6, 2, max_periods=30, tol=1e-3)[0]
+        ref = simulate(p, model="pm", periods=30, samples_per_period=50).U_over_Uw()
+        assert abs(u - ref) < 0.01 * abs(ref)

@@ -181,6 +181,8 @@ properties:
           B: {type: number, exclusiveMinimum: 0}
           freqs: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}}
           periods: {type: number, minimum: 2}
+          max_periods: {type: number, minimum: 2}
+          tol: {type: number, exclusiveMinimum: 0}
           samples_per_period: {type: integer, minimum: 4}
           rtol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.1}
           workers: {type: integer, minimum: 1, maximum: 64}
@@ -197,6 +199,8 @@ properties:
           E_max: {type: number, exclusiveMinimum: 0}
           n_E: {type: integer, minimum: 2, maximum: 1000}
           periods: {type: number, minimum: 2}
+          max_periods: {type: number, minimum: 2}
+          tol: {type: number, exclusiveMinimum: 0}
           samples_per_period: {type: integer, minimum: 4}
           rtol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.1}
           workers: {type: integer, minimum: 1, maximum: 64}
