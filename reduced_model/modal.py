@@ -361,11 +361,12 @@ def mode_weights(modal: ModalResult, y_hat: np.ndarray) -> tuple[np.ndarray, np.
 
     Returns
     -------
-    weights : dict-like pair ``(under, contributions)``:
-        ``under`` (n_underdamped,) weights (m) of the underdamped modes, ascending frequency;
-        ``contributions`` (4N, n_groups) complex: column ``g`` is ``p_g``; the groups are the
-        rigid modes (1 column holding both), the underdamped pairs, then the real
-        eigenvalues one by one.  ``contributions.sum(axis=1) == Y_hat``.
+    under : (n_underdamped,) float
+        Weights (m) of the underdamped modes, ascending frequency.
+    contributions : (4N, n_groups) complex
+        Column ``g`` is ``p_g``; the groups are the rigid modes (one column holding both),
+        the underdamped pairs, then the real eigenvalues one by one, so that
+        ``contributions.sum(axis=1) == Y_hat``.
     """
     c = np.linalg.solve(modal.eigenvectors, y_hat)
     parts = modal.eigenvectors * c  # (4N, 4N)
