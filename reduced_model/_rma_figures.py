@@ -215,7 +215,11 @@ def fig7(cfg=None):
                "omega_2": float(res.omega[1]) if res.n_underdamped > 1 else float("nan"),
                "freq_hz_1": float(res.freq_hz[0]),
                "freq_hz_2": float(res.freq_hz[1]) if res.n_underdamped > 1 else float("nan"),
-               "forcing_hz": p.f, "reconstruction_rel_error": recon}
+               "forcing_hz": p.f, "reconstruction_rel_error": recon,
+               # heuristic split: joint-spring (penalty) modes sit near sqrt(K/m)
+               "penalty_omega_scale": float(np.sqrt(p.K / p.m.max())),
+               "n_underdamped_below_half_penalty_scale":
+                   int(np.sum(res.omega < 0.5 * np.sqrt(p.K / p.m.max())))}
     log.info("fig7: %s", summary)
     plt = _plt()
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 3.8))
