@@ -82,5 +82,5 @@ comparison:
   resolved_3d: {enabled: true, resolution: 16, t_end: 0.5}
   reduced: {model: pm, N: 40, EJ: 10.0, damping_time: 0.01, K: 1.0e+5, C_N: 1.0,
             min_radius: 0.004, periods: 10, samples_per_period: 50, rtol: 1.0e-6,
-            max_kappa_error: 0.15}
+            max_kappa_error: 0.2}
   wake: {threshold: 4.0, min_cells: 4, exclusion: 0.05}

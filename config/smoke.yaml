@@ -32,6 +32,7 @@ ib_solver:
     oscillating-cylinder: {resolution: 2}
     sphere-re100: {resolution: 2, time: {t_end: 0.3}}
 comparison:
+  gaits: [G2, Gglobal, Gtest]   # few jobs: the smoke test runs in seconds
   resolved: {resolutions: [8, 12, 16], t_end: 0.1, snapshot_time: 0.1, field_interval: 0.05,
              tolerance: 0.5}
   resolved_3d: {enabled: true, resolution: 8, t_end: 0.03}

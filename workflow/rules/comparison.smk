@@ -1,1 +1,213 @@
-# comparison rules: fig10, fig11, compare (issue 5)
+# comparison rules: fig10, fig11, compare (issue 5), and report_index.
+# The reduced chain-link model against the resolved 2D eel for the same gaits.
+# Science in the `comparison` package; scripts are thin.
+#   cmp_reduced   {CMP}/reduced/{gait}.h5                  one chain-link run per gait
+#   cmp_resolved  {CMP}/eel/{gait}/n{res}/summary.json ...  one ib_solver run per gait and resolution
+#   cmp_eel3d     {CMP}/eel3d/G0/summary.json ...           coarse 3D smoke run of G0
+#   compare       tables (CSV + HDF5) and the convergence figure
+#   fig10, fig11  the paper's Figs. 10 and 11 (2D)
+#   report_index  captioned copies of every other figure/table, for `snakemake --report`
+
+from comparison.config import ComparisonConfig as _CmpConfig
+
+CMP = f"{RESULTS}/comparison"
+_CMP = _CmpConfig.from_dict(config.get("comparison"))
+CMP_GAITS = _CMP.gait_names(config["kinematics"])
+CMP_RES = list(_CMP.resolved.resolutions)
+CMP_FINE = _CMP.resolved.finest
+CMP_3D = _CMP.resolved_3d.enabled
+
+wildcard_constraints:
+    res=r"\d+",
+
+
+def _cmp_dir(gait, res):
+    return f"{CMP}/eel/{gait}/n{res}"
+
+
+rule cmp_reduced:
+    input:
+        results=rules.optimise.output.json,
+    output:
+        h5=f"{CMP}/reduced/{{gait}}.h5",
+    params:
+        cmp=lambda wc: config.get("comparison") or {},
+        kin=lambda wc: config["kinematics"],
+    log:
+        log_path("cmp_reduced_{gait}"),
+    benchmark:
+        bench_path("cmp_reduced_{gait}")
+    script:
+        "../scripts/cmp_reduced.py"
+
+
+rule cmp_resolved:
+    input:
+        results=rules.optimise.output.json,
+    output:
+        summary=f"{CMP}/eel/{{gait}}/n{{res}}/summary.json",
+        diagnostics=f"{CMP}/eel/{{gait}}/n{{res}}/diagnostics.h5",
+        fields=f"{CMP}/eel/{{gait}}/n{{res}}/fields.vtkhdf",
+        points=f"{CMP}/eel/{{gait}}/n{{res}}/points.vtkhdf",
+    params:
+        cmp=lambda wc: config.get("comparison") or {},
+        kin=lambda wc: config["kinematics"],
+        ib=lambda wc: config.get("ib_solver") or {},
+        outdir=lambda wc: _cmp_dir(wc.gait, wc.res),
+    log:
+        log_path("cmp_resolved_{gait}_n{res}"),
+    benchmark:
+        bench_path("cmp_resolved_{gait}_n{res}")
+    script:
+        "../scripts/cmp_resolved.py"
+
+
+rule cmp_eel3d:
+    output:
+        summary=f"{CMP}/eel3d/G0/summary.json",
+        diagnostics=f"{CMP}/eel3d/G0/diagnostics.h5",
+    params:
+        cmp=lambda wc: config.get("comparison") or {},
+        ib=lambda wc: config.get("ib_solver") or {},
+        outdir=f"{CMP}/eel3d/G0",
+    log:
+        log_path("cmp_eel3d"),
+    benchmark:
+        bench_path("cmp_eel3d")
+    script:
+        "../scripts/cmp_eel3d.py"
+
+
+rule compare:
+    input:
+        alpha=rules.alpha_table.output.csv,
+        results=rules.optimise.output.json,
+        reduced=expand(f"{CMP}/reduced/{{gait}}.h5", gait=CMP_GAITS),
+        resolved=expand(f"{CMP}/eel/{{gait}}/n{{res}}/{{f}}", gait=CMP_GAITS, res=CMP_RES,
+                        f=["summary.json", "diagnostics.h5", "fields.vtkhdf", "points.vtkhdf"]),
+        eel3d=[f"{CMP}/eel3d/G0/summary.json"] if CMP_3D else [],
+    output:
+        csv=report(f"{CMP}/comparison.csv", caption="../report/compare.rst",
+                   category="5 Comparison", labels={"table": "per gait"}),
+        convergence_csv=report(f"{CMP}/convergence.csv", caption="../report/convergence.rst",
+                               category="5 Comparison", labels={"table": "per resolution"}),
+        study_csv=report(f"{CMP}/convergence_study.csv", caption="../report/convergence.rst",
+                         category="5 Comparison", labels={"table": "convergence study"}),
+        wake_csv=report(f"{CMP}/wake.csv", caption="../report/wake.rst",
+                        category="5 Comparison", labels={"table": "wake"}),
+        ranking_csv=report(f"{CMP}/ranking.csv", caption="../report/ranking.rst",
+                           category="5 Comparison", labels={"table": "ranking"}),
+        claims_csv=report(f"{CMP}/claims.csv", caption="../report/ranking.rst",
+                          category="5 Comparison", labels={"table": "claims"}),
+        h5=f"{CMP}/comparison.h5",
+        json=f"{CMP}/comparison.json",
+        conv_png=report(f"{CMP}/convergence.png", caption="../report/convergence.rst",
+                        category="5 Comparison", labels={"figure": "convergence"}),
+        conv_pdf=f"{CMP}/convergence.pdf",
+    params:
+        cfg=lambda wc: config,
+        gaits=CMP_GAITS,
+        res=CMP_RES,
+        cmp_dir=CMP,
+    log:
+        log_path("compare"),
+    benchmark:
+        bench_path("compare")
+    script:
+        "../scripts/cmp_compare.py"
+
+
+TARGETS["compare"] = rules.compare.output
+
+
+rule fig10:
+    input:
+        reduced=expand(f"{CMP}/reduced/{{gait}}.h5", gait=CMP_GAITS),
+        diagnostics=expand(f"{CMP}/eel/{{gait}}/n{CMP_FINE}/diagnostics.h5", gait=CMP_GAITS),
+    output:
+        png=report(f"{CMP}/fig10.png", caption="../report/fig10.rst", category="5 Comparison",
+                   labels={"figure": "Fig. 10"}),
+        pdf=f"{CMP}/fig10.pdf",
+        h5=f"{CMP}/fig10.h5",
+    params:
+        cfg=lambda wc: config,
+        gaits=CMP_GAITS,
+        cmp_dir=CMP,
+        res=CMP_FINE,
+    log:
+        log_path("fig10"),
+    benchmark:
+        bench_path("fig10")
+    script:
+        "../scripts/cmp_fig10.py"
+
+
+TARGETS["fig10"] = rules.fig10.output
+
+
+rule fig11:
+    input:
+        fields=expand(f"{CMP}/eel/{{gait}}/n{CMP_FINE}/fields.vtkhdf", gait=CMP_GAITS),
+        points=expand(f"{CMP}/eel/{{gait}}/n{CMP_FINE}/points.vtkhdf", gait=CMP_GAITS),
+    output:
+        png=report(f"{CMP}/fig11.png", caption="../report/fig11.rst", category="5 Comparison",
+                   labels={"figure": "Fig. 11 (2D)"}),
+        pdf=f"{CMP}/fig11.pdf",
+    params:
+        cfg=lambda wc: config,
+        gaits=CMP_GAITS,
+        cmp_dir=CMP,
+        res=CMP_FINE,
+    log:
+        log_path("fig11"),
+    benchmark:
+        bench_path("fig11")
+    script:
+        "../scripts/cmp_fig11.py"
+
+
+TARGETS["fig11"] = rules.fig11.output
+
+
+# ---- report_index: captioned copies of the other packages' figures and tables ----
+# (their rules do not wrap outputs in report(); copying keeps their rules untouched)
+
+def _kin_report_gaits():
+    return ["G0", "G1", "G2", "Gglobal"] + list((config["kinematics"].get("extra_gaits") or {}))
+
+
+_REPORT_SOURCES = {
+    **{f"kinematics_{g}_midlines.png": f"{RESULTS}/kinematics/gaits/{g}_midlines.png"
+       for g in _kin_report_gaits()},
+    "kinematics_alpha_table.csv": f"{RESULTS}/kinematics/alpha_table.csv",
+    **{f"reduced_model_{n}.png": f"{RESULTS}/reduced_model/{n}.png"
+       for n in ("fig4", "fig5", "fig6", "fig7", "fig8", "fig9", "fig12")},
+    "ib_solver_validation.csv": f"{RESULTS}/ib_solver/validation.csv",
+}
+_REPORT_CAPTIONS = {
+    "kinematics": ("../report/kinematics.rst", "1 Kinematics"),
+    "reduced_model": ("../report/reduced_model.rst", "2 Reduced model"),
+    "ib_solver": ("../report/ib_solver.rst", "3 Immersed-body solver"),
+}
+
+
+def _report_out(name):
+    pkg = next(p for p in _REPORT_CAPTIONS if name.startswith(p))
+    cap, cat = _REPORT_CAPTIONS[pkg]
+    return report(f"{CMP}/report/{name}", caption=cap, category=cat, labels={"file": name})
+
+
+rule report_index:
+    input:
+        [_REPORT_SOURCES[n] for n in _REPORT_SOURCES],
+    output:
+        [_report_out(n) for n in _REPORT_SOURCES],
+    log:
+        log_path("report_index"),
+    benchmark:
+        bench_path("report_index")
+    script:
+        "../scripts/cmp_report_index.py"
+
+
+TARGETS["report_index"] = rules.report_index.output

@@ -1,0 +1,222 @@
+"""Settings of the comparison study (the ``comparison:`` section of the config).
+
+Every key is validated on construction; an unknown key or an out-of-range
+value raises :class:`kinematics.validation.ParameterError` naming it.
+Units are SI (the eel has ``L = 1 m``, ``f = 1 Hz``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+from kinematics.validation import (
+    ParameterError,
+    reject_unknown_keys,
+    require_choice,
+    require_int,
+    require_nonnegative,
+    require_positive,
+    require_range,
+)
+
+FRAMES = ("head", "com", "momentum-free")
+
+
+@dataclass(frozen=True)
+class ResolvedSettings:
+    """Immersed-body runs (2D self-propelled eel, :mod:`ib_solver` case ``eel2d``).
+
+    Attributes
+    ----------
+    resolutions : cells per metre (= per body length, L = 1 m) of the
+        convergence study, >= 1 values, ascending; the finest is the one compared.
+    t_end : simulated time (s); >= ``snapshot_time``.
+    snapshot_time : time of the vorticity snapshot (s), the paper's ``5/f``.
+    field_interval : time between field frames (s); must divide ``snapshot_time``.
+    tolerance : grid-convergence tolerance on the relative change of the
+        mean swimming speed between the two finest grids.
+    overrides : further :mod:`ib_solver` overrides (nested or dotted keys).
+    """
+
+    resolutions: tuple = (32, 64, 128)
+    t_end: float = 6.0
+    snapshot_time: float = 5.0
+    field_interval: float = 1.0
+    tolerance: float = 0.05
+    overrides: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        res = tuple(require_int(f"comparison.resolved.resolutions[{i}]", r, 4, None)
+                    for i, r in enumerate(self.resolutions))
+        if not res or list(res) != sorted(set(res)):
+            raise ParameterError("comparison.resolved.resolutions must be a non-empty strictly "
+                                 f"ascending list of integers >= 4, got {list(self.resolutions)}")
+        object.__setattr__(self, "resolutions", res)
+        t_end = require_positive("comparison.resolved.t_end", self.t_end)
+        require_range("comparison.resolved.snapshot_time", self.snapshot_time, 0.0, t_end)
+        fi = require_positive("comparison.resolved.field_interval", self.field_interval)
+        k = self.snapshot_time / fi
+        if abs(k - round(k)) > 1e-9:
+            raise ParameterError("comparison.resolved.field_interval must divide snapshot_time="
+                                 f"{self.snapshot_time}, got {fi}")
+        require_positive("comparison.resolved.tolerance", self.tolerance)
+        if not isinstance(self.overrides, dict):
+            raise ParameterError("comparison.resolved.overrides must be a mapping")
+
+    @property
+    def finest(self) -> int:
+        return self.resolutions[-1]
+
+
+@dataclass(frozen=True)
+class Resolved3DSettings:
+    """The coarse 3D smoke run of G0 (:mod:`ib_solver` case ``eel3d``, uniform grid).
+
+    Attributes
+    ----------
+    enabled : run it (and list it in the tables).
+    resolution : cells per metre. t_end : simulated time (s).
+    """
+
+    enabled: bool = True
+    resolution: int = 16
+    t_end: float = 1.0
+
+    def __post_init__(self):
+        require_int("comparison.resolved_3d.resolution", self.resolution, 4, None)
+        require_positive("comparison.resolved_3d.t_end", self.t_end)
+
+
+@dataclass(frozen=True)
+class ReducedSettings:
+    """The chain-link model matched to the eel (see :mod:`comparison.reduced`).
+
+    Attributes
+    ----------
+    model : :func:`reduced_model.simulate.simulate` model (``pm`` or ``constrained``).
+    N : links.
+    EJ : uniform bending stiffness (N m^2); large so the body follows kappa.
+    damping_time : ``delta_i = EJ * damping_time`` (s).
+    K : joint penalty stiffness (N/m) of the PM model.
+    C_N : Taylor's normal drag coefficient (Eq. 7).
+    min_radius : floor of the link radius, in units of L (the eel's tail tip has w = 0).
+    periods : simulated periods (>= 2: the speed is the mean over the last).
+    samples_per_period : output samples per period.
+    rtol : integrator tolerance.
+    max_kappa_error : largest accepted rms(kappa - kappa_target)/rms(kappa_target)
+        over the last period (the body must follow kappa).
+    """
+
+    model: str = "pm"
+    N: int = 40
+    EJ: float = 10.0
+    damping_time: float = 0.01
+    K: float = 1.0e5
+    C_N: float = 1.0
+    min_radius: float = 0.004
+    periods: float = 6.0
+    samples_per_period: int = 50
+    rtol: float = 1.0e-6
+    max_kappa_error: float = 0.15
+
+    def __post_init__(self):
+        p = "comparison.reduced."
+        require_choice(p + "model", self.model, ("pm", "constrained"))
+        require_int(p + "N", self.N, 4, None)
+        require_positive(p + "EJ", self.EJ)
+        require_nonnegative(p + "damping_time", self.damping_time)
+        require_positive(p + "K", self.K)
+        require_positive(p + "C_N", self.C_N)
+        require_range(p + "min_radius", self.min_radius, 0.0, 0.5, lo_open=True)
+        require_range(p + "periods", self.periods, 2.0, None)
+        require_int(p + "samples_per_period", self.samples_per_period, 8, None)
+        require_range(p + "rtol", self.rtol, 0.0, 0.1, lo_open=True, hi_open=True)
+        require_positive(p + "max_kappa_error", self.max_kappa_error)
+
+
+@dataclass(frozen=True)
+class WakeSettings:
+    """Vortex detection at the snapshot (see :mod:`comparison.wake`).
+
+    Attributes
+    ----------
+    threshold : |omega| level in units of f (the paper's Fig. 11 uses 4).
+    min_cells : smallest vortex region (cells).
+    exclusion : body exclusion distance in units of L (attached boundary layer).
+    """
+
+    threshold: float = 4.0
+    min_cells: int = 4
+    exclusion: float = 0.05
+
+    def __post_init__(self):
+        require_positive("comparison.wake.threshold", self.threshold)
+        require_int("comparison.wake.min_cells", self.min_cells, 1, None)
+        require_nonnegative("comparison.wake.exclusion", self.exclusion)
+
+
+@dataclass(frozen=True)
+class ComparisonConfig:
+    """The whole ``comparison`` section.
+
+    Attributes
+    ----------
+    gaits : gait names compared (``G0``, ``G1``, ``G2``, ``Gglobal`` or a name
+        of ``kinematics.extra_gaits``); ``None`` means all of them.
+    rank_frame : frame of the alpha used for the ranking (the optimiser's by default).
+    """
+
+    gaits: tuple | None = None
+    rank_frame: str = "head"
+    resolved: ResolvedSettings = field(default_factory=ResolvedSettings)
+    resolved_3d: Resolved3DSettings = field(default_factory=Resolved3DSettings)
+    reduced: ReducedSettings = field(default_factory=ReducedSettings)
+    wake: WakeSettings = field(default_factory=WakeSettings)
+
+    def __post_init__(self):
+        require_choice("comparison.rank_frame", self.rank_frame, FRAMES)
+        if self.gaits is not None:
+            g = tuple(str(x) for x in self.gaits)
+            if not g or len(set(g)) != len(g):
+                raise ParameterError(f"comparison.gaits must be distinct names, got {self.gaits}")
+            object.__setattr__(self, "gaits", g)
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any] | None) -> ComparisonConfig:
+        d = dict(d or {})
+        subs = {"resolved": ResolvedSettings, "resolved_3d": Resolved3DSettings,
+                "reduced": ReducedSettings, "wake": WakeSettings}
+        reject_unknown_keys("comparison", d, ["gaits", "rank_frame", *subs])
+        kw: dict[str, Any] = {}
+        for k, c in subs.items():
+            sub = dict(d.pop(k, None) or {})
+            names = [f for f in c.__dataclass_fields__]
+            reject_unknown_keys(f"comparison.{k}", sub, names)
+            if "resolutions" in sub:
+                sub["resolutions"] = tuple(sub["resolutions"])
+            kw[k] = c(**sub)
+        return cls(**d, **kw)
+
+    def gait_names(self, kin_cfg: dict) -> list[str]:
+        """The compared gaits, checked against the kinematics section's extra gaits."""
+        extra = list((kin_cfg.get("extra_gaits") or {}).keys())
+        known = ["G0", "G1", "G2", "Gglobal", *extra]
+        if self.gaits is None:
+            return known
+        for g in self.gaits:
+            require_choice("comparison.gaits[]", g, known)
+        return list(self.gaits)
+
+
+def gait_names(cfg: dict) -> list[str]:
+    """Compared gait names from a whole config mapping (used by the rules)."""
+    return ComparisonConfig.from_dict(cfg.get("comparison")).gait_names(cfg.get("kinematics", {}))
+
+
+def is_finite_number(x) -> bool:
+    try:
+        return math.isfinite(float(x))
+    except (TypeError, ValueError):
+        return False

@@ -1,0 +1,88 @@
+"""Grid-convergence measures of a scalar computed at several resolutions.
+
+With values ``f_1, f_2, f_3`` on the three finest grids (``1`` finest) of
+spacings ``h_1 < h_2 < h_3``, ratios ``r_21 = h_2/h_1``, ``r_32 = h_3/h_2``
+and differences ``e_21 = f_2 - f_1``, ``e_32 = f_3 - f_2``, the observed
+order ``p`` is the exponent for which ``f = f* + C h^p`` passes through the
+three values, ``(h_3^p - h_2^p)/(h_2^p - h_1^p) = |e_32/e_21|`` (the GCI
+procedure of Celik et al. 2008, J. Fluids Eng. 130, 078001; it reduces to
+``ln(e_32/e_21)/ln r`` for a constant ratio ``r``), solved by Brent's method. Richardson's extrapolation is
+``f_ext = f_1 + (f_1 - f_2)/(r_21^p - 1)`` and the fine-grid convergence index
+``GCI = 1.25 |(f_1 - f_2)/f_1| / (r_21^p - 1)``. Oscillatory convergence
+(``s < 0``) is flagged. The *tolerance test* used by the comparison (our
+choice) is the relative change between the two finest grids,
+``|f_1 - f_2| / |f_1|``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from kinematics.validation import ParameterError
+
+
+def observed_order(h, f) -> float:
+    """Observed order from the three finest of ``(h_k, f_k)`` (NaN if undefined).
+
+    Solves ``(h_3^p - h_2^p) / (h_2^p - h_1^p) = |e_32 / e_21|`` for ``p`` in
+    ``[1e-3, 30]`` (Brent's method) -- the exact order of ``f = f* + C h^p``
+    for any ratios, equivalent to the fixed point of Celik et al. (2008).
+    """
+    from scipy.optimize import brentq
+
+    h = np.asarray(h, float)
+    f = np.asarray(f, float)
+    if h.size < 3 or h.shape != f.shape:
+        raise ParameterError("observed_order needs at least three (h, f) pairs of equal length")
+    o = np.argsort(h)[:3]
+    (h1, h2, h3), (f1, f2, f3) = h[o] / h[o][0], f[o]
+    e21, e32 = f2 - f1, f3 - f2
+    if not np.all(np.isfinite([e21, e32])) or e21 == 0 or e32 == 0:
+        return float("nan")
+    R = abs(e32 / e21)
+
+    def g(p):
+        return math.log((h3**p - h2**p) / (h2**p - h1**p)) - math.log(R)
+
+    lo, hi = 1e-3, 30.0
+    glo, ghi = g(lo), g(hi)
+    if glo * ghi > 0:
+        return float("nan")
+    return float(brentq(g, lo, hi, xtol=1e-14, rtol=1e-14))
+
+
+def study(resolutions, values, tolerance: float) -> dict:
+    """Convergence summary of ``values`` computed at ``resolutions`` (cells per L).
+
+    Returns
+    -------
+    dict with ``resolutions``, ``values`` (ascending resolution), ``finest``
+    (value on the finest grid), ``rel_change`` (two finest), ``order``
+    (observed, NaN with fewer than 3 grids), ``oscillatory``, ``extrapolated``,
+    ``gci``, ``tolerance`` and ``converged`` (``rel_change <= tolerance``).
+    """
+    res = np.asarray(resolutions, float)
+    val = np.asarray(values, float)
+    o = np.argsort(res)
+    res, val = res[o], val[o]
+    out = {"resolutions": res.tolist(), "values": val.tolist(), "finest": float(val[-1]),
+           "tolerance": float(tolerance)}
+    if res.size >= 2:
+        rel = abs(val[-1] - val[-2]) / abs(val[-1]) if val[-1] != 0 else float("inf")
+    else:
+        rel = float("nan")
+    out["rel_change"] = float(rel)
+    p = observed_order(1.0 / res, val) if res.size >= 3 else float("nan")
+    out["order"] = p
+    out["oscillatory"] = bool(res.size >= 3 and (val[-1] - val[-2]) * (val[-2] - val[-3]) < 0)
+    if np.isfinite(p) and p > 0:
+        r21 = res[-1] / res[-2]
+        out["extrapolated"] = float(val[-1] + (val[-1] - val[-2]) / (r21**p - 1))
+        out["gci"] = float(1.25 * abs((val[-1] - val[-2]) / val[-1]) / (r21**p - 1))
+    else:
+        out["extrapolated"] = float("nan")
+        out["gci"] = float("nan")
+    out["converged"] = bool(np.isfinite(rel) and rel <= tolerance)
+    return out

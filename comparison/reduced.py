@@ -1,0 +1,118 @@
+"""The chain-link model of the eel, actuated by a gait's curvature law (Eq. 55).
+
+The chain body that matches the resolved eel (*our choices*, the paper runs
+only the resolved model for the gaits):
+
+* ``L``, ``f`` of the kinematics section (1 m, 1 Hz), ``rho_f`` and ``mu`` of
+  the :mod:`ib_solver` case ``eel2d`` (1 kg/m^3, 0.785/5609 Pa s), so the
+  Reynolds number ``Re = rho L^2 f / mu = 7145`` (wave speed) is the resolved
+  run's; ``N`` links (40, as in Tables 1-2).
+* Link radius ``a_i = max(w(s_i), min_radius L)``: the IBAMR eel half-width
+  (:func:`kinematics.body.ibamr_eel_halfwidth`) at the link midpoints
+  ``s_i = (i + 1/2) L/N``, floored at the tail tip where ``w -> 0``.
+* Drag: Taylor's (Eqs. 7-8) -- the paper's law for ``100 < Re < 10^5``
+  (the resolved Re is ~7000; Lighthill's Eq. 9 is for ``Re < 100``).
+* Mass: neutrally buoyant like the IB eel. The chain's links are 3D
+  cylinders (``m_i = rho_body pi a_i^2 h``) while the resolved body is 2D
+  (mass ``rho 2 w`` per unit length and span), so ``rho_body`` is chosen
+  to give the chain the 2D eel's total mass (per unit span):
+  ``rho_body = rho_f sum(2 a_i) / sum(pi a_i^2)``.
+* Stiffness: a uniform ``EJ`` (``E_i = EJ / J_i``, ``J_i = pi a_i^4/4``) large
+  enough that the body follows kappa -- checked after the run as
+  ``rms(kappa - kappa_target) / rms(kappa_target)`` over the last period,
+  which must stay below ``max_kappa_error``; damping ``delta_i = EJ t_d``.
+
+Outputs per gait: the COM velocity ``U = -u_com/(L f)`` (positive head-first:
+the chain swims toward -x, :mod:`reduced_model.simulate`), ``V = v_com/(L f)``
+against ``t f``; the mean speed over the last period
+(:meth:`ChainResult.U_over_Uw`); ``alpha_run = -sum<v_i phi_i>/(N L f)`` of
+the chain's own motion (Eq. 24's numerator, lab frame); and the Eq. 24
+estimate ``U_24 = sum(db_i <v_i phi_i>) / sum(b_par,i)`` with Lighthill's
+coefficients (Eq. 9) of the same links -- Taylor's law has no linear
+coefficients, so this estimate borrows Lighthill's anisotropy (our choice).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import logging
+
+import numpy as np
+
+from kinematics.body import ibamr_eel_halfwidth
+from kinematics.curvature_law import Gait
+from reduced_model.actuation import CurvatureLawActuation
+from reduced_model.params import ChainParams
+from reduced_model.simulate import SimulationError, simulate
+
+from .config import ReducedSettings
+
+log = logging.getLogger("comparison")
+
+
+def eel_fluid() -> tuple[float, float]:
+    """(rho, mu) of the resolved eel case (kg/m^3, Pa s)."""
+    from ib_solver.cases import get_case
+
+    fl = get_case("eel2d")["fluid"]
+    return float(fl["rho"]), float(fl["mu"])
+
+
+def eel_chain(settings: ReducedSettings, L: float = 1.0, f: float = 1.0) -> ChainParams:
+    """The chain-link body matched to the 2D IBAMR eel (see the module docstring)."""
+    rho, mu = eel_fluid()
+    n = settings.N
+    s = (np.arange(n) + 0.5) * L / n
+    a = np.maximum(ibamr_eel_halfwidth(s, L), settings.min_radius * L)
+    rho_body = rho * np.sum(2.0 * a) / np.sum(np.pi * a**2)
+    J = np.pi * a**4 / 4.0
+    E = settings.EJ / J
+    delta = settings.EJ * settings.damping_time
+    return ChainParams(N=n, L=L, radius=a, E=E, delta=delta, K=settings.K, rho_body=rho_body,
+                       rho_f=rho, mu=mu, f=f, drag="taylor", C_N=settings.C_N)
+
+
+def kappa_error(result, actuation) -> float:
+    """rms(kappa - kappa_target)/rms(kappa_target) over the last period (joints, Eq. 6)."""
+    p = result.params
+    sl = result.last_period()
+    kap = np.diff(result.phi[sl], axis=1) / p.h
+    target = np.array([actuation.kappa(p, t) for t in result.t[sl]])
+    return float(np.sqrt(np.mean((kap - target) ** 2) / np.mean(target**2)))
+
+
+def run_reduced(gait: Gait, settings: ReducedSettings, L: float = 1.0, f: float = 1.0,
+                progress: bool = True) -> dict:
+    """Simulate the matched chain with ``gait``; time series and scalars.
+
+    Returns
+    -------
+    dict with arrays ``t`` (s), ``tf`` (t f), ``U``, ``V`` (COM velocities over
+    L f, (n_t,)), and scalars ``U_mean`` (last-period mean of U),
+    ``V_mean``, ``alpha_run``, ``U_eq24``, ``kappa_error``, ``wall_s``.
+
+    Raises
+    ------
+    SimulationError : when the body does not follow kappa within ``max_kappa_error``.
+    """
+    params = eel_chain(settings, L, f)
+    act = CurvatureLawActuation(gait, ramp=True)
+    res = simulate(params, model=settings.model, actuation=act, periods=settings.periods,
+                   samples_per_period=settings.samples_per_period, rtol=settings.rtol,
+                   progress=progress)
+    err = kappa_error(res, act)
+    log.info("gait %s: kappa error %.3g, U/Uw %.4f", gait.params, err, res.U_over_Uw())
+    if not err <= settings.max_kappa_error:
+        raise SimulationError(
+            f"the chain does not follow kappa: rms error {err:.3g} > comparison.reduced."
+            f"max_kappa_error = {settings.max_kappa_error} (raise comparison.reduced.EJ)")
+    Uw = params.U_w
+    light = params.replace(drag="lighthill")
+    U24 = dataclasses.replace(res, params=light).alpha_eq24()
+    return {
+        "t": res.t, "tf": res.t * f, "U": -res.com_u / Uw, "V": res.com_v / Uw,
+        "U_mean": float(res.U_over_Uw()), "V_mean": float(res.steady_lateral_speed() / Uw),
+        "alpha_run": float(-res.alpha() / Uw), "U_eq24": float(-U24 / Uw),
+        "kappa_error": err, "wall_s": float(res.stats.get("wall_s", np.nan)),
+        "rho_body": float(params.rho_body), "EJ": float(settings.EJ), "N": int(params.N),
+    }

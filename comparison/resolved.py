@@ -1,0 +1,144 @@
+"""Resolved runs of the 2D (and a coarse 3D) self-propelled eel through :mod:`ib_solver`.
+
+A run is :func:`ib_solver.simulation.run_case` of the shipped case
+``eel2d[-<gait>]`` (IBAMR eel2d body, L = 1, rho = 1, mu = 0.785/5609,
+periodic 8L x 4L, tanh ramp) with the resolution, end time and field
+interval of the comparison on top of the ``ib_solver`` section's common and
+eel overrides. Nothing of the solver is duplicated here.
+
+Gaits that :mod:`ib_solver` does not know by name (the ``extra_gaits`` of
+the kinematics section; its config accepts only G0, G1, G2, Gglobal) are run
+by substituting the body builder of :mod:`ib_solver.simulation` for the
+duration of the call with one that builds the same
+:class:`ib_solver.bodies.EelBody` from the given :class:`Gait` (a workaround,
+reported: ``body.gait`` could accept five parameters).
+
+Velocity convention: the eel starts along +x and swims toward -x, so the
+axial velocity is ``U = -V_x/(L f)`` (positive head-first) and the lateral
+``V = V_y/(L f)``, both of the body's centre of mass, in the lab frame
+(the paper's Fig. 10).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import math
+
+import numpy as np
+from scipy.integrate import trapezoid
+
+from kinematics.curvature_law import Gait
+
+from .config import Resolved3DSettings, ResolvedSettings
+
+log = logging.getLogger("comparison")
+
+NAMED = ("G0", "G1", "G2", "Gglobal")
+
+
+def case_name(gait: str) -> str:
+    """The :mod:`ib_solver` case of a named gait (``eel2d`` for G0)."""
+    return "eel2d" if gait == "G0" else f"eel2d-{gait}"
+
+
+def overrides(ib_cfg: dict | None, settings: ResolvedSettings, resolution: int) -> dict:
+    """``run_case`` overrides: the ib_solver section's common+eel ones, then ours."""
+    ib_cfg = ib_cfg or {}
+    common = dict(ib_cfg.get("common", {}) or {})
+    common.update(ib_cfg.get("eel", {}) or {})
+    case = {"resolution": int(resolution), "time.t_end": float(settings.t_end),
+            "output.field_interval": float(settings.field_interval),
+            "output.points_interval": float(settings.field_interval)}
+    case.update(settings.overrides)
+    return {"common": common, "case": case}
+
+
+@contextlib.contextmanager
+def _gait_body(gait: Gait):
+    """Temporarily make :mod:`ib_solver.simulation` build its eel from ``gait``."""
+    import ib_solver.simulation as sim
+
+    original = sim.build_body
+
+    def build(cfg, h):
+        b = cfg["body"]
+        if b["type"] != "eel":
+            return original(cfg, h)
+        from ib_solver.bodies import EelBody
+        from kinematics.curvature_law import CurvatureLaw
+
+        law = CurvatureLaw(gait, L=b["length"], f=b["tail_beat_frequency"], ramp=b["ramp"])
+        return EelBody(law, h, cfg["dim"], [float(x) for x in b["centre"]], profile=b["profile"])
+
+    sim.build_body = build
+    try:
+        yield
+    finally:
+        sim.build_body = original
+
+
+def run_resolved(gait_name: str, gait: Gait, resolution: int, settings: ResolvedSettings,
+                 ib_cfg: dict | None, outdir, gait_results=None, progress: bool = True) -> dict:
+    """Run the 2D eel with ``gait`` at ``resolution``; returns the ib_solver summary."""
+    from ib_solver.simulation import run_case
+
+    over = overrides(ib_cfg, settings, resolution)
+    if gait_name in NAMED:
+        return run_case(case_name(gait_name), over, outdir, gait_results=gait_results,
+                        progress=progress)
+    over["case"]["case"] = f"eel2d-{gait_name}"
+    with _gait_body(gait):
+        return run_case("eel2d", over, outdir, progress=progress)
+
+
+def run_resolved_3d(settings: Resolved3DSettings, ib_cfg: dict | None, outdir,
+                    progress: bool = True) -> dict:
+    """The coarse uniform-grid 3D G0 run (``eel3d``), a smoke check of the 3D path."""
+    from ib_solver.simulation import run_case
+
+    common = dict((ib_cfg or {}).get("common", {}) or {})
+    case = {"resolution": int(settings.resolution), "time.t_end": float(settings.t_end),
+            "output.field_interval": float(settings.t_end),
+            "output.points_interval": float(settings.t_end)}
+    return run_case("eel3d", {"common": common, "case": case}, outdir, progress=progress)
+
+
+def velocity_series(series: dict, L: float, f: float) -> dict:
+    """``t``, ``tf``, ``U = -V_x/(L f)``, ``V = V_y/(L f)`` from a diagnostics series."""
+    t = np.asarray(series["t"], float)
+    Vb = np.asarray(series["b0_V"], float)
+    return {"t": t, "tf": t * f, "U": -Vb[:, 0] / (L * f), "V": Vb[:, 1] / (L * f)}
+
+
+def period_mean(t: np.ndarray, a: np.ndarray, period: float) -> float:
+    """Trapezoidal mean of samples ``a(t)`` over the last period.
+
+    A run shorter than one period (the smoke study) is averaged over its whole
+    length (our choice); NaN with fewer than two samples.
+    """
+    t = np.asarray(t, float)
+    a = np.asarray(a, float)
+    if t.size < 2:
+        return float("nan")
+    period = min(period, t[-1] - t[0])
+    t0 = t[-1] - period
+    m = t >= t0 - 1e-12
+    tt, aa = t[m], a[m]
+    if tt[0] > t0 + 1e-12:  # include the interpolated start of the period
+        j = np.searchsorted(t, t0)
+        w = (t0 - t[j - 1]) / (t[j] - t[j - 1])
+        tt = np.concatenate([[t0], tt])
+        aa = np.concatenate([[(1 - w) * a[j - 1] + w * a[j]], aa])
+    return float(trapezoid(aa, tt) / (tt[-1] - tt[0]))
+
+
+def per_period_means(t: np.ndarray, a: np.ndarray, period: float) -> list[float]:
+    """Trapezoidal means of ``a`` over each full period ``[k T, (k+1) T]``."""
+    t = np.asarray(t, float)
+    out = []
+    for k in range(int(math.floor(t[-1] / period + 1e-9))):
+        m = (t >= k * period - 1e-12) & (t <= (k + 1) * period + 1e-12)
+        if m.sum() > 1:
+            out.append(float(trapezoid(a[m], t[m]) / (t[m][-1] - t[m][0])))
+    return out

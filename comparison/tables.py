@@ -1,0 +1,122 @@
+"""Tables of the comparison: per gait, per resolution, wake, rankings.
+
+Pure functions of already loaded data (no files). Speeds are in units of
+``L f`` and positive head-first (see :mod:`comparison.resolved` and
+:mod:`comparison.reduced`); ``ratio = U_reduced / U_resolved`` with the
+resolved speed of the finest grid.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from kinematics.curvature_law import PARAM_NAMES, Gait
+
+from . import convergence, ranking
+
+FRAME_COLS = {"head": "alpha_head", "com": "alpha_com", "momentum-free": "alpha_momentum_free"}
+
+GAIT_COLUMNS = [
+    "gait", *PARAM_NAMES, "alpha_head", "alpha_com", "alpha_momentum_free",
+    "alpha_chain_run", "U_eq24_reduced", "U_reduced", "V_reduced", "kappa_error",
+    "resolution", "U_resolved", "V_resolved", "speed_resolved", "ratio",
+    "U_resolved_extrapolated", "rel_change", "order", "converged",
+    "rank_alpha", "rank_reduced", "rank_resolved",
+]
+CONV_COLUMNS = ["gait", "resolution", "h", "U_resolved", "V_resolved", "speed_resolved",
+                "U_periods", "steps", "rel_change_to_finer"]
+STUDY_COLUMNS = ["gait", "resolutions", "values", "finest", "rel_change", "order",
+                 "oscillatory", "extrapolated", "gci", "tolerance", "converged"]
+WAKE_COLUMNS = ["gait", "resolution", "time", "enstrophy", "enstrophy_wake", "n_vortices",
+                "gamma_pos", "gamma_neg", "gamma_abs_max", "gamma_abs_mean", "max_abs_vorticity"]
+RANK_COLUMNS = ["score_a", "score_b", "kendall_tau", "same_order", "discordant",
+                "order_a", "order_b"]
+CLAIM_COLUMNS = ["claim", "by_alpha", "by_reduced", "by_resolved"]
+
+
+def alpha_by_gait(alpha_rows: list[dict]) -> dict[str, dict[str, float]]:
+    """``{gait: {frame: alpha}}`` from the kinematics ``alpha_table.csv`` rows."""
+    out: dict[str, dict[str, float]] = {}
+    for r in alpha_rows:
+        out.setdefault(r["gait"], {})[r["frame"]] = float(r["alpha"])
+    return out
+
+
+def gait_rows(gaits: dict[str, Gait], alpha: dict, reduced: dict, resolved: dict,
+              studies: dict, rank_frame: str) -> list[dict]:
+    """One row per gait.
+
+    Parameters
+    ----------
+    gaits : {name: Gait}. alpha : {name: {frame: alpha}} (kinematics).
+    reduced : {name: reduced run dict (:func:`comparison.reduced.run_reduced`)}.
+    resolved : {name: {"U", "V", "speed", "resolution"}} on the finest grid.
+    studies : {name: :func:`comparison.convergence.study` dict}.
+    rank_frame : the frame whose alpha is ranked.
+    """
+    rows = []
+    for name, g in gaits.items():
+        a, rd, rs, st = alpha[name], reduced[name], resolved[name], studies[name]
+        r = {"gait": name, **dict(zip(PARAM_NAMES, g.params, strict=True))}
+        r.update({col: float(a[fr]) for fr, col in FRAME_COLS.items()})
+        r.update(alpha_chain_run=rd["alpha_run"], U_eq24_reduced=rd["U_eq24"],
+                 U_reduced=rd["U_mean"], V_reduced=rd["V_mean"], kappa_error=rd["kappa_error"],
+                 resolution=int(rs["resolution"]), U_resolved=rs["U"], V_resolved=rs["V"],
+                 speed_resolved=rs["speed"],
+                 ratio=rd["U_mean"] / rs["U"] if rs["U"] != 0 else float("nan"),
+                 U_resolved_extrapolated=st["extrapolated"], rel_change=st["rel_change"],
+                 order=st["order"], converged=st["converged"])
+        rows.append(r)
+    for col, key in (("rank_alpha", FRAME_COLS[rank_frame]), ("rank_reduced", "U_reduced"),
+                     ("rank_resolved", "U_resolved")):
+        rk = ranking.ranks([r[key] for r in rows])
+        for r, k in zip(rows, rk, strict=True):
+            r[col] = int(k)
+    return rows
+
+
+def convergence_rows(name: str, runs: list[dict], tolerance: float) -> tuple[list[dict], dict]:
+    """Per-resolution rows and the :func:`convergence.study` of ``U_resolved`` for one gait.
+
+    ``runs`` : dicts with ``resolution``, ``h``, ``U``, ``V``, ``speed``,
+    ``U_periods``, ``steps``, in any order.
+    """
+    runs = sorted(runs, key=lambda r: r["resolution"])
+    rows = []
+    for i, r in enumerate(runs):
+        nxt = runs[i + 1]["U"] if i + 1 < len(runs) else float("nan")
+        rows.append({"gait": name, "resolution": int(r["resolution"]), "h": float(r["h"]),
+                     "U_resolved": r["U"], "V_resolved": r["V"], "speed_resolved": r["speed"],
+                     "U_periods": r["U_periods"], "steps": int(r["steps"]),
+                     "rel_change_to_finer": abs(nxt - r["U"]) / abs(nxt) if nxt else float("nan")})
+    st = convergence.study([r["resolution"] for r in runs], [r["U"] for r in runs], tolerance)
+    st_row = {"gait": name, **st}
+    return rows, st_row
+
+
+def ranking_rows(rows: list[dict], rank_frame: str = "head") -> tuple[list[dict], list[dict]]:
+    """Kendall tau between each alpha frame / model and the speeds; explicit claims
+    (``by_alpha`` uses the alpha of ``rank_frame``)."""
+    names = [r["gait"] for r in rows]
+    scores = {**{c: [r[c] for r in rows] for c in FRAME_COLS.values()},
+              "alpha_chain_run": [r["alpha_chain_run"] for r in rows],
+              "U_reduced": [r["U_reduced"] for r in rows],
+              "U_resolved": [r["U_resolved"] for r in rows]}
+    pairs = [(a, "U_resolved") for a in (*FRAME_COLS.values(), "alpha_chain_run", "U_reduced")]
+    pairs += [(a, "U_reduced") for a in FRAME_COLS.values()]
+    out = []
+    for a, b in pairs:
+        va, vb = np.asarray(scores[a], float), np.asarray(scores[b], float)
+        disc = ranking.discordant_pairs(names, va, vb)
+        out.append({"score_a": a, "score_b": b, "kendall_tau": ranking.kendall_tau(va, vb),
+                    "same_order": not disc, "discordant": [f"{x}/{y}" for x, y in disc],
+                    "order_a": [names[i] for i in np.argsort(-va, kind="stable")],
+                    "order_b": [names[i] for i in np.argsort(-vb, kind="stable")]})
+    claims = []
+    for first, second in (("Gglobal", "G2"), ("G2", "G1"), ("G1", "G0"), ("G2", "G0")):
+        claims.append({
+            "claim": f"{first} > {second}",
+            "by_alpha": ranking.beats(names, scores[FRAME_COLS[rank_frame]], first, second),
+            "by_reduced": ranking.beats(names, scores["U_reduced"], first, second),
+            "by_resolved": ranking.beats(names, scores["U_resolved"], first, second)})
+    return out, claims

@@ -1,0 +1,84 @@
+"""Config validation, the matched chain body, period means and the per-gait table."""
+
+import math
+
+import numpy as np
+import pytest
+
+from comparison import reduced, resolved, tables
+from comparison.config import ComparisonConfig
+from kinematics.body import ibamr_eel_halfwidth
+from kinematics.curvature_law import GAITS
+from kinematics.validation import ParameterError
+
+
+def test_config_rejects_unknown_keys_and_bad_values_by_name():
+    with pytest.raises(ParameterError, match="resolutionz"):
+        ComparisonConfig.from_dict({"resolved": {"resolutionz": [8]}})
+    with pytest.raises(ParameterError, match="resolutions"):
+        ComparisonConfig.from_dict({"resolved": {"resolutions": [64, 32]}})
+    with pytest.raises(ParameterError, match="field_interval"):
+        ComparisonConfig.from_dict({"resolved": {"snapshot_time": 5.0, "field_interval": 0.3}})
+    with pytest.raises(ParameterError, match="comparison.gaits"):
+        ComparisonConfig.from_dict({"gaits": ["G9"]}).gait_names({})
+    cc = ComparisonConfig.from_dict({"gaits": ["G0", "Gx"]})
+    assert cc.gait_names({"extra_gaits": {"Gx": [1, 1, 1, 1, 1.5]}}) == ["G0", "Gx"]
+
+
+def test_eel_chain_matches_the_eel_mass_fluid_and_stiffness():
+    st = ComparisonConfig().reduced
+    p = reduced.eel_chain(st)
+    rho, mu = reduced.eel_fluid()
+    assert (p.rho_f, p.mu, p.L, p.f, p.drag) == (1.0, pytest.approx(0.785 / 5609), 1.0, 1.0,
+                                                   "taylor")
+    s = (np.arange(p.N) + 0.5) / p.N
+    a = np.maximum(ibamr_eel_halfwidth(s, 1.0), st.min_radius)
+    np.testing.assert_allclose(p.a, a)
+    # total mass = the 2D eel's (per unit span), rho * sum(2 a h)
+    assert p.m.sum() == pytest.approx(rho * np.sum(2 * a) * p.h, rel=1e-12)
+    np.testing.assert_allclose(p.EJ, st.EJ, rtol=1e-12)
+
+
+def test_period_mean_of_sampled_periodic_signals():
+    t = np.linspace(0.0, 3.0, 3001)
+    assert resolved.period_mean(t, np.sin(2 * np.pi * t) + 0.3, 1.0) == pytest.approx(0.3,
+                                                                                      abs=1e-6)
+    # a start between samples is interpolated: mean of t over [2.05, 3.05]
+    t2 = np.linspace(0.0, 3.05, 62)
+    assert resolved.period_mean(t2, t2, 1.0) == pytest.approx(2.55, rel=1e-12)
+    assert resolved.per_period_means(t, 2 * t, 1.0) == pytest.approx([1.0, 3.0, 5.0])
+    # shorter than a period: the whole run
+    assert resolved.period_mean(t[:11], t[:11], 1.0) == pytest.approx(0.005)
+
+
+def test_velocity_series_is_head_first_positive():
+    s = {"t": np.array([0.0, 1.0]), "b0_V": np.array([[-0.2, 0.1], [-0.4, -0.1]])}
+    v = resolved.velocity_series(s, L=2.0, f=0.5)
+    np.testing.assert_allclose(v["U"], [0.2, 0.4])
+    np.testing.assert_allclose(v["V"], [0.1, -0.1])
+    np.testing.assert_allclose(v["tf"], [0.0, 0.5])
+
+
+def test_gait_rows_ratio_and_ranks():
+    gaits = {"G0": GAITS["G0"], "G1": GAITS["G1"]}
+    alpha = {"G0": {"head": 0.1, "com": 0.2, "momentum-free": 0.3},
+             "G1": {"head": 0.2, "com": 0.1, "momentum-free": 0.4}}
+    red = {g: {"alpha_run": 0.1, "U_eq24": 0.05, "U_mean": u, "V_mean": 0.0,
+               "kappa_error": 0.01} for g, u in (("G0", 0.1), ("G1", 0.3))}
+    res = {g: {"U": u, "V": 0.0, "speed": u, "resolution": 64} for g, u in (("G0", 0.4),
+                                                                            ("G1", 0.2))}
+    st = {g: {"extrapolated": math.nan, "rel_change": 0.01, "order": 2.0, "converged": True}
+          for g in gaits}
+    rows = tables.gait_rows(gaits, alpha, red, res, st, "com")
+    assert [r["ratio"] for r in rows] == pytest.approx([0.25, 1.5])
+    assert [r["rank_alpha"] for r in rows] == [1, 2]  # com frame
+    assert [r["rank_reduced"] for r in rows] == [2, 1]
+    assert [r["rank_resolved"] for r in rows] == [1, 2]
+    rk, claims = tables.ranking_rows(rows, "com")
+    by = {(r["score_a"], r["score_b"]): r for r in rk}
+    assert by[("alpha_com", "U_resolved")]["kendall_tau"] == pytest.approx(1.0)
+    assert by[("alpha_head", "U_resolved")]["kendall_tau"] == pytest.approx(-1.0)
+    assert by[("alpha_head", "U_resolved")]["discordant"] == ["G0/G1"]
+    c = {r["claim"]: r for r in claims}
+    assert c["G1 > G0"]["by_alpha"] is False and c["G1 > G0"]["by_reduced"] is True
+    assert c["Gglobal > G2"]["by_resolved"] is None

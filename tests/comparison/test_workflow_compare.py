@@ -1,0 +1,129 @@
+"""The smoke study's comparison end to end through Snakemake, and the contents of its tables."""
+
+import csv
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+import yaml
+
+REPO = Path(__file__).resolve().parents[2]
+SNAKEMAKE = shutil.which("snakemake") or f"{sys.executable} -m snakemake"
+
+
+@pytest.fixture(scope="module")
+def smoke(tmp_path_factory):
+    d = tmp_path_factory.mktemp("cmp_smoke")
+    env = dict(os.environ)
+    env.setdefault("MPLBACKEND", "Agg")
+    cmd = SNAKEMAKE.split() + ["-s", str(REPO / "Snakefile"), "-d", str(d), "--cores", "2",
+                               "compare", "fig10", "fig11", "--configfile",
+                               str(REPO / "config" / "smoke.yaml")]
+    res = subprocess.run(cmd, cwd=d, env=env, capture_output=True, text=True, timeout=900)
+    assert res.returncode == 0, res.stderr[-4000:]
+    cfg = yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())
+    return d / cfg["results_dir"], cfg
+
+
+def _rows(path):
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def _gaits(cfg):
+    from comparison.config import ComparisonConfig
+
+    return ComparisonConfig.from_dict(cfg["comparison"]).gait_names(cfg["kinematics"])
+
+
+def test_per_gait_table(smoke):
+    from comparison.tables import GAIT_COLUMNS
+    from kinematics.alpha import AlphaSettings, alpha_all_frames
+    from kinematics.config import KinematicsConfig
+    from kinematics.curvature_law import PARAM_NAMES, CurvatureLaw
+
+    out, cfg = smoke
+    rows = _rows(out / "comparison" / "comparison.csv")
+    assert list(rows[0].keys()) == GAIT_COLUMNS
+    names = _gaits(cfg)
+    assert [r["gait"] for r in rows] == names
+    n = len(rows)
+    for col in ("alpha_head", "alpha_com", "alpha_momentum_free", "alpha_chain_run",
+                "U_eq24_reduced", "U_reduced", "V_reduced", "kappa_error", "U_resolved",
+                "V_resolved", "speed_resolved", "ratio", "rel_change"):
+        vals = [float(r[col]) for r in rows]
+        assert all(math.isfinite(v) for v in vals), col
+    for r in rows:
+        assert float(r["ratio"]) == pytest.approx(float(r["U_reduced"]) / float(r["U_resolved"]),
+                                                  rel=1e-12)
+        assert int(r["resolution"]) == max(cfg["comparison"]["resolved"]["resolutions"])
+    for col in ("rank_alpha", "rank_reduced", "rank_resolved"):
+        assert sorted(int(r[col]) for r in rows) == list(range(1, n + 1)), col
+    # the rank columns rank the values they name
+    a = np.array([float(r["alpha_head"]) for r in rows])
+    assert [int(r["rank_alpha"]) for r in rows] == list(np.argsort(np.argsort(-a)) + 1)
+    u = np.array([float(r["U_resolved"]) for r in rows])
+    assert [int(r["rank_resolved"]) for r in rows] == list(np.argsort(np.argsort(-u)) + 1)
+    # alpha equals the kinematics package's alpha of the same gaits and settings
+    kc = KinematicsConfig.from_dict(cfg["kinematics"])
+    gaits = kc.gaits_from(out / "kinematics" / "optimise.json")
+    st = AlphaSettings(n_s=kc.table.n_s, n_t=kc.table.n_t, n_contact=kc.table.n_s,
+                       mass=kc.optimise.alpha.mass)
+    for r in rows:
+        g = gaits[r["gait"]]
+        assert [float(r[p]) for p in PARAM_NAMES] == pytest.approx(list(g.params), rel=1e-12)
+        ref = alpha_all_frames(CurvatureLaw(g, kc.optimise.L, kc.optimise.f, kc.optimise.ramp), st)
+        assert float(r["alpha_head"]) == pytest.approx(ref["head"], rel=1e-10)
+        assert float(r["alpha_com"]) == pytest.approx(ref["com"], rel=1e-10)
+        assert float(r["alpha_momentum_free"]) == pytest.approx(ref["momentum-free"], rel=1e-10)
+
+
+def test_hdf5_matches_csv_and_other_tables(smoke):
+    out, cfg = smoke
+    names = _gaits(cfg)
+    res = cfg["comparison"]["resolved"]["resolutions"]
+    rows = _rows(out / "comparison" / "comparison.csv")
+    with h5py.File(out / "comparison" / "comparison.h5", "r") as f:
+        g = f["gaits"]
+        assert [x.decode() if isinstance(x, bytes) else x for x in g["gait"][()]] == names
+        for col in ("U_reduced", "U_resolved", "ratio", "alpha_head"):
+            np.testing.assert_allclose(g[col][()], [float(r[col]) for r in rows], rtol=1e-15)
+        assert set(f) >= {"convergence", "study", "wake", "ranking", "claims", "resolved_3d"}
+    conv = _rows(out / "comparison" / "convergence.csv")
+    assert [(r["gait"], int(r["resolution"])) for r in conv] == [(g, r) for g in names
+                                                                  for r in res]
+    fin = {r["gait"]: float(r["U_resolved"]) for r in conv
+           if int(r["resolution"]) == max(res)}
+    assert fin == {r["gait"]: pytest.approx(float(r["U_resolved"])) for r in rows}
+    wake = _rows(out / "comparison" / "wake.csv")
+    assert [r["gait"] for r in wake] == names
+    assert all(float(r["enstrophy"]) > 0 and float(r["enstrophy_wake"]) <= float(r["enstrophy"])
+               for r in wake)
+    rk = _rows(out / "comparison" / "ranking.csv")
+    for r in rk:
+        t = float(r["kendall_tau"])
+        assert -1.0 <= t <= 1.0
+        assert (r["same_order"] == "True") == (json.loads(r["discordant"]) == [])
+        assert sorted(json.loads(r["order_a"])) == sorted(names)
+    claims = {r["claim"]: r for r in _rows(out / "comparison" / "claims.csv")}
+    a = {r["gait"]: float(r["alpha_head"]) for r in rows}
+    assert claims["Gglobal > G2"]["by_alpha"] == str(a["Gglobal"] > a["G2"])
+    j = json.loads((out / "comparison" / "comparison.json").read_text())
+    assert len(j["resolved_3d"]) == 1 and j["resolved_3d"][0]["finite"]
+    assert j["resolved_3d"][0]["grid"][2] > 1  # a real 3D grid
+
+
+def test_figures_exist_and_are_images(smoke):
+    out, _ = smoke
+    for name in ("fig10.png", "fig11.png", "convergence.png"):
+        p = out / "comparison" / name
+        assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    with h5py.File(out / "comparison" / "fig10.h5", "r") as f:
+        assert any(k.startswith("resolved_") for k in f) and any(k.startswith("reduced_") for k in f)
