@@ -301,6 +301,7 @@ def _sweep_data(sw: sweeps.SweepResult, unit: str) -> dict[str, Any]:
     return {"values": sw.values, "U_over_Uw": sw.U_over_Uw, "alpha": sw.alpha,
             "alpha_hat": sw.alpha_hat, "shapes": sw.shapes, "wall_s": sw.wall_s,
             "periods_run": sw.periods_run, "last_change": sw.last_change,
+            "settled": sw.settled.astype(np.int8),
             "name": sw.name, "meta": {k: v for k, v in sw.meta.items() if k != "actuation"},
             "units": {"values": unit, "U_over_Uw": "1", "alpha": "m/s", "alpha_hat": "1",
                       "shapes": "m", "wall_s": "s"}}
@@ -316,7 +317,11 @@ def fig9(cfg=None):
                                 workers=c["workers"], max_periods=c["max_periods"], tol=c["tol"])
     fpk, upk = sw.peak
     summary = {"peak_f_hz": fpk, "peak_U_over_Uw": upk, "total_wall_s": float(sw.wall_s.sum()),
-               "max_periods_run": float(sw.periods_run.max())}
+               "max_periods_run": float(sw.periods_run.max()),
+               "unsettled_f_hz": sw.values[~sw.settled].tolist()}
+    if not np.all(sw.settled):
+        log.warning("fig9: speed not settled within max_periods at f = %s Hz",
+                    sw.values[~sw.settled].tolist())
     log.info("fig9: %s", summary)
     plt = _plt()
     fig, ax = plt.subplots(figsize=(6, 4.2))
@@ -371,7 +376,9 @@ def fig12(cfg=None):
                "a_U_over_Uw_at_Emax": float(sa.U_over_Uw[-1]),
                "b_peak_E": sb.peak[0], "b_peak_U_over_Uw": sb.peak[1],
                "b_U_over_Uw_at_Emax": float(sb.U_over_Uw[-1]),
-               "total_wall_s": float(sa.wall_s.sum() + sb.wall_s.sum())}
+               "total_wall_s": float(sa.wall_s.sum() + sb.wall_s.sum()),
+               "unsettled_E_a": sa.values[~sa.settled].tolist(),
+               "unsettled_E_b": sb.values[~sb.settled].tolist()}
     log.info("fig12: %s", summary)
     plt = _plt()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))

@@ -170,6 +170,12 @@ class SweepResult:
     meta: dict = field(default_factory=dict)
 
     @property
+    def settled(self) -> np.ndarray:
+        """(n,) bool: the last per-period change met the tolerance of the sweep."""
+        tol = self.meta.get("tol", 1e-3)
+        return self.last_change <= tol * np.maximum(np.abs(self.U_over_Uw), 1e-3)
+
+    @property
     def i_peak(self) -> int:
         """Index of the largest U/(L f)."""
         return int(np.argmax(self.U_over_Uw))
