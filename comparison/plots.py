@@ -49,7 +49,8 @@ def fig11(snapshots: dict, f: float, vmax: float = 10.0, level: float = 4.0):
     """``snapshots``: {gait: {"data" (nx, ny), "origin", "spacing", "time", "points"}}."""
     plt = _plt()
     n = len(snapshots)
-    fig, axes = plt.subplots(n, 1, figsize=(8, 2.3 * n + 0.6), squeeze=False)
+    fig, axes = plt.subplots(n, 1, figsize=(9, 2.4 * n + 0.6), squeeze=False,
+                             layout="constrained")
     im = None
     for ax, (g, s) in zip(axes[:, 0], snapshots.items(), strict=True):
         w = np.asarray(s["data"], float) / f
@@ -68,7 +69,7 @@ def fig11(snapshots: dict, f: float, vmax: float = 10.0, level: float = 4.0):
         ax.set_ylabel("y / L")
     axes[-1, 0].set_xlabel("x / L")
     if im is not None:
-        fig.colorbar(im, ax=axes[:, 0].tolist(), shrink=0.8, label="omega / f")
+        fig.colorbar(im, ax=axes[:, 0].tolist(), shrink=0.9, label="omega / f")
     return fig
 
 

@@ -142,3 +142,19 @@ def per_period_means(t: np.ndarray, a: np.ndarray, period: float) -> list[float]
         if m.sum() > 1:
             out.append(float(trapezoid(a[m], t[m]) / (t[m][-1] - t[m][0])))
     return out
+
+
+def estimate_resources(resolution: int, t_end: float, cfl: float = 0.3, dim: int = 2,
+                       margin: float = 3.0) -> dict:
+    """Rough cluster request of one eel run: ``{"runtime": min, "mem_mb": MB}``.
+
+    From the measured cost on this project's 2-core machine (about 1.4e-7 s per
+    cell and step for the 2D eel at 1024 x 512 cells, ~0.07 s per step) with
+    ``steps ~ 1.3 t_end resolution 0.3 / cfl`` (the body's CFL limit at
+    speeds ~1 m/s); the domain is 8L x 4L (x L in 3D).
+    """
+    cells = 32.0 * resolution**2 * (resolution if dim == 3 else 1)
+    steps = 1.3 * t_end * resolution * 0.3 / cfl
+    runtime_min = margin * 1.4e-7 * cells * steps / 60.0
+    mem_mb = 1000.0 + margin * cells * 8 * 40 / 1e6  # ~40 arrays of doubles per cell
+    return {"runtime": int(max(10, math.ceil(runtime_min))), "mem_mb": int(math.ceil(mem_mb))}

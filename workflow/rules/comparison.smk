@@ -21,6 +21,13 @@ wildcard_constraints:
     res=r"\d+",
 
 
+def _cmp_res_est(res):
+    from comparison.resolved import estimate_resources
+
+    cfl = float(_CMP.resolved.overrides.get("fluid.cfl", 0.3))
+    return estimate_resources(res, _CMP.resolved.t_end, cfl)
+
+
 def _cmp_dir(gait, res):
     return f"{CMP}/eel/{gait}/n{res}"
 
@@ -54,6 +61,10 @@ rule cmp_resolved:
         kin=lambda wc: config["kinematics"],
         ib=lambda wc: config.get("ib_solver") or {},
         outdir=lambda wc: _cmp_dir(wc.gait, wc.res),
+    resources:
+        # cluster requests (profiles/slurm); ignored by local runs
+        runtime=lambda wc: _cmp_res_est(int(wc.res))["runtime"],
+        mem_mb=lambda wc: _cmp_res_est(int(wc.res))["mem_mb"],
     log:
         log_path("cmp_resolved_{gait}_n{res}"),
     benchmark:
@@ -181,7 +192,9 @@ _REPORT_SOURCES = {
        for g in _kin_report_gaits()},
     "kinematics_alpha_table.csv": f"{RESULTS}/kinematics/alpha_table.csv",
     **{f"reduced_model_{n}.png": f"{RESULTS}/reduced_model/{n}.png"
-       for n in ("fig4", "fig5", "fig6", "fig7", "fig8", "fig9", "fig12")},
+       for n in ("fig2", "fig3", "table3", "fig4", "fig5", "fig6", "fig7", "fig8", "fig9",
+                 "fig12")},
+    "reduced_model_table3.csv": f"{RESULTS}/reduced_model/table3.csv",
     "ib_solver_validation.csv": f"{RESULTS}/ib_solver/validation.csv",
 }
 _REPORT_CAPTIONS = {
