@@ -78,11 +78,16 @@ def resolved_scalars(run_dir, L: float, f: float) -> dict:
             "series": vs}
 
 
-def snapshot(run_dir, time: float) -> dict:
-    """Vorticity frame and body points of a resolved run at ``time``."""
+def snapshot(run_dir, time: float, tol: float = 1e-6) -> dict:
+    """Vorticity frame and body points of a resolved run at ``time``.
+
+    The solver writes a frame at the first step at or after each multiple of
+    the field interval, so the frame's time (returned as ``time``) may exceed
+    the requested one by up to a time step; ``tol`` (s) bounds the difference.
+    """
     run_dir = Path(run_dir)
-    fr = io.read_field_frame(run_dir / "fields.vtkhdf", "vorticity", time)
-    fr["points"] = io.read_points_frame(run_dir / "points.vtkhdf", time)
+    fr = io.read_field_frame(run_dir / "fields.vtkhdf", "vorticity", time, tol)
+    fr["points"] = io.read_points_frame(run_dir / "points.vtkhdf", fr["time"], 1e-9)
     return fr
 
 
@@ -116,7 +121,8 @@ def compare_target(cfg: dict, alpha_csv, results_json, reduced_h5: dict, resolve
         studies[n] = st
         fin = max(runs, key=lambda r: r["resolution"])
         finest[n] = fin
-        snap = snapshot(resolved_dirs[n][fin["resolution"]], cc.resolved.snapshot_time)
+        snap = snapshot(resolved_dirs[n][fin["resolution"]], cc.resolved.snapshot_time,
+                        0.1 * cc.resolved.field_interval)
         h = snap["spacing"]
         excl = wake.body_mask(snap["data"].shape, snap["origin"], h, snap["points"],
                               ws.exclusion * L)
@@ -188,7 +194,8 @@ def fig11_target(cfg: dict, resolved_dirs: dict, png, pdf) -> None:
     cc = ComparisonConfig.from_dict(cfg.get("comparison"))
     _, _, f = _kin(cfg["kinematics"])
     names = cc.gait_names(cfg["kinematics"])
-    snaps = {n: snapshot(resolved_dirs[n], cc.resolved.snapshot_time) for n in names}
+    tol = 0.1 * cc.resolved.field_interval
+    snaps = {n: snapshot(resolved_dirs[n], cc.resolved.snapshot_time, tol) for n in names}
     from .plots import fig11
 
     fig = fig11(snaps, f, level=cc.wake.threshold)

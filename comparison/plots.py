@@ -49,7 +49,7 @@ def fig11(snapshots: dict, f: float, vmax: float = 10.0, level: float = 4.0):
     """``snapshots``: {gait: {"data" (nx, ny), "origin", "spacing", "time", "points"}}."""
     plt = _plt()
     n = len(snapshots)
-    fig, axes = plt.subplots(n, 1, figsize=(9, 2.4 * n + 0.6), squeeze=False,
+    fig, axes = plt.subplots(n, 1, figsize=(7.5, 2.5 * n + 0.6), squeeze=False,
                              layout="constrained")
     im = None
     for ax, (g, s) in zip(axes[:, 0], snapshots.items(), strict=True):
