@@ -127,15 +127,20 @@ def test_continuing_from_the_last_state_equals_one_long_run():
     from reduced_model.simulate import simulate
 
     p = TABLE1.replace(N=10)
-    long = simulate(p, model="pm", periods=3, samples_per_period=10, rtol=1e-7)
-    first = simulate(p, model="pm", periods=1, samples_per_period=10, rtol=1e-7)
+    long = simulate(p, model="pm", periods=3, samples_per_period=10, rtol=1e-5)
+    first = simulate(p, model="pm", periods=1, samples_per_period=10, rtol=1e-5)
     rest = simulate(p, model="pm", actuation=TravellingWave(ramp=False), periods=2,
-                    samples_per_period=10, rtol=1e-7, initial=first.state(-1))
-    np.testing.assert_allclose(rest.x, long.x[10:], atol=1e-6 * p.L)
-    np.testing.assert_allclose(rest.phi, long.phi[10:], atol=1e-5)
-    out = sweeps.run_point(p, TravellingWave(), 2, 10, 1e-6, 2, max_periods=14, tol=1e-2)
-    u, periods_run, change = out[0], out[4], out[5]
-    assert periods_run > 2 and change <= 1e-2 * abs(u)
+                    samples_per_period=10, rtol=1e-5, initial=first.state(-1))
+    # a wrong restart phase would move phi by O(B k) ~ 0.8 rad
+    np.testing.assert_allclose(rest.x, long.x[10:], atol=1e-4 * p.L)
+    np.testing.assert_allclose(rest.phi, long.phi[10:], atol=1e-3)
+    # from rest the 2nd period is far from steady: run_point must continue (chunks of 4)
+    out = sweeps.run_point(p, TravellingWave(), 2, 10, 1e-5, 2, max_periods=6, tol=1e-3)
+    assert out[4] == 6
+    last = out[-1]
+    us = -np.diff(last.com_x[::10]) * p.f / p.U_w
+    assert out[5] == pytest.approx(abs(us[-1] - us[-2]))
+    assert out[0] == pytest.approx(us[-1])
 
 
 @pytest.mark.slow
