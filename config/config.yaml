@@ -52,7 +52,7 @@ reduced_model:
   fig6: {preset: table1, N: 40, lighthill_length: body, A_f: 0.1, f: 0.15915494309189535, wavelength_over_L: 0.5, periods: 10, samples_per_period: 64, rtol: 1.0e-6, n_snapshots: 8}
   fig7: {preset: table2, N: 40, n_shapes: 3, n_weights: 15}
   fig8: {preset: table1, N: 40, periods: 6, samples_per_period: 50, rtol: 1.0e-6, n_modes: 8}
-  fig9: {preset: table1, N: 40, B: 0.025, freqs: [1, 2, 4, 6, 8, 10, 12, 15, 20, 25, 30, 35, 40, 50, 60], periods: 6, max_periods: 90, tol: 1.0e-3, samples_per_period: 50, rtol: 1.0e-6, workers: 1, n_insets: 4}
+  fig9: {preset: table1, N: 40, B: 0.025, freqs: [1, 2, 4, 6, 8, 10, 12, 15, 20, 25, 30, 35, 40, 50, 60], periods: 6, max_periods: 40, tol: 1.0e-3, samples_per_period: 50, rtol: 1.0e-6, workers: 1, n_insets: 4}
   fig12: {preset: table1, N: 40, B: 0.025, E_min: 1000.0, E_max: 1.0e+7, n_E: 11, periods: 6, max_periods: 30, tol: 1.0e-3, samples_per_period: 50, rtol: 1.0e-6, workers: 1, n_harmonics: 5}
 ib_solver:
   # Overrides (nested keys of ib_solver.config, or dotted names) applied on top of
