@@ -83,11 +83,13 @@ def steady_speed_from(params, t, ys):
     return (xc[-1] - xc[0]) * params.f
 
 
-def bench_body(name, params, periods, rtol, max_baseline):
+def bench_body(name, params, periods, rtol, max_baseline, ref_rtol=1e-8):
     act = TravellingWave()
     spp = 50
     # reference and candidate
-    ref = simulate(params, "pm", act, periods=periods, samples_per_period=spp, rtol=1e-9)
+    t0 = time.perf_counter()
+    ref = simulate(params, "pm", act, periods=periods, samples_per_period=spp, rtol=ref_rtol)
+    print(f"[{name}] reference (rtol {ref_rtol:g}) {time.perf_counter() - t0:.1f} s", file=sys.stderr)
     U_ref = ref.steady_speed()
     simulate(params.replace(N=4), "pm", act, periods=0.1, samples_per_period=spp, rtol=rtol)  # JIT warm
     t0 = time.perf_counter()
@@ -109,6 +111,7 @@ def bench_body(name, params, periods, rtol, max_baseline):
     sol = solve_ivp(rhs, (0.0, frac * T), y0, method="RK45", rtol=rtol, atol=atol)
     t_probe = time.perf_counter() - t0
     est_full = t_probe / frac
+    print(f"[{name}] RK45 probe: {100 * frac:g}% of the run in {t_probe:.1f} s", file=sys.stderr)
     if est_full <= max_baseline:
         t_eval = np.linspace(T - 1.0 / params.f, T, spp + 1)
         t0 = time.perf_counter()
@@ -126,8 +129,23 @@ def bench_body(name, params, periods, rtol, max_baseline):
         err_base = None
         extrapolated = True
         nfev_base = int(sol.nfev / base_frac)
+    # matched accuracy: the candidate at the loosest rtol whose steady speed is still within
+    # 1e-4 of the reference (RK45 is stability-limited: its cost hardly depends on rtol)
+    matched = None
+    for loose in (1e-3, 1e-4, 1e-5):
+        if loose <= rtol:
+            break
+        t0 = time.perf_counter()
+        rl = simulate(params, "pm", act, periods=periods, samples_per_period=spp, rtol=loose)
+        tl = time.perf_counter() - t0
+        el = abs(rl.steady_speed() - U_ref) / abs(U_ref)
+        if el <= 1e-4:
+            matched = {"rtol": loose, "candidate_s": tl, "candidate_rel_err": el,
+                       "speedup_vs_baseline_at_rtol": t_base / tl}
+            break
     return {
         "body": name,
+        "matched_accuracy": matched,
         "N": params.N,
         "periods": periods,
         "rtol": rtol,
@@ -189,6 +207,8 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true", help="shorter runs, N up to 160")
     ap.add_argument("--periods", type=float, default=3.0)
     ap.add_argument("--rtol", type=float, default=1e-6)
+    ap.add_argument("--ref-rtol", type=float, default=1e-8, help="rtol of the reference run")
+    ap.add_argument("--bodies", default="table1,table2", help="comma-separated bodies to time")
     ap.add_argument("--max-baseline", type=float, default=120.0,
                     help="longest baseline run (s) before extrapolating from a fraction")
     ap.add_argument("--sections", default="bodies,scaling,frequency",
@@ -208,7 +228,10 @@ def main(argv=None):
     for name, body in (("table1", TABLE1), ("table2", TABLE2)):
         if "bodies" not in sections:
             break
-        row = bench_body(name, body.replace(N=40), periods, args.rtol, args.max_baseline)
+        if name not in args.bodies.split(","):
+            continue
+        row = bench_body(name, body.replace(N=40), periods, args.rtol, args.max_baseline,
+                         args.ref_rtol)
         out["bodies"].append(row)
         if not args.json:
             print(f"{name}: candidate {row['candidate_s']:.2f} s (rel err {row['candidate_rel_err']:.1e}), "
@@ -216,6 +239,12 @@ def main(argv=None):
                   f"{' (extrapolated from %.0f%% of the run)' % (100 * row['baseline_fraction_run']) if row['baseline_extrapolated'] else ''}"
                   f" (rel err {row['baseline_rel_err'] if row['baseline_rel_err'] is None else format(row['baseline_rel_err'], '.1e')}),"
                   f" ratio {row['speedup']:.1f}x", file=sys.stderr if args.json else sys.stdout)
+            m = row["matched_accuracy"]
+            if m:
+                print(f"  matched accuracy (1e-4): candidate at rtol {m['rtol']:g}: {m['candidate_s']:.2f} s "
+                      f"(rel err {m['candidate_rel_err']:.1e}), ratio {m['speedup_vs_baseline_at_rtol']:.1f}x "
+                      f"against the rtol {args.rtol:g} baseline",
+                      file=sys.stderr if args.json else sys.stdout)
     if "scaling" not in sections:
         if args.json:
             print(json.dumps(out))

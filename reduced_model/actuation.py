@@ -41,8 +41,19 @@ from .params import ChainParams
 
 def smooth_ramp(tau: float | np.ndarray) -> float | np.ndarray:
     """C2 ramp 6 tau^5 - 15 tau^4 + 10 tau^3 on [0, 1], 0 before, 1 after."""
+    if np.ndim(tau) == 0:  # scalar fast path (called at every right-hand side evaluation)
+        x = min(max(float(tau), 0.0), 1.0)
+        return x**3 * (10.0 - 15.0 * x + 6.0 * x * x)
     x = np.clip(tau, 0.0, 1.0)
     return x**3 * (10.0 - 15.0 * x + 6.0 * x**2)
+
+
+@lru_cache(maxsize=32)
+def _wave_trig(N: int, L: float) -> tuple[np.ndarray, np.ndarray]:
+    """cos(k s_j), sin(k s_j) at the joints, k = 2 pi / L."""
+    s = (L / N) * np.arange(1, N)
+    k = 2.0 * np.pi / L
+    return np.cos(k * s), np.sin(k * s)
 
 
 def joint_arclength(params: ChainParams) -> np.ndarray:
@@ -79,6 +90,12 @@ class TravellingWave:
 
     def kappa_steady(self, params: ChainParams, t: float) -> np.ndarray:
         """(N-1,) joint curvatures without the ramp (1/m)."""
+        if not self.exact:
+            # y0'' = -B k^2 cos(k s - w t), expanded so that only two scalars depend on t
+            c, s = _wave_trig(params.N, params.L)
+            k = 2.0 * np.pi / params.L
+            wt = 2.0 * np.pi * params.f * t
+            return (-self.amplitude(params) * k * k) * (c * np.cos(wt) + s * np.sin(wt))
         return np.asarray(
             _travelling_wave_curvature(joint_arclength(params), t, self.amplitude(params),
                                        params.L, params.f, exact=self.exact),

@@ -266,6 +266,14 @@ class ChainODE:
         self._indices = cols
         self._indptr = np.concatenate([[0], np.cumsum(np.bincount(rows, minlength=6 * n))])
         self.sparsity = sp.csr_matrix((np.ones(rows.size), cols, self._indptr), shape=(6 * n, 6 * n))
+        # the Jacobian is returned in CSC form (what Radau's sparse LU works on, so it is not
+        # converted again): _perm maps the CSR-ordered block values to CSC order
+        order = sp.csr_matrix((np.arange(1, rows.size + 1, dtype=float), cols, self._indptr),
+                              shape=(6 * n, 6 * n)).tocsc()
+        order.sort_indices()
+        self._perm = (order.data - 1).astype(np.int64)
+        self._J = order.copy()
+        self._J.data[:] = 0.0
 
     def flow_terms(self, state, t):
         if self.flow is None:
@@ -286,8 +294,10 @@ class ChainODE:
         jb = kern.chain_jac(state, self.code, self.law, self.m, self.I, self.EJ, self.delta,
                             self.params.K, self.params.h, self.p0, self.p1, kap, Va, tf, dV, dtf,
                             self._jb)
-        data = jb.reshape(-1)[self._mask]
-        return sp.csr_matrix((data, self._indices, self._indptr), shape=(6 * self.n, 6 * self.n))
+        # one CSC matrix whose values are overwritten: Radau replaces its Jacobian by the
+        # returned one at every call, so the previous values are never needed again
+        self._J.data[:] = jb.reshape(-1)[self._mask][self._perm]
+        return self._J
 
 
 class ConstrainedODE:
