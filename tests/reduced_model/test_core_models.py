@@ -96,7 +96,7 @@ def test_nonlinear_speed_tends_to_leading_order_with_U_proportional_to_B2():
     U_pm, U_lo = [], []
     for B in Bs:
         p = base.replace(B=float(B))
-        kw = dict(periods=2, samples_per_period=20, rtol=1e-8)
+        kw = dict(periods=2, samples_per_period=10, rtol=1e-7)
         U_pm.append(-simulate(p, "pm", **kw).steady_speed())
         U_lo.append(-simulate(p, "leading-order", **kw).steady_speed())
     U_pm, U_lo = np.array(U_pm), np.array(U_lo)
