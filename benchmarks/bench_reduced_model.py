@@ -23,15 +23,26 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 
-import numpy as np
-from scipy.integrate import solve_ivp
+# one BLAS thread for baseline and candidate alike, set before NumPy loads: SciPy's
+# integrators do many tiny BLAS products that a threaded OpenBLAS slows down on 2 busy cores
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-from reduced_model.actuation import TravellingWave
-from reduced_model.params import TABLE1, TABLE2
-from reduced_model.simulate import ChainODE, _atol, drag_coefficients, simulate, straight_state
+import numpy as np  # noqa: E402
+from scipy.integrate import solve_ivp  # noqa: E402
+
+from reduced_model.actuation import TravellingWave  # noqa: E402
+from reduced_model.params import TABLE1, TABLE2  # noqa: E402
+from reduced_model.simulate import (  # noqa: E402
+    ChainODE,
+    _atol,
+    drag_coefficients,
+    simulate,
+    straight_state,
+)
 
 
 def numpy_rhs_factory(params, actuation):

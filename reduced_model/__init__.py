@@ -15,3 +15,13 @@ io          the package's only file writer/reader (HDF5, VTKHDF, CSV, figures, Y
 cli         ``python -m reduced_model run|modes|power``.
 modal, passive, sweeps   analyses (Eqs. 25-54, Figs. 4-9, 12).
 """
+
+import os as _os
+
+# One BLAS thread (ours): SciPy's Radau does many tiny (3 x n) BLAS products per step; with a
+# threaded OpenBLAS on a busy 2-core machine they cost ~15x more (measured at N = 640:
+# 7.5 s vs 0.45 s). Effective only if this package is imported before NumPy (the command
+# line, the workflow scripts, the benchmark); export OPENBLAS_NUM_THREADS=1 otherwise.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    _os.environ.setdefault(_var, "1")
+del _os, _var

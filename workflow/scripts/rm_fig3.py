@@ -1,8 +1,12 @@
 """Snakemake script of target `fig3`: reduced_model.targets.make_fig3 (thin)."""
 
 import logging
+import os
 
-import matplotlib
+# one BLAS thread before NumPy loads (see reduced_model/__init__.py)
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 
