@@ -82,3 +82,19 @@ def test_gait_rows_ratio_and_ranks():
     c = {r["claim"]: r for r in claims}
     assert c["G1 > G0"]["by_alpha"] is False and c["G1 > G0"]["by_reduced"] is True
     assert c["Gglobal > G2"]["by_resolved"] is None
+
+
+def test_extra_gait_body_builder_is_substituted_then_restored():
+    import ib_solver.simulation as sim
+    from ib_solver.cases import get_case
+    from ib_solver.config import DEFAULTS, merge
+    from kinematics.curvature_law import Gait
+
+    g = Gait(1.0, 2.0, 3.0, 4.0, 1.5)
+    cfg = merge(DEFAULTS, get_case("eel2d"))
+    original = sim.build_body
+    with resolved._gait_body(g):
+        body = sim.build_body(cfg, 1.0 / 16)
+        assert body.law.gait == g
+    assert sim.build_body is original
+    assert original(cfg, 1.0 / 16).law.gait == GAITS["G0"]
