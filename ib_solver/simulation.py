@@ -3,8 +3,10 @@
 :class:`Simulation` owns the :class:`~ib_solver.integrator.IBIntegrator`, the
 diagnostics, the output writers and the checkpoints (the solver itself knows
 nothing of files).  The time step is
-``dt = min(fluid.stable_dt(u), cfl * h / max|U_body|, dt_max, t_end - t)``,
-a function of the state only, so restarts are exact.
+``dt = min(fluid.stable_dt(u), cfl * h / max|U_body|, dt_max)``, except that
+the run lands on ``t_end`` without a short final step (a remainder below
+``2 dt`` is split over two equal steps, see :meth:`Simulation.choose_dt`); a
+function of the state only, so restarts are exact.
 
 Outputs in ``outdir`` (each written as ``*.part`` and renamed when the run
 completes, so a run that blows up or is killed leaves nothing that looks
@@ -143,9 +145,17 @@ class Simulation:
                     + float(np.linalg.norm(st.omega)) * rmax)
             if umax > 0:
                 dt = min(dt, cfl * h / umax)
+        # Land on t_end without a short final step: the constraint force
+        # -rho sum dU dV / dt also removes the slip the previous correction left
+        # at the points (IB leakage, independent of dt), so a step much shorter
+        # than the others gives a spurious force spike (Cd 3-14 instead of ~1.8
+        # in the Re 40 cylinder, biasing the mean Cd by up to 1.5%).  Split the
+        # remainder over the last two steps instead (each >= dt/2).
         rem = float(tm["t_end"]) - ib.t
         if rem < dt * (1 + 1e-9):
             dt = rem
+        elif rem < 2.0 * dt:
+            dt = 0.5 * rem
         return dt
 
     def record(self) -> None:

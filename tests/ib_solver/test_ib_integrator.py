@@ -177,3 +177,25 @@ def test_eel_points_move_with_the_velocity_given_to_the_fluid():
         errs.append(np.abs((X1 - X0) / dt - U).max() / np.abs(U).max())
     assert errs[1] < 1e-4
     assert errs[0] / errs[1] > 3.0   # second order in dt
+
+
+def test_no_short_final_step_force_spike():
+    """The run lands on t_end without a tiny last step (which gave a spurious force spike).
+
+    The constraint force -rho sum dU dV / dt also removes the slip left at the
+    points by the previous correction, so a step much shorter than the others
+    inflates the force of that step by about dt_prev / dt_last.
+    """
+    cfg = _cfg(body={"type": "cylinder", "centre": [1.5, 1.0], "diameter": 0.5},
+               resolution=8.0, fluid={"U_inf": [1.0, 0.0], "mu": 0.02},
+               fringe={"enabled": True, "x0": 3.0, "x1": 4.0, "sigma_max": 5.0},
+               time={"t_end": 0.302, "dt_max": 0.015})  # 20 steps of dt_max + 0.002
+    sim = Simulation(cfg)
+    sim.run(progress=False)
+    H = sim.history.arrays()
+    t, Fx = H["t"], H["b0_F"][:, 0]
+    dt = np.diff(t)
+    assert t[-1] == pytest.approx(0.302)
+    assert dt[-3] == pytest.approx(0.015)
+    assert dt[-1] >= 0.49 * dt[-3]
+    assert abs(Fx[-1] - Fx[-3]) < 0.5 * abs(Fx[-3])
