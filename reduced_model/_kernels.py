@@ -101,6 +101,31 @@ def drag_link(law, p0, p1, ur, vr, c, s):
 
 
 @numba.njit(cache=True)
+def joint_forces(state, model, EJ, delta, K, h, kappa, Fx, Fy, Mj):
+    """Joint spring forces (Eqs. 4-5, or their leading-order forms) and muscle moments (Eq. 6).
+
+    ``Fx, Fy, Mj`` are (N+1,) buffers filled so that entry ``j + 1`` holds joint
+    ``j`` (between links j and j+1); entries 0 and N are the free ends and stay
+    zero. ``model`` 0 is the nonlinear PM chain, 1 the leading-order one (the
+    axial spring keeps Eq. 12's 1/2: cos(phi) ~ 1 - phi^2/2).
+    """
+    n = Fx.shape[0] - 1
+    h2 = 0.5 * h
+    for j in range(n - 1):
+        a = 6 * j
+        b = 6 * (j + 1)
+        pa = state[a + 2]
+        pb = state[b + 2]
+        if model == 0:
+            Fx[j + 1] = K * (state[b] - state[a] - h2 * (math.cos(pb) + math.cos(pa)))
+            Fy[j + 1] = K * (state[b + 1] - state[a + 1] - h2 * (math.sin(pb) + math.sin(pa)))
+        else:
+            Fx[j + 1] = K * (state[b] - state[a] - h + 0.25 * h * (pb * pb + pa * pa))
+            Fy[j + 1] = K * (state[b + 1] - state[a + 1] - h2 * (pb + pa))
+        Mj[j + 1] = EJ[j] * ((pb - pa) / h - kappa[j]) + delta[j] * (state[b + 5] - state[a + 5]) / h
+
+
+@numba.njit(cache=True)
 def chain_rhs(state, model, law, m, I, EJ, delta, K, h, p0, p1, kappa, Vavg, tauf, out):
     """Time derivative of the chain state (Eqs. 1-6 for PM, 18-20/42-44 leading order).
 
@@ -125,18 +150,7 @@ def chain_rhs(state, model, law, m, I, EJ, delta, K, h, p0, p1, kappa, Vavg, tau
     Fx = np.zeros(n + 1)  # Fx[j + 1] = F_j, Fx[0] = F_{-1} = 0, Fx[n] = F_{N-1} = 0
     Fy = np.zeros(n + 1)
     Mj = np.zeros(n + 1)
-    for j in range(n - 1):
-        a = 6 * j
-        b = 6 * (j + 1)
-        pa = state[a + 2]
-        pb = state[b + 2]
-        if model == 0:
-            Fx[j + 1] = K * (state[b] - state[a] - h2 * (math.cos(pb) + math.cos(pa)))
-            Fy[j + 1] = K * (state[b + 1] - state[a + 1] - h2 * (math.sin(pb) + math.sin(pa)))
-        else:
-            Fx[j + 1] = K * (state[b] - state[a] - h + 0.25 * h * (pb * pb + pa * pa))
-            Fy[j + 1] = K * (state[b + 1] - state[a + 1] - h2 * (pb + pa))
-        Mj[j + 1] = EJ[j] * ((pb - pa) / h - kappa[j]) + delta[j] * (state[b + 5] - state[a + 5]) / h
+    joint_forces(state, model, EJ, delta, K, h, kappa, Fx, Fy, Mj)
     for i in range(n):
         k = 6 * i
         phi = state[k + 2]
@@ -442,21 +456,10 @@ def chain_power(state, model, law, m, I, EJ, delta, K, h, p0, p1, kappa, Vavg, t
     """
     n = m.shape[0]
     h2 = 0.5 * h
-    Fx = np.zeros(n + 1)
+    Fx = np.zeros(n + 1)  # Fx[j + 1] = F_j, Fx[0] = F_{-1} = 0, Fx[n] = F_{N-1} = 0
     Fy = np.zeros(n + 1)
     Mj = np.zeros(n + 1)
-    for j in range(n - 1):
-        a = 6 * j
-        b = 6 * (j + 1)
-        pa = state[a + 2]
-        pb = state[b + 2]
-        if model == 0:
-            Fx[j + 1] = K * (state[b] - state[a] - h2 * (math.cos(pb) + math.cos(pa)))
-            Fy[j + 1] = K * (state[b + 1] - state[a + 1] - h2 * (math.sin(pb) + math.sin(pa)))
-        else:
-            Fx[j + 1] = K * (state[b] - state[a] - h + 0.25 * h * (pb * pb + pa * pa))
-            Fy[j + 1] = K * (state[b + 1] - state[a + 1] - h2 * (pb + pa))
-        Mj[j + 1] = EJ[j] * ((pb - pa) / h - kappa[j]) + delta[j] * (state[b + 5] - state[a + 5]) / h
+    joint_forces(state, model, EJ, delta, K, h, kappa, Fx, Fy, Mj)
     out[:] = 0.0
     for i in range(n):
         k = 6 * i
