@@ -11,6 +11,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
+from kinematics.frames import FRAMES
 from kinematics.validation import (
     ParameterError,
     reject_unknown_keys,
@@ -20,8 +21,6 @@ from kinematics.validation import (
     require_positive,
     require_range,
 )
-
-FRAMES = ("head", "com", "momentum-free")
 
 
 @dataclass(frozen=True)
