@@ -101,6 +101,23 @@ def drag_link(law, p0, p1, ur, vr, c, s):
 
 
 @numba.njit(cache=True)
+def link_drag(model, law, p0, p1, u, v_rel, phi):
+    """Drag on one link: ``(cos phi, sin phi, W_x, W_y)``.
+
+    ``model`` 0 uses the full drag law (Eqs. 7-10, via :func:`drag_link`);
+    model 1 its leading-order form (Eqs. 16-17): W_x = -b_par u + db v_rel phi,
+    W_y = -b_perp v_rel, with cos phi = 1, sin phi = 0. ``v_rel`` is the
+    transverse velocity relative to the external flow (Eq. 35).
+    """
+    if model == 0:
+        c = math.cos(phi)
+        s = math.sin(phi)
+        res = drag_link(law, p0, p1, u, v_rel, c, s)
+        return c, s, res[0], res[1]
+    return 1.0, 0.0, -p1 * u + (p0 - p1) * v_rel * phi, -p0 * v_rel
+
+
+@numba.njit(cache=True)
 def joint_forces(state, model, EJ, delta, K, h, kappa, Fx, Fy, Mj):
     """Joint spring forces (Eqs. 4-5, or their leading-order forms) and muscle moments (Eq. 6).
 
@@ -157,16 +174,7 @@ def chain_rhs(state, model, law, m, I, EJ, delta, K, h, p0, p1, kappa, Vavg, tau
         u = state[k + 3]
         v = state[k + 4]
         w = state[k + 5]
-        if model == 0:
-            c = math.cos(phi)
-            s = math.sin(phi)
-            Wx, Wy, _a, _b, _c, _d, _e, _f = drag_link(law, p0[i], p1[i], u, v - Vavg[i], c, s)
-        else:
-            c = 1.0
-            s = 0.0
-            db = p0[i] - p1[i]
-            Wx = -p1[i] * u + db * (v - Vavg[i]) * phi
-            Wy = -p0[i] * (v - Vavg[i])
+        c, s, Wx, Wy = link_drag(model, law, p0[i], p1[i], u, v - Vavg[i], phi)
         out[k] = u
         out[k + 1] = v
         out[k + 2] = w
@@ -467,17 +475,7 @@ def chain_power(state, model, law, m, I, EJ, delta, K, h, p0, p1, kappa, Vavg, t
         u = state[k + 3]
         v = state[k + 4]
         w = state[k + 5]
-        if model == 0:
-            c = math.cos(phi)
-            s = math.sin(phi)
-            res = drag_link(law, p0[i], p1[i], u, v - Vavg[i], c, s)
-            Wx = res[0]
-            Wy = res[1]
-        else:
-            c = 1.0
-            s = 0.0
-            Wx = -p1[i] * u + (p0[i] - p1[i]) * (v - Vavg[i]) * phi
-            Wy = -p0[i] * (v - Vavg[i])
+        c, s, Wx, Wy = link_drag(model, law, p0[i], p1[i], u, v - Vavg[i], phi)
         out[0] += (Mj[i + 1] - Mj[i]) * w
         out[1] += (h2 * c * (Fy[i + 1] + Fy[i]) - h2 * s * (Fx[i + 1] + Fx[i])) * w
         out[2] += Wy * v
