@@ -140,6 +140,16 @@ def gradient_kernel(p, d, out, h, bc_lo, bc_hi):
                 out[i, j, k] = (p[i, j, k] - pm) * inv
 
 
+@numba.njit(cache=True, inline="always")
+def _laplacian_sum(q, I, J, K, g0):
+    """Unscaled five/seven-point Laplacian of ``q`` at padded index (I, J, K); axis 0 only if g0 > 0."""
+    c = q[I, J, K]
+    s = q[I, J + 1, K] + q[I, J - 1, K] + q[I, J, K + 1] + q[I, J, K - 1] - 4.0 * c
+    if g0 > 0:
+        s += q[I + 1, J, K] + q[I - 1, J, K] - 2.0 * c
+    return s
+
+
 @numba.njit(cache=True)
 def laplacian_kernel(q, out, h, g0, g):
     """Five/seven-point Laplacian of the padded 3-D view ``q`` on its interior.
@@ -155,11 +165,7 @@ def laplacian_kernel(q, out, h, g0, g):
             J = j + g
             for k in range(n2):
                 K = k + g
-                c = q[I, J, K]
-                s = q[I, J + 1, K] + q[I, J - 1, K] + q[I, J, K + 1] + q[I, J, K - 1] - 4.0 * c
-                if g0 > 0:
-                    s += q[I + 1, J, K] + q[I - 1, J, K] - 2.0 * c
-                out[i, j, k] = s * inv
+                out[i, j, k] = _laplacian_sum(q, I, J, K, g0) * inv
 
 
 @numba.njit(cache=True)
@@ -180,9 +186,7 @@ def momentum_rhs_kernel(q, out, h, g0, g, c_u, c_l, n_now, c_now, n_old, c_old,
             for k in range(n2):
                 K = k + g
                 c = q[I, J, K]
-                s = q[I, J + 1, K] + q[I, J - 1, K] + q[I, J, K + 1] + q[I, J, K - 1] - 4.0 * c
-                if g0 > 0:
-                    s += q[I + 1, J, K] + q[I - 1, J, K] - 2.0 * c
+                s = _laplacian_sum(q, I, J, K, g0)
                 r = c_u * c + c_l * s * inv + c_now * n_now[i, j, k]
                 if c_old != 0.0:
                     r += c_old * n_old[i, j, k]
