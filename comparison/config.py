@@ -39,7 +39,7 @@ class ResolvedSettings:
     overrides : further :mod:`ib_solver` overrides (nested or dotted keys).
     """
 
-    resolutions: tuple = (48, 64, 96)
+    resolutions: tuple = (64, 96, 128)
     t_end: float = 6.0
     snapshot_time: float = 5.0
     field_interval: float = 1.0

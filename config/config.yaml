@@ -69,12 +69,12 @@ ib_solver:
     sphere-re100: {resolution: 8}
 comparison:
   # Reduced chain-link model vs resolved 2D eel for the same gaits (Figs. 10-11).
-  # Sized for 2 cores: 4 gaits x 3 resolutions of the 2D eel (~36 CPU-min unloaded).
+  # Sized for 2 cores: 4 gaits x 3 resolutions of the 2D eel (~60 CPU-min).
   # 32 cells per L is too coarse (half-width 1.3 cells: U/(Lf) 0.18 vs 0.45 at 64).
   gaits: null            # null: G0, G1, G2, Gglobal and kinematics.extra_gaits
   rank_frame: head       # frame of the alpha that is ranked (the optimiser's)
   resolved:
-    resolutions: [48, 64, 96]    # cells per L; the finest is compared
+    resolutions: [64, 96, 128]   # cells per L; the finest is compared
     t_end: 10.0                  # s (10 periods: steady swimming within ~2%)
     snapshot_time: 5.0           # the paper's t = 5/f
     field_interval: 1.0          # s between field frames (divides snapshot_time)

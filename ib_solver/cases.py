@@ -3,18 +3,20 @@
 Each case is a set of overrides of :data:`ib_solver.config.DEFAULTS`; any value
 can be changed again with ``--set``.  Set-ups (our choices, see the report):
 
-* ``cylinder-re20/40/100/200`` -- fixed cylinder ``D = 1`` in a periodic box
-  ``[0, 32] x [0, 16]`` (blockage ``D / L_y = 1/16``) with a uniform
-  background flow ``U = 1`` maintained by a fringe band ``x in [27, 32]``
-  (Nordström et al. 1999); ``mu = U D / Re``.  References: Dennis & Chang
+* ``cylinder-re20/40/100/200`` -- fixed cylinder ``D = 1`` at ``(16, 16)`` in a
+  periodic box ``[0, 64] x [0, 32]`` (blockage ``D / L_y = 1/32``; 16 D from
+  the inflow, 43 D to the fringe) with a uniform background flow ``U = 1``
+  maintained by a fringe band ``x in [59, 64]`` (Nordström et al. 1999);
+  ``mu = U D / Re``.  The box matters: in ``32 x 16`` the Re 40 drag was
+  4-5 % higher at the same resolution.  References: Dennis & Chang
   1970 (Re 20: Cd 2.05, L/D 0.94; Re 40: Cd 1.52, L/D 2.35), Liu, Zheng &
   Sung 1998 (Re 100: Cd 1.35, Cl +-0.339, St 0.164; Re 200: Cd 1.31,
   Cl +-0.69, St 0.192).  At Re 100 and 200 an initial cross-flow perturbation
   of 0.1 U (``fluid.perturbation``) starts the shedding.
 * ``oscillating-cylinder`` -- Dütsch et al. 1998: in-line oscillation in fluid
   at rest, ``Re = U_max D / nu = 100``, ``KC = U_max / (f D) = 5``.
-* ``sphere-re100`` -- fixed sphere ``D = 1`` in a periodic box with a fringe
-  (reference Cd ~= 1.09).
+* ``sphere-re100`` -- fixed sphere ``D = 1`` at ``(4, 4, 4)`` in a periodic box
+  ``16 x 8 x 8`` with a fringe ``x in [13, 16]`` (reference Cd ~= 1.09).
 * ``eel3d`` -- the same eel in 3D, ``8L x 4L x L`` (runs; not validated).
 * ``eel2d`` (gait G0), ``eel2d-G1``, ``eel2d-G2``, ``eel2d-Gglobal`` -- IBAMR's
   eel2d: ``L = 1``, ``rho = 1``, ``mu = 0.785 / 5609``, periodic ``8L x 4L``,
@@ -31,12 +33,12 @@ from kinematics.validation import require_choice
 def _cylinder(re: float, t_end: float, t_avg: float) -> dict:
     return {
         "case": f"cylinder-re{re:g}",
-        "domain": {"lower": [0.0, 0.0], "upper": [32.0, 16.0], "bc": ["periodic", "periodic"]},
+        "domain": {"lower": [0.0, 0.0], "upper": [64.0, 32.0], "bc": ["periodic", "periodic"]},
         "resolution": 16.0,
         "fluid": {"rho": 1.0, "mu": 1.0 / re, "U_inf": [1.0, 0.0],
                   "perturbation": 0.1 if re > 50 else 0.0},
-        "fringe": {"enabled": True, "x0": 27.0, "x1": 32.0, "sigma_max": 5.0},
-        "body": {"type": "cylinder", "centre": [8.0, 8.0], "diameter": 1.0},
+        "fringe": {"enabled": True, "x0": 59.0, "x1": 64.0, "sigma_max": 5.0},
+        "body": {"type": "cylinder", "centre": [16.0, 16.0], "diameter": 1.0},
         "time": {"t_end": t_end, "dt_max": 0.05},
         "analysis": {"U_ref": 1.0, "t_avg": t_avg},
     }
@@ -76,12 +78,12 @@ CASES: dict[str, dict] = {
     "sphere-re100": {
         "case": "sphere-re100",
         "dim": 3,
-        "domain": {"lower": [0.0, 0.0, 0.0], "upper": [12.0, 6.0, 6.0],
+        "domain": {"lower": [0.0, 0.0, 0.0], "upper": [16.0, 8.0, 8.0],
                    "bc": ["periodic", "periodic", "periodic"]},
         "resolution": 8.0,
         "fluid": {"rho": 1.0, "mu": 0.01, "U_inf": [1.0, 0.0, 0.0]},
-        "fringe": {"enabled": True, "x0": 9.0, "x1": 12.0, "sigma_max": 5.0},
-        "body": {"type": "sphere", "centre": [3.0, 3.0, 3.0], "diameter": 1.0},
+        "fringe": {"enabled": True, "x0": 13.0, "x1": 16.0, "sigma_max": 5.0},
+        "body": {"type": "sphere", "centre": [4.0, 4.0, 4.0], "diameter": 1.0},
         "time": {"t_end": 30.0, "dt_max": 0.05},
         "analysis": {"U_ref": 1.0, "t_avg": 20.0},
     },

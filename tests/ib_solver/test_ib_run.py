@@ -150,7 +150,7 @@ def test_cli_json_summary_fixed_body():
     assert len(lines) == 1
     s = json.loads(lines[0])
     assert {"Cd", "Cl_amplitude", "recirculation_length"} <= s.keys()
-    assert s["grid"] == [128, 64] and s["Cd"] > 0
+    assert s["grid"] == [256, 128] and s["Cd"] > 0
 
 
 def test_cli_json_summary_swimmer_and_refusal(tmp_path):
