@@ -16,18 +16,9 @@ import argparse
 import json
 import time
 
-from ib_solver.cases import get_case
+from ib_solver.cases import compare, get_case
 from ib_solver.config import DEFAULTS, apply_set, merge
 from ib_solver.simulation import Simulation
-
-REFERENCE = {
-    "cylinder-re20": {"Cd": 2.05, "recirculation_length": 0.94},   # Dennis & Chang 1970
-    "cylinder-re40": {"Cd": 1.52, "recirculation_length": 2.35},   # Dennis & Chang 1970
-    "cylinder-re100": {"Cd": 1.35, "Cl_amplitude": 0.339, "St": 0.164},  # Liu et al. 1998
-    "cylinder-re200": {"Cd": 1.31, "Cl_amplitude": 0.69, "St": 0.192},   # Liu et al. 1998
-    "sphere-re100": {"Cd": 1.09},
-    "oscillating-cylinder": {"Cd_morison": 2.09, "Ci_morison": 1.45},  # Dütsch et al. 1998
-}
 
 
 def main():
@@ -37,7 +28,6 @@ def main():
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
-    ref = REFERENCE.get(a.case, {})
     for r in a.res:
         cfg = merge(DEFAULTS, get_case(a.case))
         cfg = apply_set(cfg, f"resolution={r}")
@@ -50,8 +40,9 @@ def main():
                             "Ci_morison", "U_over_Uw", "U_over_Uw_periods", "Cl_mean") if k in s]
         row = {"case": a.case, "resolution": r, "grid": s["grid"], "steps": s["steps"],
                "wall_s": wall, **{k: s[k] for k in keys}, "sets": a.set}
-        errs = {k: (s[k] - ref[k]) / ref[k] for k in keys if k in ref and ref[k] and s[k] is not None}
-        row["rel_err"] = errs
+        cmp = compare({"case": a.case, **s})
+        row["rel_err"] = {c["quantity"]: c["rel_error"] for c in cmp if c["reference"] is not None}
+        row["band_err"] = {c["quantity"]: c["band_error"] for c in cmp if c["reference"] is not None}
         print(json.dumps(row), flush=True)
         if a.out:
             with open(a.out, "a") as fh:

@@ -99,6 +99,8 @@ class ReducedSettings:
     EJ : uniform bending stiffness (N m^2); large so the body follows kappa.
     damping_time : ``delta_i = EJ * damping_time`` (s).
     K : joint penalty stiffness (N/m) of the PM model.
+    drag : ``taylor`` (Eqs. 7-8, the paper's law for 100 < Re < 1e5; default) or
+        ``lighthill`` (Eq. 9, linear).
     C_N : Taylor's normal drag coefficient (Eq. 7).
     min_radius : floor of the link radius, in units of L (the eel's tail tip has w = 0).
     periods : simulated periods (>= 2: the speed is the mean over the last).
@@ -113,6 +115,7 @@ class ReducedSettings:
     EJ: float = 10.0
     damping_time: float = 0.01
     K: float = 1.0e5
+    drag: str = "taylor"
     C_N: float = 1.0
     min_radius: float = 0.004
     periods: float = 6.0
@@ -127,6 +130,7 @@ class ReducedSettings:
         require_positive(p + "EJ", self.EJ)
         require_nonnegative(p + "damping_time", self.damping_time)
         require_positive(p + "K", self.K)
+        require_choice(p + "drag", self.drag, ("taylor", "lighthill"))
         require_positive(p + "C_N", self.C_N)
         require_range(p + "min_radius", self.min_radius, 0.0, 0.5, lo_open=True)
         require_range(p + "periods", self.periods, 2.0, None)

@@ -11,7 +11,10 @@ only the resolved model for the gaits):
   (:func:`kinematics.body.ibamr_eel_halfwidth`) at the link midpoints
   ``s_i = (i + 1/2) L/N``, floored at the tail tip where ``w -> 0``.
 * Drag: Taylor's (Eqs. 7-8) -- the paper's law for ``100 < Re < 10^5``
-  (the resolved Re is ~7000; Lighthill's Eq. 9 is for ``Re < 100``).
+  (the resolved Re is ~7000; Lighthill's Eq. 9 is for ``Re < 100``);
+  ``comparison.reduced.drag: lighthill`` switches to Eq. 9.  Either way the
+  chain feels only resistive drag: no added mass, so none of the reactive
+  thrust that dominates the resolved flow at this Re.
 * Mass: neutrally buoyant like the IB eel. The chain's links are 3D
   cylinders (``m_i = rho_body pi a_i^2 h``) while the resolved body is 2D
   (mass ``rho 2 w`` per unit length and span), so ``rho_body`` is chosen
@@ -69,7 +72,7 @@ def eel_chain(settings: ReducedSettings, L: float = 1.0, f: float = 1.0) -> Chai
     E = settings.EJ / J
     delta = settings.EJ * settings.damping_time
     return ChainParams(N=n, L=L, radius=a, E=E, delta=delta, K=settings.K, rho_body=rho_body,
-                       rho_f=rho, mu=mu, f=f, drag="taylor", C_N=settings.C_N)
+                       rho_f=rho, mu=mu, f=f, drag=settings.drag, C_N=settings.C_N)
 
 
 def kappa_error(result, actuation) -> float:

@@ -7,11 +7,8 @@ interval of the comparison on top of the ``ib_solver`` section's common and
 eel overrides. Nothing of the solver is duplicated here.
 
 Gaits that :mod:`ib_solver` does not know by name (the ``extra_gaits`` of
-the kinematics section; its config accepts only G0, G1, G2, Gglobal) are run
-by substituting the body builder of :mod:`ib_solver.simulation` for the
-duration of the call with one that builds the same
-:class:`ib_solver.bodies.EelBody` from the given :class:`Gait` (a workaround,
-reported: ``body.gait`` could accept five parameters).
+the kinematics section) are passed to it as their five parameters
+(``body.gait = [K0, K1, K2, K3, tau_tail]``).
 
 Velocity convention: the eel starts along +x and swims toward -x, so the
 axial velocity is ``U = -V_x/(L f)`` (positive head-first) and the lateral
@@ -21,7 +18,6 @@ axial velocity is ``U = -V_x/(L f)`` (positive head-first) and the lateral
 
 from __future__ import annotations
 
-import contextlib
 import logging
 import math
 
@@ -54,30 +50,6 @@ def overrides(ib_cfg: dict | None, settings: ResolvedSettings, resolution: int) 
     return {"common": common, "case": case}
 
 
-@contextlib.contextmanager
-def _gait_body(gait: Gait):
-    """Temporarily make :mod:`ib_solver.simulation` build its eel from ``gait``."""
-    import ib_solver.simulation as sim
-
-    original = sim.build_body
-
-    def build(cfg, h):
-        b = cfg["body"]
-        if b["type"] != "eel":
-            return original(cfg, h)
-        from ib_solver.bodies import EelBody
-        from kinematics.curvature_law import CurvatureLaw
-
-        law = CurvatureLaw(gait, L=b["length"], f=b["tail_beat_frequency"], ramp=b["ramp"])
-        return EelBody(law, h, cfg["dim"], [float(x) for x in b["centre"]], profile=b["profile"])
-
-    sim.build_body = build
-    try:
-        yield
-    finally:
-        sim.build_body = original
-
-
 def run_resolved(gait_name: str, gait: Gait, resolution: int, settings: ResolvedSettings,
                  ib_cfg: dict | None, outdir, gait_results=None, progress: bool = True) -> dict:
     """Run the 2D eel with ``gait`` at ``resolution``; returns the ib_solver summary."""
@@ -88,8 +60,8 @@ def run_resolved(gait_name: str, gait: Gait, resolution: int, settings: Resolved
         return run_case(case_name(gait_name), over, outdir, gait_results=gait_results,
                         progress=progress)
     over["case"]["case"] = f"eel2d-{gait_name}"
-    with _gait_body(gait):
-        return run_case("eel2d", over, outdir, progress=progress)
+    over["case"]["body.gait"] = [float(x) for x in gait.params]
+    return run_case("eel2d", over, outdir, progress=progress)
 
 
 def run_resolved_3d(settings: Resolved3DSettings, ib_cfg: dict | None, outdir,

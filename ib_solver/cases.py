@@ -8,11 +8,10 @@ can be changed again with ``--set``.  Set-ups (our choices, see the report):
   the inflow, 43 D to the fringe) with a uniform background flow ``U = 1``
   maintained by a fringe band ``x in [59, 64]`` (Nordström et al. 1999);
   ``mu = U D / Re``.  The box matters: in ``32 x 16`` the Re 40 drag was
-  4-5 % higher at the same resolution.  References: Dennis & Chang
-  1970 (Re 20: Cd 2.05, L/D 0.94; Re 40: Cd 1.52, L/D 2.35), Liu, Zheng &
-  Sung 1998 (Re 100: Cd 1.35, Cl +-0.339, St 0.164; Re 200: Cd 1.31,
-  Cl +-0.69, St 0.192).  At Re 100 and 200 an initial cross-flow perturbation
-  of 0.1 U (``fluid.perturbation``) starts the shedding.
+  4-5 % higher at the same resolution.  References (Dennis & Chang 1970,
+  Liu, Zheng & Sung 1998 and others) are in :data:`REFERENCE` with each
+  quantity's band and its sources.  At Re 100 and 200 an initial cross-flow
+  perturbation of 0.1 U (``fluid.perturbation``) starts the shedding.
 * ``oscillating-cylinder`` -- Dütsch et al. 1998: in-line oscillation in fluid
   at rest, ``Re = U_max D / nu = 100``, ``KC = U_max / (f D) = 5``.
 * ``sphere-re100`` -- fixed sphere ``D = 1`` at ``(4, 4, 4)`` in a periodic box
@@ -26,6 +25,7 @@ can be changed again with ``--set``.  Set-ups (our choices, see the report):
 from __future__ import annotations
 
 import copy
+from typing import NamedTuple
 
 from kinematics.validation import require_choice
 
@@ -115,31 +115,96 @@ def get_case(name: str) -> dict:
     return copy.deepcopy(CASES[name])
 
 
-#: Reference values of the validation cases (see the module docstring for sources).
-REFERENCE: dict[str, dict[str, float]] = {
-    "cylinder-re20": {"Cd": 2.05, "recirculation_length": 0.94},
-    "cylinder-re40": {"Cd": 1.52, "recirculation_length": 2.35},
-    "cylinder-re100": {"Cd": 1.35, "Cl_amplitude": 0.339, "St": 0.164},
-    "cylinder-re200": {"Cd": 1.31, "Cl_amplitude": 0.69, "St": 0.192},
-    "sphere-re100": {"Cd": 1.09},
-    "oscillating-cylinder": {"Cd_morison": 2.09, "Ci_morison": 1.45},
+class Ref(NamedTuple):
+    """A literature reference: the primary value and the band spanned by the sources."""
+
+    value: float
+    low: float
+    high: float
+    sources: str
+
+
+#: Reference values of the validation cases.  ``value`` is the primary source
+#: (the first one named), ``[low, high]`` the spread of the sources named.
+REFERENCE: dict[str, dict[str, Ref]] = {
+    "cylinder-re20": {
+        "Cd": Ref(2.045, 2.00, 2.06, "Dennis & Chang 1970 2.045; Fornberg 1980 2.00; "
+                  "Linnick & Fasel 2005 2.06; Taira & Colonius 2007 2.06"),
+        "recirculation_length": Ref(0.94, 0.91, 0.94, "Dennis & Chang 1970 0.94; Fornberg 1980 "
+                                    "0.91; Linnick & Fasel 2005 0.93; Taira & Colonius 2007 0.94"),
+    },
+    "cylinder-re40": {
+        "Cd": Ref(1.522, 1.498, 1.54, "Dennis & Chang 1970 1.522; Fornberg 1980 1.498; "
+                  "Linnick & Fasel 2005 1.54; Taira & Colonius 2007 1.54"),
+        "recirculation_length": Ref(2.345, 2.24, 2.345, "Dennis & Chang 1970 2.345; Fornberg "
+                                    "1980 2.24; Linnick & Fasel 2005 2.28; Taira & Colonius "
+                                    "2007 2.30"),
+    },
+    "cylinder-re100": {
+        "Cd": Ref(1.35, 1.33, 1.45, "Liu, Zheng & Sung 1998 1.35; Calhoun 2002 1.33; "
+                  "Lai & Peskin 2000 1.447"),
+        "Cl_amplitude": Ref(0.339, 0.298, 0.339, "Liu, Zheng & Sung 1998 0.339; Lai & Peskin "
+                            "2000 0.330; Calhoun 2002 0.298"),
+        "St": Ref(0.164, 0.164, 0.175, "Liu, Zheng & Sung 1998 0.164; Lai & Peskin 2000 "
+                  "0.165; Calhoun 2002 0.175"),
+    },
+    "cylinder-re200": {
+        "Cd": Ref(1.31, 1.31, 1.40, "Liu, Zheng & Sung 1998 1.31; Linnick & Fasel 2005 1.34; "
+                  "Braza et al. 1986 1.40"),
+        "Cl_amplitude": Ref(0.69, 0.668, 0.75, "Liu, Zheng & Sung 1998 0.69; Calhoun 2002 "
+                            "0.668; Linnick & Fasel 2005 0.69; Braza et al. 1986 0.75"),
+        "St": Ref(0.192, 0.192, 0.202, "Liu, Zheng & Sung 1998 0.192; Linnick & Fasel 2005 "
+                  "0.197; Calhoun 2002 0.202"),
+    },
+    "sphere-re100": {
+        "Cd": Ref(1.09, 1.08, 1.09, "Clift, Grace & Weber 1978 1.09; Fornberg 1988 1.085; "
+                  "Johnson & Patel 1999 1.08"),
+    },
+    "oscillating-cylinder": {
+        "Cd_morison": Ref(2.09, 2.09, 2.09, "Dütsch et al. 1998 2.09"),
+        "Ci_morison": Ref(1.45, 1.45, 1.45, "Dütsch et al. 1998 1.45"),
+    },
 }
+
+#: Allowed distance from the reference band (the issue's 5 %).
+BAND_TOLERANCE = 0.05
 
 QUANTITIES = ("Cd", "Cl_amplitude", "St", "recirculation_length", "Cd_morison", "Ci_morison",
               "U_over_Uw")
 
 
+def band_error(v: float, ref: Ref) -> float:
+    """Relative distance of ``v`` from ``[ref.low, ref.high]`` (0 inside, signed outside)."""
+    if v > ref.high:
+        return (v - ref.high) / ref.high
+    if v < ref.low:
+        return (v - ref.low) / ref.low
+    return 0.0
+
+
 def compare(summary: dict) -> list[dict]:
-    """Rows ``{case, quantity, value, reference, rel_error}`` of one run summary."""
+    """Rows of one run summary against :data:`REFERENCE`.
+
+    Each row: ``case, quantity, value, reference`` (primary), ``rel_error``
+    (against the primary value), ``band_low, band_high, band_error`` (distance
+    from the band), ``within`` (``|band_error| <= BAND_TOLERANCE``), ``sources``.
+    """
     ref = REFERENCE.get(summary.get("case", ""), {})
     rows = []
     for q in QUANTITIES:
         if q in summary and summary[q] is not None:
             r = ref.get(q)
             v = float(summary[q])
-            rows.append({"case": summary["case"], "quantity": q, "value": v, "reference": r,
-                         "rel_error": None if r is None else (v - r) / r,
-                         "resolution": summary.get("resolution"), "grid": summary.get("grid")})
+            row = {"case": summary["case"], "quantity": q, "value": v,
+                   "reference": None, "rel_error": None, "band_low": None, "band_high": None,
+                   "band_error": None, "within": None, "sources": None,
+                   "resolution": summary.get("resolution"), "grid": summary.get("grid")}
+            if r is not None:
+                be = band_error(v, r)
+                row.update(reference=r.value, rel_error=(v - r.value) / r.value, band_low=r.low,
+                           band_high=r.high, band_error=be,
+                           within=bool(abs(be) <= BAND_TOLERANCE), sources=r.sources)
+            rows.append(row)
     return rows
 
 
@@ -149,6 +214,7 @@ def validation_table(summary_paths, csv_path, json_path) -> list[dict]:
 
     rows = [row for p in summary_paths for row in compare(io.read_json(p))]
     io.write_csv(csv_path, rows, ["case", "quantity", "value", "reference", "rel_error",
-                                  "resolution", "grid"])
+                                  "band_low", "band_high", "band_error", "within", "resolution",
+                                  "grid", "sources"])
     io.write_json(json_path, {"rows": rows})
     return rows

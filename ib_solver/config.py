@@ -27,7 +27,8 @@ Units are SI throughout.
     ``type`` (``cylinder``, ``sphere``, ``oscillating_cylinder``, ``free_cylinder``,
     ``eel``, ``none``), ``centre`` (m), ``diameter`` (m), ``amplitude`` (m),
     ``frequency`` (Hz), and for the eel ``gait`` (``G0``, ``G1``, ``G2``,
-    ``Gglobal``), ``gait_results`` (optimiser JSON for G2/Gglobal), ``length`` (m),
+    ``Gglobal``, or five numbers ``[K0, K1, K2, K3, tau_tail]`` of the
+    curvature law, curvatures in 1/L), ``gait_results`` (optimiser JSON for G2/Gglobal), ``length`` (m),
     ``tail_beat_frequency`` (Hz), ``ramp`` (bool), ``profile``.
 ``time``
     ``t_end`` (s), ``dt_max`` (s), ``cfl_hard`` (hard CFL limit: the run stops above it).
@@ -178,7 +179,16 @@ def validate(cfg: dict) -> dict:
     require_positive("body.frequency", b["frequency"])
     require_positive("body.length", b["length"])
     require_positive("body.tail_beat_frequency", b["tail_beat_frequency"])
-    require_choice("body.gait", b["gait"], ("G0", "G1", "G2", "Gglobal"))
+    if isinstance(b["gait"], list | tuple):
+        from kinematics.curvature_law import Gait
+
+        if len(b["gait"]) != 5:
+            raise ParameterError("body.gait must be a gait name or five numbers "
+                                 f"[K0, K1, K2, K3, tau_tail], got {b['gait']!r}")
+        b["gait"] = [require_finite(f"body.gait[{i}]", x) for i, x in enumerate(b["gait"])]
+        Gait.from_params(b["gait"])          # its own range checks, named
+    else:
+        require_choice("body.gait", b["gait"], ("G0", "G1", "G2", "Gglobal"))
     require_choice("body.profile", b["profile"], ("ibamr", "kk"))
     if not isinstance(b["ramp"], bool):
         raise ParameterError(f"body.ramp must be true or false, got {b['ramp']!r}")

@@ -57,9 +57,12 @@ def build_body(cfg: dict, h: float):
         return free_cylinder(c, b["diameter"], h)
     if kind == "oscillating_cylinder":
         return OscillatingCylinder(c, b["diameter"], h, b["amplitude"], b["frequency"])
-    from kinematics.curvature_law import CurvatureLaw, get_gait
+    from kinematics.curvature_law import CurvatureLaw, Gait, get_gait
 
-    gait = get_gait(b["gait"], results=b["gait_results"])
+    if isinstance(b["gait"], list | tuple):
+        gait = Gait.from_params(b["gait"])
+    else:
+        gait = get_gait(b["gait"], results=b["gait_results"])
     law = CurvatureLaw(gait, L=b["length"], f=b["tail_beat_frequency"], ramp=b["ramp"])
     return EelBody(law, h, cfg["dim"], c, profile=b["profile"])
 

@@ -84,17 +84,34 @@ def test_gait_rows_ratio_and_ranks():
     assert c["Gglobal > G2"]["by_resolved"] is None
 
 
-def test_extra_gait_body_builder_is_substituted_then_restored():
+def test_extra_gait_reaches_the_solver_as_its_five_parameters(monkeypatch, tmp_path):
     import ib_solver.simulation as sim
+    from comparison.config import ResolvedSettings
     from ib_solver.cases import get_case
     from ib_solver.config import DEFAULTS, merge
     from kinematics.curvature_law import Gait
 
     g = Gait(1.0, 2.0, 3.0, 4.0, 1.5)
-    cfg = merge(DEFAULTS, get_case("eel2d"))
-    original = sim.build_body
-    with resolved._gait_body(g):
-        body = sim.build_body(cfg, 1.0 / 16)
-        assert body.law.gait == g
-    assert sim.build_body is original
-    assert original(cfg, 1.0 / 16).law.gait == GAITS["G0"]
+    seen = {}
+
+    def fake_run_case(case, over, outdir, progress=True, **kw):
+        cfg = sim._apply_overrides(merge(DEFAULTS, get_case(case)), over["case"])
+        seen["body"] = sim.build_body(cfg, 1.0 / 16)
+        seen["case"] = cfg["case"]
+        return {}
+
+    monkeypatch.setattr(sim, "run_case", fake_run_case)
+    resolved.run_resolved("Gmine", g, 16, ResolvedSettings(), None, tmp_path, progress=False)
+    assert seen["body"].law.gait == g
+    assert seen["case"] == "eel2d-Gmine"
+
+
+def test_chain_drag_law_is_selectable_and_checked():
+    from comparison.config import ReducedSettings
+    from comparison.reduced import eel_chain
+    from kinematics.validation import ParameterError
+
+    assert eel_chain(ReducedSettings()).drag == "taylor"
+    assert eel_chain(ReducedSettings(drag="lighthill")).drag == "lighthill"
+    with pytest.raises(ParameterError, match="comparison.reduced.drag"):
+        ReducedSettings(drag="stokes")

@@ -342,6 +342,7 @@ properties:
           EJ: {type: number, exclusiveMinimum: 0, description: bending stiffness (N m^2)}
           damping_time: {type: number, minimum: 0, description: delta = EJ * damping_time (s)}
           K: {type: number, exclusiveMinimum: 0, description: joint penalty stiffness (N/m)}
+          drag: {enum: [taylor, lighthill], description: resistive drag law of the chain}
           C_N: {type: number, exclusiveMinimum: 0}
           min_radius: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: units of L}
           periods: {type: number, minimum: 2}

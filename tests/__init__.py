@@ -1,0 +1,1 @@
+"""Test suite of undulate (a package, so that tests/<name>/ does not shadow the package <name>)."""
