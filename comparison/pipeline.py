@@ -128,8 +128,10 @@ def compare_target(cfg: dict, alpha_csv, results_json, reduced_h5: dict, resolve
                               ws.exclusion * L)
         wm = wake.wake_measures(snap["data"], h, ws.threshold * f, ws.min_cells, ~excl)
         wake_rows.append({"gait": n, "resolution": fin["resolution"], "time": snap["time"], **wm})
+    for st in study_rows:
+        st.update(tables.relative_studies(conv_rows, cc.resolved.tolerance).get(st["gait"], {}))
     rows = tables.gait_rows(gaits, alpha, reduced, finest, studies, cc.rank_frame)
-    rank_rows, claims = tables.ranking_rows(rows, cc.rank_frame)
+    rank_rows, claims = tables.ranking_rows(rows, cc.rank_frame, conv_rows)
     r3 = []
     if eel3d_dir is not None:
         s3 = io.read_summary(Path(eel3d_dir) / "summary.json")

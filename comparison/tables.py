@@ -26,12 +26,13 @@ GAIT_COLUMNS = [
 CONV_COLUMNS = ["gait", "resolution", "h", "U_resolved", "V_resolved", "speed_resolved",
                 "U_periods", "steps", "rel_change_to_finer"]
 STUDY_COLUMNS = ["gait", "resolutions", "values", "finest", "rel_change", "order",
-                 "oscillatory", "extrapolated", "gci", "tolerance", "converged"]
+                 "oscillatory", "extrapolated", "gci", "tolerance", "converged",
+                 "relative_to", "relative_values", "relative_rel_change", "relative_converged"]
 WAKE_COLUMNS = ["gait", "resolution", "time", "enstrophy", "enstrophy_wake", "n_vortices",
                 "gamma_pos", "gamma_neg", "gamma_abs_max", "gamma_abs_mean", "max_abs_vorticity"]
 RANK_COLUMNS = ["score_a", "score_b", "kendall_tau", "same_order", "discordant",
                 "order_a", "order_b"]
-CLAIM_COLUMNS = ["claim", "by_alpha", "by_reduced", "by_resolved"]
+CLAIM_COLUMNS = ["claim", "by_alpha", "by_reduced", "by_resolved", "by_resolved_every_grid"]
 
 
 def alpha_by_gait(alpha_rows: list[dict]) -> dict[str, dict[str, float]]:
@@ -94,9 +95,47 @@ def convergence_rows(name: str, runs: list[dict], tolerance: float) -> tuple[lis
     return rows, st_row
 
 
-def ranking_rows(rows: list[dict], rank_frame: str = "head") -> tuple[list[dict], list[dict]]:
+def relative_studies(conv_rows: list[dict], tolerance: float) -> dict[str, dict]:
+    """Grid convergence of each gait's resolved speed *relative to a reference gait*.
+
+    The reference is G0 when present, else the first gait.  At each resolution run
+    by both, ``U_gait / U_ref``; its relative change between the two finest common
+    grids is tested against ``tolerance`` (``relative_converged``).  Ratios can
+    converge much faster than the speeds themselves when the error is common.
+    """
+    by = {}
+    for r in conv_rows:
+        by.setdefault(r["gait"], {})[int(r["resolution"])] = r["U_resolved"]
+    if not by:
+        return {}
+    ref = "G0" if "G0" in by else next(iter(by))
+    out = {}
+    for g, us in by.items():
+        common = sorted(set(us) & set(by[ref]))
+        rel = [us[k] / by[ref][k] if by[ref][k] else float("nan") for k in common]
+        ch = abs(rel[-1] - rel[-2]) / abs(rel[-1]) if len(rel) >= 2 and rel[-1] else float("nan")
+        out[g] = {"relative_to": ref, "relative_values": rel, "relative_rel_change": float(ch),
+                  "relative_converged": bool(np.isfinite(ch) and ch <= tolerance)}
+    return out
+
+
+def _beats_on_every_grid(conv_rows: list[dict], first: str, second: str):
+    """Whether ``first`` is faster than ``second`` at every resolution run by both (None if
+    either gait is missing)."""
+    by = {}
+    for r in conv_rows:
+        by.setdefault(r["gait"], {})[int(r["resolution"])] = r["U_resolved"]
+    if first not in by or second not in by:
+        return None
+    common = set(by[first]) & set(by[second])
+    return bool(common) and all(by[first][k] > by[second][k] for k in common)
+
+
+def ranking_rows(rows: list[dict], rank_frame: str = "head",
+                 conv_rows: list[dict] | None = None) -> tuple[list[dict], list[dict]]:
     """Kendall tau between each alpha frame / model and the speeds; explicit claims
-    (``by_alpha`` uses the alpha of ``rank_frame``)."""
+    (``by_alpha`` uses the alpha of ``rank_frame``; ``by_resolved_every_grid`` from the
+    per-resolution ``conv_rows`` when given)."""
     names = [r["gait"] for r in rows]
     scores = {**{c: [r[c] for r in rows] for c in FRAME_COLS.values()},
               "alpha_chain_run": [r["alpha_chain_run"] for r in rows],
@@ -118,5 +157,7 @@ def ranking_rows(rows: list[dict], rank_frame: str = "head") -> tuple[list[dict]
             "claim": f"{first} > {second}",
             "by_alpha": ranking.beats(names, scores[FRAME_COLS[rank_frame]], first, second),
             "by_reduced": ranking.beats(names, scores["U_reduced"], first, second),
-            "by_resolved": ranking.beats(names, scores["U_resolved"], first, second)})
+            "by_resolved": ranking.beats(names, scores["U_resolved"], first, second),
+            "by_resolved_every_grid": (_beats_on_every_grid(conv_rows, first, second)
+                                       if conv_rows is not None else None)})
     return out, claims

@@ -29,6 +29,7 @@ ib_solver:
     cylinder-re40: {resolution: 2}
     cylinder-re100: {resolution: 2}
     cylinder-re200: {resolution: 2}
+    channel-cylinder-re20: {resolution: 100, time: {t_end: 0.02}}
     oscillating-cylinder: {resolution: 2}
     sphere-re100: {resolution: 2, time: {t_end: 0.3}}
 comparison:

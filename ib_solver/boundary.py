@@ -37,7 +37,7 @@ def _sl(ndim, axis, s):
     return tuple(idx)
 
 
-def fill_axis(a: np.ndarray, axis: int, kind: str, normal: bool, inflow: float = 0.0,
+def fill_axis(a: np.ndarray, axis: int, kind: str, normal: bool, inflow=0.0,
               g: int = G) -> None:
     """Fill the ghosts of padded component ``a`` along ``axis`` in place.
 
@@ -51,8 +51,9 @@ def fill_axis(a: np.ndarray, axis: int, kind: str, normal: bool, inflow: float =
         Boundary kind of that axis (``Grid.bc[axis]``).
     normal : bool
         Whether ``a`` is the component normal to ``axis``.
-    inflow : float
-        Inflow speed [m/s] (``"inflow-outflow"`` only).
+    inflow : float or ndarray
+        Inflow speed [m/s] (``"inflow-outflow"`` only): a number, or the values over one
+        padded face slab (:meth:`Grid.inflow_values` with ``g`` ghosts).
     g : int
         Ghost layers.
     """
@@ -91,7 +92,8 @@ def fill_velocity_ghosts(grid: Grid, up: list[np.ndarray], g: int = G) -> None:
     """Fill all ghosts of the padded velocity ``up`` (list of ``dim`` arrays) in place."""
     for d, a in enumerate(up):
         for axis in range(grid.dim):
-            fill_axis(a, axis, grid.bc[axis], normal=(axis == d), inflow=grid.inflow, g=g)
+            inflow = grid.inflow_values(g) if (d == 0 and axis == 0) else 0.0
+            fill_axis(a, axis, grid.bc[axis], normal=(axis == d), inflow=inflow, g=g)
 
 
 @numba.njit(cache=True)

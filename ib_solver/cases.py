@@ -12,6 +12,11 @@ can be changed again with ``--set``.  Set-ups (our choices, see the report):
   Liu, Zheng & Sung 1998 and others) are in :data:`REFERENCE` with each
   quantity's band and its sources.  At Re 100 and 200 an initial cross-flow
   perturbation of 0.1 U (``fluid.perturbation``) starts the shedding.
+* ``channel-cylinder-re20`` -- Schäfer & Turek 1996 benchmark 2D-1: cylinder
+  ``D = 0.1`` at ``(0.2, 0.2)`` in the channel ``[0, 2.2] x [0, 0.41]`` with
+  no-slip walls, parabolic inflow of mean ``0.2`` (peak 0.3), convective
+  outflow, ``nu = 1e-3`` (``Re = 20`` on the mean), steady.  The bounded
+  (multigrid) path with a body; the resolution must be a multiple of 100.
 * ``oscillating-cylinder`` -- Dütsch et al. 1998: in-line oscillation in fluid
   at rest, ``Re = U_max D / nu = 100``, ``KC = U_max / (f D) = 5``.
 * ``sphere-re100`` -- fixed sphere ``D = 1`` at ``(4, 4, 4)`` in a periodic box
@@ -63,6 +68,17 @@ CASES: dict[str, dict] = {
     "cylinder-re40": _cylinder(40, 50.0, 40.0),
     "cylinder-re100": _cylinder(100, 150.0, 100.0),
     "cylinder-re200": _cylinder(200, 120.0, 80.0),
+    "channel-cylinder-re20": {
+        "case": "channel-cylinder-re20",
+        "domain": {"lower": [0.0, 0.0], "upper": [2.2, 0.41], "bc": ["inflow-outflow", "wall"],
+                   "inflow": 0.2, "inflow_profile": "parabolic"},
+        "resolution": 200.0,
+        "fluid": {"rho": 1.0, "mu": 1.0e-3, "U_inf": [0.0, 0.0]},
+        "fringe": {"enabled": False},
+        "body": {"type": "cylinder", "centre": [0.2, 0.2], "diameter": 0.1},
+        "time": {"t_end": 15.0, "dt_max": 0.01},
+        "analysis": {"U_ref": 0.2, "t_avg": 12.0},
+    },
     "oscillating-cylinder": {
         "case": "oscillating-cylinder",
         "domain": {"lower": [0.0, 0.0], "upper": [24.0, 24.0], "bc": ["periodic", "periodic"]},
@@ -156,6 +172,12 @@ REFERENCE: dict[str, dict[str, Ref]] = {
         "St": Ref(0.192, 0.192, 0.202, "Liu, Zheng & Sung 1998 0.192; Linnick & Fasel 2005 "
                   "0.197; Calhoun 2002 0.202"),
     },
+    "channel-cylinder-re20": {
+        "Cd": Ref(5.58, 5.57, 5.59, "Schäfer & Turek 1996 (2D-1) 5.57-5.59"),
+        "Cl_mean": Ref(0.0107, 0.0104, 0.0110, "Schäfer & Turek 1996 (2D-1) 0.0104-0.0110"),
+        "recirculation_length": Ref(0.847, 0.842, 0.852, "Schäfer & Turek 1996 (2D-1) "
+                                    "L_a = 0.0842-0.0852 for D = 0.1"),
+    },
     "sphere-re100": {
         "Cd": Ref(1.09, 1.08, 1.09, "Clift, Grace & Weber 1978 1.09; Fornberg 1988 1.085; "
                   "Johnson & Patel 1999 1.08"),
@@ -169,7 +191,7 @@ REFERENCE: dict[str, dict[str, Ref]] = {
 #: Allowed distance from the reference band (the issue's 5 %).
 BAND_TOLERANCE = 0.05
 
-QUANTITIES = ("Cd", "Cl_amplitude", "St", "recirculation_length", "Cd_morison", "Ci_morison",
+QUANTITIES = ("Cd", "Cl_amplitude", "Cl_mean", "St", "recirculation_length", "Cd_morison", "Ci_morison",
               "U_over_Uw")
 
 

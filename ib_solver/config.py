@@ -9,7 +9,8 @@ Units are SI throughout.
     2 or 3.
 ``domain``
     ``lower``, ``upper`` (m, one entry per axis), ``bc`` (per axis: ``periodic``,
-    ``wall``, ``slip``, ``inflow-outflow`` on x only), ``inflow`` (m/s).
+    ``wall``, ``slip``, ``inflow-outflow`` on x only), ``inflow`` (mean inflow speed,
+    m/s), ``inflow_profile`` (``uniform`` or ``parabolic``).
 ``resolution``
     Cells per metre, ``1/h``; the grid has ``round((upper - lower) * resolution)``
     cells per axis (isotropic spacing required).
@@ -63,7 +64,7 @@ DEFAULTS: dict[str, Any] = {
     "case": "custom",
     "dim": 2,
     "domain": {"lower": [0.0, 0.0], "upper": [24.0, 12.0], "bc": ["periodic", "periodic"],
-               "inflow": 0.0},
+               "inflow": 0.0, "inflow_profile": "uniform"},
     "resolution": 8.0,
     "fluid": {"rho": 1.0, "mu": 0.025, "advection": "koren", "cfl": 0.3, "U_inf": [1.0, 0.0],
               "perturbation": 0.0},
@@ -133,6 +134,7 @@ def validate(cfg: dict) -> dict:
             raise ParameterError(f"domain.upper[{a}] must be > domain.lower[{a}] = {lower[a]}, "
                                  f"got {upper[a]}")
     require_finite("domain.inflow", dom["inflow"])
+    require_choice("domain.inflow_profile", dom["inflow_profile"], ("uniform", "parabolic"))
     res = require_positive("resolution", cfg["resolution"])
     n = [round((upper[a] - lower[a]) * res) for a in range(dim)]
     for a in range(dim):

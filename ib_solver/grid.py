@@ -23,8 +23,9 @@ Boundary kinds per axis (``Grid.bc``)
 ``"slip"``
     free-slip walls at both ends: zero normal velocity, zero tangential stress.
 ``"inflow-outflow"``
-    x only: uniform inflow ``u = (Grid.inflow, 0, 0)`` at ``lower[0]``, zero-gradient
-    (convective) outflow at ``upper[0]``.
+    x only: inflow ``u = (U(y, z), 0, 0)`` at ``lower[0]`` with mean speed
+    ``Grid.inflow``, uniform or parabolic (``Grid.inflow_profile``), and a convective
+    outflow at ``upper[0]``.
 
 Spacing must be isotropic (one ``dx`` on all axes), which keeps the Lagrangian marker spacing of
 the immersed-boundary method and the regularised delta kernels simple.
@@ -39,6 +40,7 @@ import numpy as np
 from kinematics.validation import ParameterError, require_choice, require_finite, require_int
 
 BC_KINDS = ("periodic", "wall", "slip", "inflow-outflow")
+INFLOW_PROFILES = ("uniform", "parabolic")
 
 
 @dataclass(frozen=True)
@@ -54,8 +56,12 @@ class Grid:
     bc : tuple of str
         Boundary kind per axis, see module docstring.  ``"inflow-outflow"`` only on axis 0.
     inflow : float
-        Inflow speed [m/s] at ``lower[0]`` when ``bc[0] == "inflow-outflow"``; must be 0
+        Mean inflow speed [m/s] at ``lower[0]`` when ``bc[0] == "inflow-outflow"``; must be 0
         otherwise.
+    inflow_profile : str
+        ``"uniform"`` or ``"parabolic"``: ``U = inflow * prod_a 6 eta_a (1 - eta_a)`` over the
+        transverse axes, ``eta_a = (x_a - lower[a]) / (upper[a] - lower[a])`` (zero on both
+        sides, mean ``inflow``; the channel profile of Schäfer & Turek 1996 in 2D).
     """
 
     n: tuple[int, ...]
@@ -63,6 +69,7 @@ class Grid:
     upper: tuple[float, ...]
     bc: tuple[str, ...]
     inflow: float = 0.0
+    inflow_profile: str = "uniform"
 
     def __post_init__(self):
         try:
@@ -104,6 +111,7 @@ class Grid:
         object.__setattr__(self, "lower", lower)
         object.__setattr__(self, "upper", upper)
         object.__setattr__(self, "bc", bc)
+        require_choice("inflow_profile", self.inflow_profile, INFLOW_PROFILES)
         object.__setattr__(self, "inflow", inflow)
 
     # ------------------------------------------------------------------ properties
@@ -131,6 +139,28 @@ class Grid:
     def all_periodic(self) -> bool:
         """True when every axis is periodic (FFT path)."""
         return all(self.periodic)
+
+    @property
+    def inflow_peak(self) -> float:
+        """Largest inflow speed [m/s] (``inflow`` times 1.5 per transverse axis if parabolic)."""
+        if self.inflow_profile == "uniform":
+            return self.inflow
+        return self.inflow * 1.5 ** (self.dim - 1)
+
+    def inflow_values(self, g: int = 0):
+        """Normal velocity on the inflow faces (``x = lower[0]``) [m/s].
+
+        A float for a uniform profile; otherwise an array over the transverse cell
+        centres, with ``g`` ghost layers on each side (shape ``n[a] + 2 g`` per transverse
+        axis), matching a face slab of the (padded) x-velocity.
+        """
+        if self.inflow_profile == "uniform":
+            return self.inflow
+        prof = np.ones(())
+        for a in range(1, self.dim):
+            eta = (np.arange(-g, self.n[a] + g) + 0.5) / self.n[a]
+            prof = np.multiply.outer(prof, 6.0 * eta * (1.0 - eta))
+        return self.inflow * prof
 
     # ------------------------------------------------------------------ layout
     def face_shape(self, d: int) -> tuple[int, ...]:

@@ -187,7 +187,7 @@ class INSSolver:
         ``dt = min(cfl * h / sum_d max|u_d|, viscous_number * rho h^2 / (2 dim mu))``.
         """
         self._check_velocity(u)
-        dt = min(convective_dt(u, self.h, self.cfl, self.grid.inflow),
+        dt = min(convective_dt(u, self.h, self.cfl, self.grid.inflow_peak),
                  viscous_dt(self.rho, self.mu, self.h, self.dim, self.viscous_number))
         if not np.isfinite(dt):
             raise ParameterError("stable_dt: fluid at rest and inviscid, no time-step limit")

@@ -131,7 +131,7 @@ class BoundedStokes:
     def boundary_values(self, u_old, dt):
         """Velocity at ``t^{n+1}`` on the prescribed boundary faces, written into a copy.
 
-        Walls and slip walls: normal velocity 0; inflow face: ``Grid.inflow``; outflow face:
+        Walls and slip walls: normal velocity 0; inflow face: ``Grid.inflow_values()``; outflow face:
         explicit first-order convective update ``u_b - dt U (u_b - u_{b-1}) / h``.
         """
         g = self.grid
@@ -146,7 +146,7 @@ class BoundedStokes:
                 u[a][tuple(lo)] = 0.0
                 u[a][tuple(hi)] = 0.0
             else:
-                u[a][tuple(lo)] = g.inflow
+                u[a][tuple(lo)] = g.inflow_values()
                 hm = [slice(None)] * self.dim
                 hm[a] = -2
                 c = max(g.inflow, 0.0) * dt / self.h

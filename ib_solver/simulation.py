@@ -83,7 +83,8 @@ class Simulation:
         dom, fl = cfg["domain"], cfg["fluid"]
         self.grid = Grid(n=tuple(cfg["_n"]), lower=tuple(map(float, dom["lower"])),
                          upper=tuple(map(float, dom["upper"])), bc=tuple(dom["bc"]),
-                         inflow=float(dom["inflow"]))
+                         inflow=float(dom["inflow"]),
+                         inflow_profile=dom["inflow_profile"])
         self.fluid = INSSolver(self.grid, fl["rho"], fl["mu"], advection=fl["advection"],
                                cfl=fl["cfl"])
         body = build_body(cfg, self.grid.dx)

@@ -115,3 +115,35 @@ def test_chain_drag_law_is_selectable_and_checked():
     assert eel_chain(ReducedSettings(drag="lighthill")).drag == "lighthill"
     with pytest.raises(ParameterError, match="comparison.reduced.drag"):
         ReducedSettings(drag="stokes")
+
+
+def _conv(table):
+    return [{"gait": g, "resolution": k, "U_resolved": u} for g, us in table.items()
+            for k, u in us.items()]
+
+
+def test_relative_speed_study_converges_when_the_error_is_common():
+    # speeds off by the same factor (1 - 4/k) on every grid: the ratios are exact
+    conv = _conv({"G0": {32: 0.4 * (1 - 4 / 32), 64: 0.4 * (1 - 4 / 64)},
+                  "G2": {32: 0.6 * (1 - 4 / 32), 64: 0.6 * (1 - 4 / 64)}})
+    rel = tables.relative_studies(conv, 0.01)
+    assert rel["G2"]["relative_to"] == "G0"
+    assert rel["G2"]["relative_values"] == pytest.approx([1.5, 1.5])
+    assert rel["G2"]["relative_converged"] is True
+    conv = _conv({"G0": {32: 0.3, 64: 0.4}, "G2": {32: 0.6, 64: 0.6}})
+    assert tables.relative_studies(conv, 0.01)["G2"]["relative_converged"] is False
+
+
+def test_claim_on_every_grid():
+    conv = _conv({"G2": {32: 0.5, 64: 0.6}, "G1": {32: 0.4, 64: 0.65}})
+    rows = [{"gait": g, "alpha_head": a, "alpha_com": a, "alpha_momentum_free": a,
+             "alpha_chain_run": a, "U_reduced": a, "U_resolved": u}
+            for g, a, u in (("G1", 0.1, 0.65), ("G2", 0.2, 0.6))]
+    _, claims = tables.ranking_rows(rows, "head", conv)
+    c = {r["claim"]: r for r in claims}
+    assert c["G2 > G1"]["by_resolved"] is False
+    assert c["G2 > G1"]["by_resolved_every_grid"] is False
+    assert c["G1 > G0"]["by_resolved_every_grid"] is None
+    conv = _conv({"G2": {32: 0.5, 64: 0.7}, "G1": {32: 0.4, 64: 0.65}})
+    _, claims = tables.ranking_rows(rows, "head", conv)
+    assert {r["claim"]: r for r in claims}["G2 > G1"]["by_resolved_every_grid"] is True

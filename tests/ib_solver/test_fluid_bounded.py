@@ -159,3 +159,43 @@ def slip_channel_error(ny):
 def test_slip_channel_second_order():
     e = [slip_channel_error(ny) for ny in (8, 16)]
     assert abs(np.log2(e[0] / e[1]) - 2.0) < 0.1, e
+
+
+def test_parabolic_inflow_profile_has_the_mean_speed_and_zero_wall_values():
+    g = Grid((8, 16), (0.0, -1.0), (1.0, 1.0), ("inflow-outflow", "wall"), inflow=0.2,
+             inflow_profile="parabolic")
+    u = g.inflow_values()
+    y = g.cell_centres(1)
+    np.testing.assert_allclose(u, 0.2 * 6 * ((y + 1) / 2) * (1 - (y + 1) / 2), rtol=1e-14)
+    assert g.inflow_peak == pytest.approx(0.3)
+    assert g.inflow_values(3).shape == (16 + 6,)
+    g3 = Grid((8, 8, 4), (0.0,) * 3, (1.0, 1.0, 0.5), ("inflow-outflow", "wall", "wall"),
+              inflow=1.0, inflow_profile="parabolic")
+    v = g3.inflow_values()
+    assert v.shape == (8, 4) and g3.inflow_peak == pytest.approx(2.25)
+    # pointwise values at the cell centres: their mean is the midpoint rule, 1 + h^2/2 per axis
+    assert v.mean() == pytest.approx((1 + 1 / 128) * (1 + 1 / 32), rel=1e-14)
+
+
+@pytest.mark.parametrize("ny", [8, 16])
+def test_parabolic_inflow_between_walls_stays_poiseuille(ny):
+    """Started from the parabolic inflow profile everywhere, the channel stays in Poiseuille
+    flow: outflow flux = inflow flux, u within O(h^2) of the profile, dp/dx = -12 mu U / H^2."""
+    mu, U = 0.05, 1.0
+    g = Grid((4 * ny, ny), (0.0, 0.0), (4.0, 1.0), ("inflow-outflow", "wall"), inflow=U,
+             inflow_profile="parabolic")
+    s = INSSolver(g, 1.0, mu)
+    u = g.zeros_velocity()
+    u[0][...] = g.inflow_values()[None, :]
+    p = g.zeros_cell()
+    for _ in range(200):
+        u, p = s.advance(u, p, 0.5 * s.stable_dt(u))
+    h = g.dx
+    assert u[0][-1].sum() * h == pytest.approx(u[0][0].sum() * h, rel=1e-10)
+    y = g.face_coords(0, 1)
+    err = np.max(np.abs(u[0] - 6 * U * y * (1 - y)))
+    assert err < 2.0 * h * h, err
+    assert np.max(np.abs(u[1])) < 2.0 * h * h
+    mid = slice(ny, 3 * ny)
+    dpdx = np.polyfit(g.cell_centres(0)[mid], p[mid, ny // 2], 1)[0]
+    assert dpdx == pytest.approx(-12 * mu * U, rel=4.0 * h * h)

@@ -11,6 +11,7 @@ IB_CASES = {
     "ib_cylinder_re40": "cylinder-re40",
     "ib_cylinder_re100": "cylinder-re100",
     "ib_cylinder_re200": "cylinder-re200",
+    "ib_channel_cylinder_re20": "channel-cylinder-re20",
     "ib_oscillating_cylinder": "oscillating-cylinder",
     "ib_sphere_re100": "sphere-re100",
     "ib_eel2d_G0": "eel2d",

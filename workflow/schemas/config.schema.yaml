@@ -218,7 +218,7 @@ properties:
         type: object
         propertyNames:
           enum: [cylinder-re20, cylinder-re40, cylinder-re100, cylinder-re200,
-                 oscillating-cylinder, sphere-re100, eel2d, eel2d-G1, eel2d-G2, eel2d-Gglobal]
+                 channel-cylinder-re20, oscillating-cylinder, sphere-re100, eel2d, eel2d-G1, eel2d-G2, eel2d-Gglobal]
         additionalProperties: {$ref: "#/properties/ib_solver/$defs/overrides"}
     $defs:
       overrides:
