@@ -103,7 +103,10 @@ class ReducedSettings:
         ``lighthill`` (Eq. 9, linear).
     C_N : Taylor's normal drag coefficient (Eq. 7).
     min_radius : floor of the link radius, in units of L (the eel's tail tip has w = 0).
-    periods : simulated periods (>= 2: the speed is the mean over the last).
+    periods : simulated periods from rest (>= 2) before the settling test.
+    max_periods : the run continues 4 periods at a time up to this many until the
+        per-period speed changes by less than ``tol * max(|U/(L f)|, 1e-3)``.
+    tol : that relative settling tolerance.
     samples_per_period : output samples per period.
     rtol : integrator tolerance.
     max_kappa_error : largest accepted rms(kappa - kappa_target)/rms(kappa_target)
@@ -119,6 +122,8 @@ class ReducedSettings:
     C_N: float = 1.0
     min_radius: float = 0.004
     periods: float = 6.0
+    max_periods: float = 100.0
+    tol: float = 1.0e-3
     samples_per_period: int = 50
     rtol: float = 1.0e-6
     max_kappa_error: float = 0.15
@@ -134,6 +139,8 @@ class ReducedSettings:
         require_positive(p + "C_N", self.C_N)
         require_range(p + "min_radius", self.min_radius, 0.0, 0.5, lo_open=True)
         require_range(p + "periods", self.periods, 2.0, None)
+        require_range(p + "max_periods", self.max_periods, self.periods, None)
+        require_positive(p + "tol", self.tol)
         require_int(p + "samples_per_period", self.samples_per_period, 8, None)
         require_range(p + "rtol", self.rtol, 0.0, 0.1, lo_open=True, hi_open=True)
         require_positive(p + "max_kappa_error", self.max_kappa_error)

@@ -46,7 +46,8 @@ from kinematics.body import ibamr_eel_halfwidth
 from kinematics.curvature_law import Gait
 from reduced_model.actuation import CurvatureLawActuation
 from reduced_model.params import ChainParams
-from reduced_model.simulate import SimulationError, simulate
+from reduced_model.simulate import SimulationError
+from reduced_model.sweeps import settle
 
 from .config import ReducedSettings
 
@@ -91,8 +92,14 @@ def run_reduced(gait: Gait, settings: ReducedSettings, L: float = 1.0, f: float 
     Returns
     -------
     dict with arrays ``t`` (s), ``tf`` (t f), ``U``, ``V`` (COM velocities over
-    L f, (n_t,)), and scalars ``U_mean`` (last-period mean of U),
-    ``V_mean``, ``alpha_run``, ``U_eq24``, ``kappa_error``, ``wall_s``.
+    L f, (n_t,), from rest to the end of the run), and scalars ``U_mean``
+    (last-period mean of U), ``V_mean``, ``alpha_run``, ``U_eq24``,
+    ``kappa_error`` (all of the last period), ``periods_run``, ``settle_change``
+    (last per-period change of U/(L f)), ``settled``, ``wall_s``.  The run goes
+    on past ``settings.periods`` until the speed settles
+    (:func:`reduced_model.sweeps.settle` with ``settings.tol``,
+    ``settings.max_periods``): with Taylor drag the chain takes tens of periods
+    to reach its swimming speed.
 
     Raises
     ------
@@ -100,11 +107,25 @@ def run_reduced(gait: Gait, settings: ReducedSettings, L: float = 1.0, f: float 
     """
     params = eel_chain(settings, L, f)
     act = CurvatureLawActuation(gait, ramp=True)
-    res = simulate(params, model=settings.model, actuation=act, periods=settings.periods,
-                   samples_per_period=settings.samples_per_period, rtol=settings.rtol,
-                   progress=progress)
-    err = kappa_error(res, act)
-    log.info("gait %s: kappa error %.3g, U/Uw %.4f", gait.params, err, res.U_over_Uw())
+    pieces, total, change = settle(params, act, settings.periods, settings.samples_per_period,
+                                   settings.rtol, settings.max_periods, settings.tol,
+                                   model=settings.model, progress=progress)
+    res = pieces[-1]
+    settled = bool(change <= settings.tol * max(abs(res.U_over_Uw()), 1e-3))
+    if not settled:
+        log.warning("gait %s: chain speed not settled after %g periods (last per-period "
+                    "change %.3g L f); raise comparison.reduced.max_periods", gait.params,
+                    total, change)
+    # one time series over all pieces (each piece's clock starts at 0)
+    t_all, u_all, v_all, t0 = [], [], [], 0.0
+    for k, pc in enumerate(pieces):
+        sl = slice(0 if k == 0 else 1, None)
+        t_all.append(pc.t[sl] + t0)
+        u_all.append(pc.com_u[sl])
+        v_all.append(pc.com_v[sl])
+        t0 += pc.t[-1]
+    t_all, u_all, v_all = (np.concatenate(x) for x in (t_all, u_all, v_all))
+    err = kappa_error(res, res.actuation)
     if not err <= settings.max_kappa_error:
         raise SimulationError(
             f"the chain does not follow kappa: rms error {err:.3g} > comparison.reduced."
@@ -113,9 +134,11 @@ def run_reduced(gait: Gait, settings: ReducedSettings, L: float = 1.0, f: float 
     light = params.replace(drag="lighthill")
     U24 = dataclasses.replace(res, params=light).alpha_eq24()
     return {
-        "t": res.t, "tf": res.t * f, "U": -res.com_u / Uw, "V": res.com_v / Uw,
+        "t": t_all, "tf": t_all * f, "U": -u_all / Uw, "V": v_all / Uw,
+        "periods_run": float(total), "settle_change": float(change), "settled": settled,
         "U_mean": float(res.U_over_Uw()), "V_mean": float(res.steady_lateral_speed() / Uw),
         "alpha_run": float(-res.alpha() / Uw), "U_eq24": float(-U24 / Uw),
-        "kappa_error": err, "wall_s": float(res.stats.get("wall_s", np.nan)),
+        "kappa_error": err,
+        "wall_s": float(sum(pc.stats.get("wall_s", np.nan) for pc in pieces)),
         "rho_body": float(params.rho_body), "EJ": float(settings.EJ), "N": int(params.N),
     }

@@ -194,31 +194,31 @@ def _period_speeds(res) -> np.ndarray:
     return -np.diff(xc) * res.params.f / res.params.U_w
 
 
-def run_point(params: ChainParams, actuation, periods: float, samples_per_period: int,
-              rtol: float, n_snap: int, max_periods: float | None = None, tol: float = 1e-3,
-              chunk: int = 4):
-    """Simulate one PM point until its per-period speed settles.
+def settle(params: ChainParams, actuation, periods: float, samples_per_period: int,
+           rtol: float, max_periods: float | None = None, tol: float = 1e-3, chunk: int = 4,
+           model: str = "pm", progress: bool = False):
+    """Simulate from rest until the per-period speed settles.
 
     Runs ``periods`` periods from rest (with the actuation's smooth start), then, while the
     per-period U/(L f) of the last two periods differ by more than
     ``tol * max(|U/(L f)|, 1e-3)`` and fewer than ``max_periods`` periods have run, continues
     ``chunk`` periods at a time from the last state (the actuation without its ramp, which
-    is periodic, so restarting the clock at a whole period changes nothing).  The
-    averages are those of the last period.  ``max_periods=None`` means ``periods`` (no
-    continuation).
+    is periodic, so restarting the clock at a whole period changes nothing).
+    ``max_periods=None`` means ``periods`` (no continuation).
 
     Returns
     -------
-    (U/(Lf), alpha (m/s), shapes, wall s, periods run, last per-period change, result)
+    (results, periods run, last per-period change): ``results`` is the list of
+    :class:`~reduced_model.simulate.ChainResult` pieces in order (each piece's clock
+    starts at 0; piece ``k`` starts ``periods + 4 (k - 1)`` periods after the first).
     """
     import dataclasses
-    import time
 
     from .simulate import simulate
 
-    t0 = time.perf_counter()
-    res = simulate(params, model="pm", actuation=actuation, periods=periods,
-                   samples_per_period=samples_per_period, rtol=rtol)
+    res = simulate(params, model=model, actuation=actuation, periods=periods,
+                   samples_per_period=samples_per_period, rtol=rtol, progress=progress)
+    pieces = [res]
     total = float(periods)
     max_periods = total if max_periods is None else float(max_periods)
     steady_act = (dataclasses.replace(actuation, ramp=False)
@@ -226,12 +226,34 @@ def run_point(params: ChainParams, actuation, periods: float, samples_per_period
     us = _period_speeds(res)
     change = float(abs(us[-1] - us[-2])) if us.size > 1 else float("inf")
     while change > tol * max(abs(us[-1]), 1e-3) and total + chunk <= max_periods:
-        res = simulate(params, model="pm", actuation=steady_act, periods=chunk,
-                       samples_per_period=samples_per_period, rtol=rtol, initial=res.state(-1))
+        res = simulate(params, model=model, actuation=steady_act, periods=chunk,
+                       samples_per_period=samples_per_period, rtol=rtol, initial=res.state(-1),
+                       progress=progress)
+        pieces.append(res)
         total += chunk
         prev = us[-1]
         us = _period_speeds(res)
         change = float(abs(us[-1] - (us[-2] if us.size > 1 else prev)))
+    return pieces, total, change
+
+
+def run_point(params: ChainParams, actuation, periods: float, samples_per_period: int,
+              rtol: float, n_snap: int, max_periods: float | None = None, tol: float = 1e-3,
+              chunk: int = 4):
+    """Simulate one PM point until its per-period speed settles (:func:`settle`).
+
+    The averages are those of the last period.
+
+    Returns
+    -------
+    (U/(Lf), alpha (m/s), shapes, wall s, periods run, last per-period change, result)
+    """
+    import time
+
+    t0 = time.perf_counter()
+    pieces, total, change = settle(params, actuation, periods, samples_per_period, rtol,
+                                   max_periods, tol, chunk)
+    res = pieces[-1]
     return (res.U_over_Uw(), res.alpha(), body_frame_shapes(res, n_snap),
             time.perf_counter() - t0, total, change, res)
 

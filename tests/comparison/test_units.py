@@ -147,3 +147,20 @@ def test_claim_on_every_grid():
     conv = _conv({"G2": {32: 0.5, 64: 0.7}, "G1": {32: 0.4, 64: 0.65}})
     _, claims = tables.ranking_rows(rows, "head", conv)
     assert {r["claim"]: r for r in claims}["G2 > G1"]["by_resolved_every_grid"] is True
+
+
+def test_reduced_run_continues_until_the_speed_settles():
+    from comparison.config import ReducedSettings
+
+    st = ReducedSettings(N=8, periods=2, max_periods=14, tol=1e-3, samples_per_period=16,
+                         rtol=1e-4, max_kappa_error=10.0)
+    r = reduced.run_reduced(GAITS["G0"], st, progress=False)
+    assert 2 < r["periods_run"] <= 14
+    n = int(round(r["periods_run"] * 16)) + 1
+    assert r["t"].shape == r["U"].shape == (n,)
+    np.testing.assert_allclose(np.diff(r["t"]), 1 / 16, rtol=1e-9)   # one clock, no gaps
+    # the last period's mean of the series is the reported speed
+    assert np.mean(r["U"][-17:-1]) == pytest.approx(r["U_mean"], rel=0.05)
+    assert r["settled"] == (r["settle_change"] <= 1e-3 * max(abs(r["U_mean"]), 1e-3))
+    with pytest.raises(ParameterError, match="comparison.reduced.max_periods"):
+        ReducedSettings(periods=10, max_periods=5)

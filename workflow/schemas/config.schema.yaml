@@ -346,6 +346,8 @@ properties:
           C_N: {type: number, exclusiveMinimum: 0}
           min_radius: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: units of L}
           periods: {type: number, minimum: 2}
+          max_periods: {type: number, minimum: 2, description: continue until the speed settles, up to this}
+          tol: {type: number, exclusiveMinimum: 0, description: settling tolerance (relative per-period change)}
           samples_per_period: {type: integer, minimum: 8}
           rtol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.1}
           max_kappa_error: {type: number, exclusiveMinimum: 0}
