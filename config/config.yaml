@@ -65,7 +65,7 @@ ib_solver:
     cylinder-re40: {resolution: 16}
     cylinder-re100: {resolution: 12}
     cylinder-re200: {resolution: 12}
-    channel-cylinder-re20: {resolution: 200}   # D/20; multiples of 100 only
+    channel-cylinder-re20: {resolution: 100}   # D/10; multiples of 100 only (D/20 ~25 CPU-min)
     oscillating-cylinder: {resolution: 16}
     sphere-re100: {resolution: 8}
 comparison:
