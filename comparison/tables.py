@@ -95,6 +95,14 @@ def convergence_rows(name: str, runs: list[dict], tolerance: float) -> tuple[lis
     return rows, st_row
 
 
+def _speeds_by_gait(conv_rows: list[dict]) -> dict[str, dict[int, float]]:
+    """``{gait: {resolution: U_resolved}}`` of per-resolution rows."""
+    by: dict[str, dict[int, float]] = {}
+    for r in conv_rows:
+        by.setdefault(r["gait"], {})[int(r["resolution"])] = r["U_resolved"]
+    return by
+
+
 def relative_studies(conv_rows: list[dict], tolerance: float) -> dict[str, dict]:
     """Grid convergence of each gait's resolved speed *relative to a reference gait*.
 
@@ -103,9 +111,7 @@ def relative_studies(conv_rows: list[dict], tolerance: float) -> dict[str, dict]
     grids is tested against ``tolerance`` (``relative_converged``).  Ratios can
     converge much faster than the speeds themselves when the error is common.
     """
-    by = {}
-    for r in conv_rows:
-        by.setdefault(r["gait"], {})[int(r["resolution"])] = r["U_resolved"]
+    by = _speeds_by_gait(conv_rows)
     if not by:
         return {}
     ref = "G0" if "G0" in by else next(iter(by))
@@ -122,9 +128,7 @@ def relative_studies(conv_rows: list[dict], tolerance: float) -> dict[str, dict]
 def _beats_on_every_grid(conv_rows: list[dict], first: str, second: str):
     """Whether ``first`` is faster than ``second`` at every resolution run by both (None if
     either gait is missing)."""
-    by = {}
-    for r in conv_rows:
-        by.setdefault(r["gait"], {})[int(r["resolution"])] = r["U_resolved"]
+    by = _speeds_by_gait(conv_rows)
     if first not in by or second not in by:
         return None
     common = set(by[first]) & set(by[second])
