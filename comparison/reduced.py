@@ -107,11 +107,10 @@ def run_reduced(gait: Gait, settings: ReducedSettings, L: float = 1.0, f: float 
     """
     params = eel_chain(settings, L, f)
     act = CurvatureLawActuation(gait, ramp=True)
-    pieces, total, change = settle(params, act, settings.periods, settings.samples_per_period,
-                                   settings.rtol, settings.max_periods, settings.tol,
-                                   model=settings.model, progress=progress)
+    pieces, total, change, settled = settle(
+        params, act, settings.periods, settings.samples_per_period, settings.rtol,
+        settings.max_periods, settings.tol, model=settings.model, progress=progress)
     res = pieces[-1]
-    settled = bool(change <= settings.tol * max(abs(res.U_over_Uw()), 1e-3))
     if not settled:
         log.warning("gait %s: chain speed not settled after %g periods (last per-period "
                     "change %.3g L f); raise comparison.reduced.max_periods", gait.params,

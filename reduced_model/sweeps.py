@@ -208,9 +208,10 @@ def settle(params: ChainParams, actuation, periods: float, samples_per_period: i
 
     Returns
     -------
-    (results, periods run, last per-period change): ``results`` is the list of
+    (results, periods run, last per-period change, settled): ``results`` is the list of
     :class:`~reduced_model.simulate.ChainResult` pieces in order (each piece's clock
-    starts at 0; piece ``k`` starts ``periods + 4 (k - 1)`` periods after the first).
+    starts at 0; piece ``k >= 1`` starts ``periods + chunk (k - 1)`` periods after the
+    first); ``settled`` is whether the last change met the tolerance.
     """
     import dataclasses
 
@@ -225,7 +226,10 @@ def settle(params: ChainParams, actuation, periods: float, samples_per_period: i
                   if dataclasses.is_dataclass(actuation) and hasattr(actuation, "ramp") else actuation)
     us = _period_speeds(res)
     change = float(abs(us[-1] - us[-2])) if us.size > 1 else float("inf")
-    while change > tol * max(abs(us[-1]), 1e-3) and total + chunk <= max_periods:
+    def unsettled():
+        return change > tol * max(abs(us[-1]), 1e-3)
+
+    while unsettled() and total + chunk <= max_periods:
         res = simulate(params, model=model, actuation=steady_act, periods=chunk,
                        samples_per_period=samples_per_period, rtol=rtol, initial=res.state(-1),
                        progress=progress)
@@ -234,7 +238,7 @@ def settle(params: ChainParams, actuation, periods: float, samples_per_period: i
         prev = us[-1]
         us = _period_speeds(res)
         change = float(abs(us[-1] - (us[-2] if us.size > 1 else prev)))
-    return pieces, total, change
+    return pieces, total, change, not unsettled()
 
 
 def run_point(params: ChainParams, actuation, periods: float, samples_per_period: int,
@@ -251,8 +255,8 @@ def run_point(params: ChainParams, actuation, periods: float, samples_per_period
     import time
 
     t0 = time.perf_counter()
-    pieces, total, change = settle(params, actuation, periods, samples_per_period, rtol,
-                                   max_periods, tol, chunk)
+    pieces, total, change, _ = settle(params, actuation, periods, samples_per_period, rtol,
+                                      max_periods, tol, chunk)
     res = pieces[-1]
     return (res.U_over_Uw(), res.alpha(), body_frame_shapes(res, n_snap),
             time.perf_counter() - t0, total, change, res)

@@ -161,6 +161,9 @@ def test_reduced_run_continues_until_the_speed_settles():
     np.testing.assert_allclose(np.diff(r["t"]), 1 / 16, rtol=1e-9)   # one clock, no gaps
     # the last period's mean of the series is the reported speed
     assert np.mean(r["U"][-17:-1]) == pytest.approx(r["U_mean"], rel=0.05)
-    assert r["settled"] == (r["settle_change"] <= 1e-3 * max(abs(r["U_mean"]), 1e-3))
+    if r["settled"]:   # stopped because the speed settled ...
+        assert r["settle_change"] <= 1.01e-3 * max(abs(r["U_mean"]), 1e-3)
+    else:              # ... or because another chunk would pass max_periods
+        assert r["periods_run"] + 4 > 14
     with pytest.raises(ParameterError, match="comparison.reduced.max_periods"):
         ReducedSettings(periods=10, max_periods=5)
