@@ -66,7 +66,7 @@ def force_coefficients(F: np.ndarray, rho: float, U: float, D: float, dim: int) 
     return np.asarray(F) / (0.5 * rho * U * U * A)
 
 
-def oscillation_amplitude(t: np.ndarray, c: np.ndarray) -> tuple[float, int]:
+def oscillation_amplitude(t: np.ndarray, c: np.ndarray, floor: float = 1e-10) -> tuple[float, int]:
     """Amplitude of an oscillating signal and the number of complete cycles it used.
 
     The cycles run between successive up-crossings of the signal's
@@ -77,13 +77,20 @@ def oscillation_amplitude(t: np.ndarray, c: np.ndarray) -> tuple[float, int]:
     signal (0 cycles).  Averaging over cycles keeps one outlying sample (a
     step where ``dt`` changed, see :meth:`ib_solver.simulation.Simulation.choose_dt`)
     from setting the amplitude.
+
+    A signal whose fluctuation r.m.s. is at most ``floor`` (absolute; the
+    default suits a force coefficient of order one) is steady: its crossings
+    are round-off, so it counts 0 cycles and gets the half peak-to-peak.
     """
     t, c = np.asarray(t, float), np.asarray(c, float)
     if c.size < 3:
         return float(0.5 * (c.max() - c.min())) if c.size else float("nan"), 0
     w = np.gradient(t)
     x = c - np.average(c, weights=w)
-    band = 0.25 * math.sqrt(np.average(x * x, weights=w))
+    rms = math.sqrt(np.average(x * x, weights=w))
+    if rms <= floor:
+        return float(0.5 * (c.max() - c.min())), 0
+    band = 0.25 * rms
     # up-crossings with hysteresis (jitter near the mean cannot split a cycle): the
     # samples outside +-band, and among them each first one above after one below
     out = np.nonzero(np.abs(x) > band)[0]

@@ -72,3 +72,13 @@ def test_oscillation_amplitude_cycles_and_outlier():
     # less than one cycle: the window's half peak-to-peak, 0 cycles
     amp1, n1 = oscillation_amplitude(t[:400], c[:400])
     assert n1 == 0 and amp1 == pytest.approx(0.5 * (c[:400].max() - c[:400].min()))
+
+
+def test_oscillation_amplitude_steady_signal_counts_no_cycles():
+    """Round-off around a steady value (a symmetric steady wake's lift) is not shedding."""
+    t = np.linspace(0.0, 30.0, 3001)
+    steady = 1e-15 * np.random.default_rng(2).standard_normal(t.size)
+    amp, n = oscillation_amplitude(t, steady)
+    assert n == 0 and amp == pytest.approx(0.5 * (steady.max() - steady.min()))
+    # a real oscillation just above the floor still counts its cycles
+    assert oscillation_amplitude(t, 1e-9 * np.sin(2 * np.pi * 0.2 * t + 0.3))[1] == 5
