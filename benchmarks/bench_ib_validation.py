@@ -2,12 +2,14 @@
 
 Usage::
 
-    python benchmarks/bench_ib_validation.py CASE RES [RES ...] [--set k=v ...] [--out FILE]
+    python benchmarks/bench_ib_validation.py CASE RES [RES ...] [--set k=v ...] [--out FILE] [--json]
 
 Runs the shipped case ``CASE`` (see ``python -m ib_solver cases``) at each
 resolution (cells per unit length), prints one line per run with the summary
-numbers and the reference values, and appends the rows as JSON lines to
-``--out``.  Expensive: minutes to hours on 2 cores depending on the case.
+numbers and their distance from the reference band, and appends the rows as
+JSON lines to ``--out`` as each run ends.  With ``--json`` it prints one JSON
+object ``{"case", "rows": [...]}`` at the end instead.  Expensive: minutes to
+hours on 2 cores depending on the case.
 """
 
 from __future__ import annotations
@@ -16,23 +18,37 @@ import argparse
 import json
 import time
 
-from ib_solver.cases import compare, get_case
+from ib_solver.cases import CASES, compare, get_case
 from ib_solver.config import DEFAULTS, apply_set, merge
 from ib_solver.simulation import Simulation
+from kinematics.cli_output import emit
+from kinematics.validation import ParameterError
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("case")
-    ap.add_argument("res", nargs="+", type=float)
-    ap.add_argument("--set", action="append", default=[])
-    ap.add_argument("--out", default=None)
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("case", choices=sorted(CASES))
+    ap.add_argument("res", nargs="+", type=float, help="cells per unit length, > 0")
+    ap.add_argument("--set", action="append", default=[], help="override, name=value")
+    ap.add_argument("--out", default=None, help="append each run's row here (JSON lines)")
+    ap.add_argument("--json", action="store_true", help="print one JSON object at the end")
     a = ap.parse_args()
+    if min(a.res) <= 0:
+        ap.error(f"res must be > 0 (got {min(a.res)})")
+    # every configuration is validated before the first (long) run starts
+    cfgs = []
     for r in a.res:
         cfg = merge(DEFAULTS, get_case(a.case))
         cfg = apply_set(cfg, f"resolution={r}")
         for s in a.set:
             cfg = apply_set(cfg, s)
+        try:
+            Simulation(cfg)  # raises on a bad configuration
+        except ParameterError as e:
+            ap.error(str(e))
+        cfgs.append((r, cfg))
+    rows = []
+    for r, cfg in cfgs:
         t0 = time.perf_counter()
         s = Simulation(cfg).run(progress=False)
         wall = time.perf_counter() - t0
@@ -43,10 +59,18 @@ def main():
         cmp = compare({"case": a.case, **s})
         row["rel_err"] = {c["quantity"]: c["rel_error"] for c in cmp if c["reference"] is not None}
         row["band_err"] = {c["quantity"]: c["band_error"] for c in cmp if c["reference"] is not None}
-        print(json.dumps(row), flush=True)
+        rows.append(row)
+        if not a.json:
+            vals = ", ".join(f"{k} {row[k]:.4g}" for k in keys if isinstance(row[k], float))
+            errs = ", ".join(f"{k} {100 * v:+.1f} %" for k, v in row["band_err"].items()
+                             if isinstance(v, float))
+            print(f"{a.case} at {r:g} cells/unit {row['grid']}: {vals}; vs band: {errs}; "
+                  f"{row['steps']} steps, {wall:.0f} s", flush=True)
         if a.out:
             with open(a.out, "a") as fh:
                 fh.write(json.dumps(row) + "\n")
+    if a.json:
+        emit({"case": a.case, "rows": rows}, True)
 
 
 if __name__ == "__main__":
