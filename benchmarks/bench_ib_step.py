@@ -1,77 +1,155 @@
-"""Cost of one full 2D periodic constraint-IB step with an eel vs one FFT Poisson solve.
+"""Cost of one full periodic constraint-IB step with an eel vs one FFT Poisson solve.
 
-Usage: ``python benchmarks/bench_ib_step.py [NX NY]`` (default 1024 512, the
-issue's size; domain 8L x 4L, eel L = 1 with gait G0 at t ~ 2 periods).  Both
-are timed in the same process (median of repeats, after a warm-up that
-compiles the Numba kernels) and the ratio is printed, together with the split
-of the IB step into its fluid solve and its Lagrangian part (interpolation,
-constraint, spreading, body kinematics).
+Usage::
+
+    python benchmarks/bench_ib_step.py [--nx 1024 --ny 512] [--dim 3 --n3 128] [--json]
+
+2D (default 1024 x 512, the issue's size): domain 8L x 4L, eel L = 1 with gait
+G0 at t ~ 2 periods.  3D (``--dim 3``, default 128^3): the same eel in a
+2L x 2L x 2L box (64 cells per L).  The IB step, the fluid-only advance and the
+FFT Poisson solve are timed interleaved in the same process (medians over the
+repeats, after a warm-up that compiles the Numba kernels) and the ratio is
+printed, together with the split of the IB step into its fluid solve and its
+Lagrangian part (interpolation, constraint, spreading, body kinematics), the
+step that transforms the pressure back every step (the baseline of the
+on-demand pressure, :meth:`ib_solver.navier_stokes.INSSolver.last_pressure`), the
+throughput in Mcell-steps/s, the ``tracemalloc`` peak of one step and the
+process high-water mark ``ru_maxrss``.
 """
 
 from __future__ import annotations
 
+import argparse
+import os
+import resource
 import sys
 import time
+import tracemalloc
 
 import numpy as np
 
 from ib_solver.config import DEFAULTS, merge
 from ib_solver.poisson_fft import FFTPoisson
 from ib_solver.simulation import Simulation
+from kinematics.cli_output import emit
 
 
-def _median_time(fn, repeats):
-    ts = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        ts.append(time.perf_counter() - t0)
-    return float(np.median(ts))
+def _time(fn):
+    t0 = time.perf_counter()
+    fn()
+    return time.perf_counter() - t0
 
 
-def main(nx=1024, ny=512, repeats=11):
-    res = nx / 8.0
+def build(dim, n, workers):
+    """A periodic eel simulation on ``n`` cells, the gait developed (t = 2)."""
+    if dim == 2:
+        nx, ny = n
+        upper, centre = [8.0, 8.0 * ny / nx], [5.0, 4.0 * ny / nx]
+        res = nx / 8.0
+    else:
+        upper, centre = [2.0, 2.0 * n[1] / n[0], 2.0 * n[2] / n[0]], [1.0, n[1] / n[0], n[2] / n[0]]
+        res = n[0] / 2.0
     cfg = merge(DEFAULTS, {
-        "domain": {"lower": [0.0, 0.0], "upper": [8.0, 8.0 * ny / nx],
-                   "bc": ["periodic", "periodic"]},
+        "dim": dim,
+        "domain": {"lower": [0.0] * dim, "upper": upper, "bc": ["periodic"] * dim},
         "resolution": res,
-        "fluid": {"rho": 1.0, "mu": 0.785 / 5609.0, "U_inf": [0.0, 0.0]},
+        "fluid": {"rho": 1.0, "mu": 0.785 / 5609.0, "U_inf": [0.0] * dim, "workers": workers},
         "fringe": {"enabled": False},
-        "body": {"type": "eel", "centre": [5.0, 4.0 * ny / nx], "gait": "G0"},
+        "body": {"type": "eel", "centre": centre, "gait": "G0"},
         "time": {"t_end": 100.0, "dt_max": 1e-3},
     })
     sim = Simulation(cfg)
     ib = sim.ib
     ib.t = 2.0  # a developed gait (the ramp is saturated)
     rng = np.random.default_rng(0)
-    ib.u = [0.05 * rng.standard_normal(sim.grid.face_shape(d)) for d in range(2)]
+    ib.u = [0.05 * rng.standard_normal(sim.grid.face_shape(d)) for d in range(dim)]
     ib.u, _ = sim.fluid.project(ib.u)
-    dt = 2e-4
+    return sim
+
+
+def bench(dim, n, repeats, workers):
+    sim = build(dim, n, workers)
+    ib, dt = sim.ib, 2e-4
     ib.step(dt)  # warm-up (Numba compilation, AB2 history)
-    fft = FFTPoisson(sim.grid, workers=2)
-    f = rng.standard_normal(sim.grid.n)
+    fft = FFTPoisson(sim.grid, workers=workers)
+    f = np.random.default_rng(1).standard_normal(sim.grid.n)
     f -= f.mean()
     fft.solve_poisson(f)
-
     # Interleaved (Poisson, IB step, fluid-only advance) so that a changing load on a
     # shared machine affects all three alike; medians over the repeats.
-    tp, ts, tf = [], [], []
-    for _ in range(repeats):
-        tp.append(_median_time(lambda: fft.solve_poisson(f), 1))
-        ts.append(_median_time(lambda: ib.step(dt), 1))
-        u, p = ib.u, ib.p
-        tf.append(_median_time(lambda u=u, p=p: sim.fluid.advance(u, p, dt), 1))
-    t_poisson, t_step, t_fluid = (float(np.median(x)) for x in (tp, ts, tf))
-    n_pts = sim.bodies[0].n_points
-    print(f"grid {nx}x{ny}, eel with {n_pts} Lagrangian points")
-    print(f"FFT Poisson solve        : {t_poisson * 1e3:8.2f} ms")
-    print(f"fluid advance only       : {t_fluid * 1e3:8.2f} ms")
-    print(f"full IB step (with eel)  : {t_step * 1e3:8.2f} ms")
-    print(f"Lagrangian part (approx.): {(t_step - t_fluid) * 1e3:8.2f} ms")
-    print(f"ratio IB step / Poisson  : {t_step / t_poisson:8.2f}")
-    print(f"ratio fluid / Poisson    : {t_fluid / t_poisson:8.2f}")
+    # The eager step (pressure transformed back every step, as before the on-demand
+    # pressure) is the baseline of the lazy one.
+    tp, ts, tf, te = [], [], [], []
+    def eager():
+        ib._lazy_p = False
+        ib.step(dt)
+        ib._lazy_p = True
+
+    for k in range(repeats):
+        tp.append(_time(lambda: fft.solve_poisson(f)))
+        if k % 2:  # alternate which of the two goes first
+            ts.append(_time(lambda: ib.step(dt)))
+            te.append(_time(eager))
+        else:
+            te.append(_time(eager))
+            ts.append(_time(lambda: ib.step(dt)))
+        u = ib.u
+        tf.append(_time(lambda u=u: sim.fluid.advance(u, None, dt, pressure=False)))
+    t_poisson, t_step, t_fluid, t_eager = (float(np.median(x)) for x in (tp, ts, tf, te))
+    tracemalloc.start()
+    ib.step(dt)
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    cells = int(np.prod(sim.grid.n))
+    return {
+        "dim": dim, "grid": list(sim.grid.n), "cells": cells,
+        "lagrangian_points": int(sim.bodies[0].n_points), "repeats": repeats,
+        "t_poisson_s": t_poisson, "t_fluid_s": t_fluid, "t_step_s": t_step,
+        "t_lagrangian_s": t_step - t_fluid,
+        "t_step_eager_pressure_s": t_eager, "eager_over_lazy": t_eager / t_step,
+        "step_over_poisson": t_step / t_poisson, "fluid_over_poisson": t_fluid / t_poisson,
+        "mcell_steps_per_s": cells / t_step / 1e6,
+        "tracemalloc_peak_step_MiB": peak / 2**20,
+    }
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--dim", type=int, choices=(2, 3), default=2)
+    ap.add_argument("--nx", type=int, default=1024, help="2D cells in x (y: --ny)")
+    ap.add_argument("--ny", type=int, default=512)
+    ap.add_argument("--n3", type=int, default=128, help="3D cells per side")
+    ap.add_argument("--repeats", type=int, default=11)
+    ap.add_argument("--workers", type=int, default=2, help="scipy.fft threads (both sides)")
+    ap.add_argument("--json", action="store_true", help="print one JSON object")
+    a = ap.parse_args(argv)
+    for name, v, lo in (("--nx", a.nx, 64), ("--ny", a.ny, 32), ("--n3", a.n3, 32),
+                        ("--repeats", a.repeats, 1), ("--workers", a.workers, 1)):
+        if v < lo:
+            ap.error(f"{name} must be >= {lo} (got {v})")
+    n = (a.nx, a.ny) if a.dim == 2 else (a.n3,) * 3
+    r = bench(a.dim, n, a.repeats, a.workers)
+    r["ru_maxrss_MiB"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    r["fft_workers"] = a.workers
+    r["load_average"] = os.getloadavg()
+    text = "\n".join([
+        f"grid {'x'.join(map(str, r['grid']))}, eel with {r['lagrangian_points']} Lagrangian points, "
+        f"{a.workers} FFT thread(s), load average {r['load_average'][0]:.1f}",
+        f"FFT Poisson solve        : {r['t_poisson_s'] * 1e3:8.2f} ms",
+        f"fluid advance only       : {r['t_fluid_s'] * 1e3:8.2f} ms",
+        f"full IB step (with eel)  : {r['t_step_s'] * 1e3:8.2f} ms",
+        f"Lagrangian part (approx.): {r['t_lagrangian_s'] * 1e3:8.2f} ms",
+        f"ratio IB step / Poisson  : {r['step_over_poisson']:8.2f}",
+        f"step with eager pressure : {r['t_step_eager_pressure_s'] * 1e3:8.2f} ms "
+        f"(eager / on-demand = {r['eager_over_lazy']:.2f})",
+        f"ratio fluid / Poisson    : {r['fluid_over_poisson']:8.2f}",
+        f"throughput               : {r['mcell_steps_per_s']:8.2f} Mcell-steps/s",
+        f"memory                   : step peak (tracemalloc) {r['tracemalloc_peak_step_MiB']:.0f} MiB, "
+        f"process ru_maxrss {r['ru_maxrss_MiB']:.0f} MiB",
+    ])
+    emit(r, a.json, text=text)
+    return 0
 
 
 if __name__ == "__main__":
-    args = [int(a) for a in sys.argv[1:3]]
-    main(*args)
+    sys.exit(main())

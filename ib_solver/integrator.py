@@ -142,8 +142,22 @@ class IBIntegrator:
         self.t = 0.0
         self.step_index = 0
         self.u = None
-        self.p = None
+        self._p = None
+        # periodic fluids skip the pressure's inverse transform until it is asked for
+        self._lazy_p = bool(getattr(fluid, "grid", None) is not None and fluid.grid.all_periodic
+                            and hasattr(fluid, "last_pressure"))
         self.states: list[BodyState] = []
+
+    @property
+    def p(self):
+        """Pressure ``p^{n-1/2}`` (Pa), transformed back from Fourier space on first use."""
+        if self._p is None and self._lazy_p and self.step_index > 0:
+            self._p = self.fluid.last_pressure()
+        return self._p
+
+    @p.setter
+    def p(self, value):
+        self._p = value
 
     # ------------------------------------------------------------------ set-up
     def _fringe_rates(self):
@@ -242,8 +256,13 @@ class IBIntegrator:
             c, ang, R = self._placement(b, st, t_half, st.V, st.omega - spin, 0.5 * dt)
             q, q_t = b.shape(t_half)
             mids.append((c + q @ R.T, q_t @ R.T, R))
-        u_star, p_new = self.fluid.advance(self.u, self.p, dt, force=self.external_force(self.u))
-        u_new = [np.array(c) for c in u_star]
+        force = self.external_force(self.u)
+        if self._lazy_p:  # the periodic solve does not read p
+            u_star, p_new = self.fluid.advance(self.u, None, dt, force=force, pressure=False)
+        else:
+            u_star, p_new = self.fluid.advance(self.u, self.p, dt, force=force)
+        # u* is read by every body's interpolation: spread into a copy when there are several
+        u_new = [np.array(c) for c in u_star] if len(self.bodies) > 1 else list(u_star)
         results = []
         for b, (X, Udef, _) in zip(self.bodies, mids, strict=True):
             U_star = self.transfer.interpolate(u_star, X)

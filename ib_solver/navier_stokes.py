@@ -115,6 +115,7 @@ class INSSolver:
         self._up = None  # padded velocity buffers
         self._rhs = None  # explicit right-hand-side buffers
         self._spectral_finite = False
+        self._ph_last = None  # Fourier pressure not yet transformed back (pressure=False)
         self._work = np.empty(max(int(np.prod([m + 1 for m in grid.face_shape(d)]))
                                   for d in range(self.dim)))  # advection flux scratch
         self._n_now = [np.empty(grid.face_shape(d)) for d in range(self.dim)]
@@ -193,7 +194,7 @@ class INSSolver:
             raise ParameterError("stable_dt: fluid at rest and inviscid, no time-step limit")
         return float(dt)
 
-    def advance(self, u, p, dt: float, force=None):
+    def advance(self, u, p, dt: float, force=None, pressure: bool = True):
         """Advance the velocity by one step ``dt`` [s].
 
         Parameters
@@ -207,12 +208,16 @@ class INSSolver:
             Time step [s], > 0.
         force : sequence of ndarray or None
             Body-force density on the faces [N/m^3], same layout as ``u``.
+        pressure : bool
+            False: on a periodic grid skip the inverse transform of the pressure
+            (one of the step's five) and return ``None``; :meth:`last_pressure`
+            gives it afterwards, bit-identical.  Non-periodic grids always compute it.
 
         Returns
         -------
         u_new : list of ndarray
             Velocity at ``t^{n+1}``, discretely divergence-free.
-        p_new : ndarray
+        p_new : ndarray or None
             Pressure ``p^{n+1/2}`` [Pa].
         """
         dt = require_positive("dt", dt)
@@ -239,7 +244,7 @@ class INSSolver:
                                 as3d(self._n_now[d]), c_now, nold, c_old, fd,
                                 force is not None)
         if self.grid.all_periodic:
-            u_new, p_new = self._solve_periodic(rhs, dt)
+            u_new, p_new = self._solve_periodic(rhs, dt, pressure)
         else:
             u_new, p_new = self._mg.solve_step(rhs, p, u, dt, rho, mu)
         if not (self.grid.all_periodic and self._spectral_finite):
@@ -254,11 +259,11 @@ class INSSolver:
 
     def _check_finite(self, u_new, p_new, dt):
         """Raise ``FloatingPointError`` naming the step, time step and first bad location."""
-        total = sum(float(np.sum(a)) for a in u_new) + float(np.sum(p_new))
+        total = sum(float(np.sum(a)) for a in u_new) + (0.0 if p_new is None else float(np.sum(p_new)))
         if np.isfinite(total):
             return
-        for name, arr, d in [(f"u[{d}]", u_new[d], d) for d in range(self.dim)] + [
-                ("p", p_new, None)]:
+        for name, arr, d in [(f"u[{d}]", u_new[d], d) for d in range(self.dim)] + (
+                [] if p_new is None else [("p", p_new, None)]):
             bad = np.argwhere(~np.isfinite(arr))
             if bad.size:
                 idx = tuple(int(i) for i in bad[0])
@@ -271,7 +276,14 @@ class INSSolver:
         raise FloatingPointError(  # pragma: no cover - overflow of the sum only
             f"Navier–Stokes step {self.steps + 1}: velocity sum overflowed")
 
-    def _solve_periodic(self, rhs, dt):
+    def last_pressure(self):
+        """Pressure ``p^{n+1/2}`` [Pa] of the last periodic step run with ``pressure=False``."""
+        if self._ph_last is None:
+            raise RuntimeError("last_pressure: no periodic step with pressure=False was run")
+        ph, self._ph_last = self._ph_last, None
+        return scipy.fft.irfftn(ph, s=self._sym.shape, workers=self.workers, overwrite_x=True)
+
+    def _solve_periodic(self, rhs, dt, pressure=True):
         sym = self._sym
         w = self.workers
         rh = [scipy.fft.rfftn(r, workers=w) for r in rhs]
@@ -280,6 +292,10 @@ class INSSolver:
         self._spectral_finite = bool(np.isfinite(ph.flat[0])
                                      and all(np.isfinite(r.flat[0]) for r in rh))
         u_new = [scipy.fft.irfftn(r, s=sym.shape, workers=w, overwrite_x=True) for r in rh]
+        if not pressure:
+            self._ph_last = ph
+            return u_new, None
+        self._ph_last = None
         p_new = scipy.fft.irfftn(ph, s=sym.shape, workers=w, overwrite_x=True)
         return u_new, p_new
 

@@ -249,3 +249,22 @@ def test_high_reynolds_shear_layer_no_energy_growth_no_grid_scale_noise():
     assert frac < 1e-3
     # the non-dissipative centred scheme fails the grid-scale criterion (test discriminates)
     assert shear_layer_run("centered")[2] > 5 * frac
+
+
+def test_pressure_on_demand_is_bit_identical():
+    """``pressure=False`` skips the pressure transform; ``last_pressure`` gives the same array."""
+    g = Grid((32, 24), (0.0, 0.0), (L, 0.75 * L), ("periodic", "periodic"))
+    a, b = INSSolver(g, 1.0, 0.02), INSSolver(g, 1.0, 0.02)
+    u = tg2d(g, 0.0, 0.02)
+    ua, pa = [c.copy() for c in u], g.zeros_cell()
+    ub = [c.copy() for c in u]
+    for _ in range(3):
+        ua, pa = a.advance(ua, pa, 0.03)
+        ub, pb = b.advance(ub, None, 0.03, pressure=False)
+        assert pb is None
+    for d in range(2):
+        assert np.array_equal(ua[d], ub[d])
+    assert np.abs(pa).max() > 0
+    assert np.array_equal(pa, b.last_pressure())
+    with pytest.raises(RuntimeError, match="last_pressure"):
+        b.last_pressure()  # consumed; nothing pending

@@ -201,3 +201,22 @@ def test_no_short_final_step_force_spike():
     assert len(dt) == 21
     np.testing.assert_allclose(dt, 0.302 / 21, rtol=1e-9)
     assert abs(Fx[-1] - Fx[-2]) < 0.05 * abs(Fx[-2])
+
+
+def test_lazy_pressure_matches_the_eager_step():
+    """The integrator's on-demand pressure (periodic grids) changes no bit of the run."""
+    cfg = _cfg(body={"type": "cylinder", "centre": [1.0, 1.0], "diameter": 0.5},
+               fluid={"U_inf": [1.0, 0.0], "perturbation": 0.1})
+    lazy, eager = Simulation(cfg), Simulation(cfg)
+    assert lazy.ib._lazy_p
+    eager.ib._lazy_p = False
+    for _ in range(4):
+        lazy.ib.step(0.01)
+        eager.ib.step(0.01)
+        if _ == 1:  # asked for mid-run, then the run goes on
+            assert np.array_equal(lazy.ib.p, eager.ib.p)
+    for d in range(2):
+        assert np.array_equal(lazy.ib.u[d], eager.ib.u[d])
+    assert np.abs(eager.ib.p).max() > 0
+    assert np.array_equal(lazy.ib.p, eager.ib.p)
+    assert np.array_equal(lazy.ib.states[0].F, eager.ib.states[0].F)
