@@ -64,6 +64,7 @@ from ib_solver.lagrangian import (
     rodrigues,
     rotation_matrix,
 )
+from ib_solver.operators import max_abs
 from ib_solver.transfer import Transfer
 
 
@@ -313,12 +314,10 @@ class IBIntegrator:
         h = self.grid.dx
         worst, where = 0.0, None
         for d, c in enumerate(self.u):
-            if not np.all(np.isfinite(c)):
-                idx = np.unravel_index(int(np.argmax(~np.isfinite(c))), c.shape)
-                worst, where = math.inf, (d, idx)
+            v, k = max_abs(c)
+            if not math.isfinite(v):
+                worst, where = math.inf, (d, np.unravel_index(k, c.shape))
                 break
-            k = int(np.argmax(np.abs(c)))
-            v = float(np.abs(c.ravel()[k]))
             if v * dt / h > worst:
                 worst, where = v * dt / h, (d, np.unravel_index(k, c.shape))
         if not worst <= self.cfl_hard:

@@ -195,6 +195,29 @@ def momentum_rhs_kernel(q, out, h, g0, g, c_u, c_l, n_now, c_now, n_old, c_old,
                 out[i, j, k] = r
 
 
+@numba.njit(cache=True)
+def _max_abs_kernel(a):
+    best, k = 0.0, 0
+    for i in range(a.size):
+        v = a[i]
+        if not np.isfinite(v):
+            return np.inf, i
+        v = abs(v)
+        if v > best:
+            best, k = v, i
+    return best, k
+
+
+def max_abs(a: np.ndarray) -> tuple[float, int]:
+    """``(max |a|, flat index of it)`` in one pass; ``(inf, index)`` of the first NaN/inf.
+
+    Replaces ``np.abs(a).max()`` (a temporary the size of the grid and two passes)
+    in the per-step CFL checks.
+    """
+    v, k = _max_abs_kernel(np.ravel(a))
+    return float(v), int(k)
+
+
 def divergence(u, h: float) -> np.ndarray:
     """MAC divergence [1/s] of an unpadded face field ``u`` (list of 2 or 3 arrays).
 

@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ib_solver.operators import max_abs
+
 
 def ab2_weights(dt: float, dt_prev: float, has_prev: bool) -> tuple[float, float]:
     """Weights ``(w_now, w_old)`` of ``N^n`` and ``N^{n-1}`` in ``N^{n+1/2}``."""
@@ -30,7 +32,7 @@ def convective_dt(u, h: float, cfl: float, extra_speed: float = 0.0) -> float:
 
     ``extra_speed`` [m/s] is a lower bound of the speed sum (e.g. the inflow speed).
     """
-    s = max(sum(float(np.max(np.abs(a))) for a in u), abs(extra_speed))
+    s = max(sum(max_abs(a)[0] for a in u), abs(extra_speed))
     return cfl * h / s if s > 0.0 else np.inf
 
 

@@ -22,3 +22,18 @@ def test_limits():
     assert convective_dt([np.zeros(3)], 0.1, 0.3, extra_speed=2.0) == pytest.approx(0.015)
     assert viscous_dt(1000.0, 1e-3, 0.01, 3, 1.0) == pytest.approx(1000.0 * 1e-4 / 6e-3)
     assert viscous_dt(1.0, 0.0, 0.1, 2, 1.0) == np.inf
+
+
+def test_max_abs_one_pass_matches_numpy_and_finds_the_first_nan():
+    from ib_solver.operators import max_abs
+
+    a = np.random.default_rng(3).standard_normal((17, 9, 5))
+    v, k = max_abs(a)
+    assert v == np.abs(a).max() and k == int(np.argmax(np.abs(a)))
+    assert max_abs(np.zeros((4, 4))) == (0.0, 0)
+    b = a.copy()
+    b[3, 2, 1], b[5, 0, 0] = -np.inf, np.nan
+    v, k = max_abs(b)
+    assert v == np.inf and np.unravel_index(k, b.shape) == (3, 2, 1)
+    # non-contiguous views are read as their values
+    assert max_abs(a[:, ::2])[0] == np.abs(a[:, ::2]).max()
