@@ -64,7 +64,7 @@ from ib_solver.lagrangian import (
     rodrigues,
     rotation_matrix,
 )
-from ib_solver.operators import max_abs
+from ib_solver.operators import max_abs, where_max_abs
 from ib_solver.transfer import Transfer
 
 
@@ -312,16 +312,15 @@ class IBIntegrator:
 
     def _check(self, dt: float) -> None:
         h = self.grid.dx
-        worst, where = 0.0, None
-        for d, c in enumerate(self.u):
-            v, k = max_abs(c)
-            if not math.isfinite(v):
-                worst, where = math.inf, (d, np.unravel_index(k, c.shape))
-                break
+        worst, d = 0.0, 0
+        for k, c in enumerate(self.u):
+            v = max_abs(c)
             if v * dt / h > worst:
-                worst, where = v * dt / h, (d, np.unravel_index(k, c.shape))
+                worst, d = v * dt / h, k
+            if not math.isfinite(v):
+                break
         if not worst <= self.cfl_hard:
-            d, idx = where
+            idx = where_max_abs(self.u[d])
             o = self.grid.face_origin(d)
             x = tuple(round(o[a] + h * idx[a], 6) for a in range(self.grid.dim))
             raise SimulationBlowUp(

@@ -19,6 +19,8 @@ All three are second-order accurate (Harlow & Welch 1965).
 
 from __future__ import annotations
 
+import math
+
 import numba
 import numpy as np
 
@@ -195,27 +197,23 @@ def momentum_rhs_kernel(q, out, h, g0, g, c_u, c_l, n_now, c_now, n_old, c_old,
                 out[i, j, k] = r
 
 
-@numba.njit(cache=True)
-def _max_abs_kernel(a):
-    best, k = 0.0, 0
-    for i in range(a.size):
-        v = a[i]
-        if not np.isfinite(v):
-            return np.inf, i
-        v = abs(v)
-        if v > best:
-            best, k = v, i
-    return best, k
+def max_abs(a: np.ndarray) -> float:
+    """``max |a|`` as ``max(max a, -min a)``; ``inf`` if any value is NaN or inf.
 
-
-def max_abs(a: np.ndarray) -> tuple[float, int]:
-    """``(max |a|, flat index of it)`` in one pass; ``(inf, index)`` of the first NaN/inf.
-
-    Replaces ``np.abs(a).max()`` (a temporary the size of the grid and two passes)
-    in the per-step CFL checks.
+    Two SIMD reductions without a grid-sized temporary, for the per-step CFL
+    limit and blow-up check (``benchmarks/bench_max_abs.py`` compares it with
+    ``np.abs(a).max()``); :func:`where_max_abs` finds the place.  NumPy's
+    ``max``/``min`` propagate NaN, so a NaN anywhere gives ``inf``.
     """
-    v, k = _max_abs_kernel(np.ravel(a))
-    return float(v), int(k)
+    v = max(float(np.max(a)), -float(np.min(a)))
+    return v if math.isfinite(v) else math.inf
+
+
+def where_max_abs(a: np.ndarray) -> tuple[int, ...]:
+    """Index of the first NaN/inf in ``a``, or else of its largest ``|a|``."""
+    nonfinite = ~np.isfinite(a)
+    k = int(np.argmax(nonfinite)) if nonfinite.any() else int(np.argmax(np.abs(a)))
+    return tuple(int(i) for i in np.unravel_index(k, a.shape))
 
 
 def divergence(u, h: float) -> np.ndarray:

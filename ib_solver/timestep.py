@@ -32,7 +32,7 @@ def convective_dt(u, h: float, cfl: float, extra_speed: float = 0.0) -> float:
 
     ``extra_speed`` [m/s] is a lower bound of the speed sum (e.g. the inflow speed).
     """
-    s = max(sum(max_abs(a)[0] for a in u), abs(extra_speed))
+    s = max(sum(max_abs(a) for a in u), abs(extra_speed))
     return cfl * h / s if s > 0.0 else np.inf
 
 

@@ -25,15 +25,17 @@ def test_limits():
 
 
 def test_max_abs_one_pass_matches_numpy_and_finds_the_first_nan():
-    from ib_solver.operators import max_abs
+    from ib_solver.operators import max_abs, where_max_abs
 
     a = np.random.default_rng(3).standard_normal((17, 9, 5))
-    v, k = max_abs(a)
-    assert v == np.abs(a).max() and k == int(np.argmax(np.abs(a)))
-    assert max_abs(np.zeros((4, 4))) == (0.0, 0)
-    b = a.copy()
-    b[3, 2, 1], b[5, 0, 0] = -np.inf, np.nan
-    v, k = max_abs(b)
-    assert v == np.inf and np.unravel_index(k, b.shape) == (3, 2, 1)
+    assert max_abs(a) == np.abs(a).max()
+    assert where_max_abs(a) == np.unravel_index(int(np.argmax(np.abs(a))), a.shape)
+    assert max_abs(np.zeros((4, 4))) == 0.0
+    for bad in (np.nan, -np.inf):
+        b = a.copy()
+        b[3, 2, 1] = bad
+        assert max_abs(b) == np.inf
+    b[5, 0, 0] = np.nan
+    assert where_max_abs(b) == (3, 2, 1)  # the first non-finite value, not the largest
     # non-contiguous views are read as their values
-    assert max_abs(a[:, ::2])[0] == np.abs(a[:, ::2]).max()
+    assert max_abs(a[:, ::2]) == np.abs(a[:, ::2]).max()
