@@ -281,7 +281,7 @@ class INSSolver:
         if self._ph_last is None:
             raise RuntimeError("last_pressure: no periodic step with pressure=False was run")
         ph, self._ph_last = self._ph_last, None
-        return scipy.fft.irfftn(ph, s=self._sym.shape, workers=self.workers, overwrite_x=True)
+        return scipy.fft.irfftn(ph, s=self._sym.shape, workers=self.workers)
 
     def _solve_periodic(self, rhs, dt, pressure=True):
         sym = self._sym
@@ -291,12 +291,14 @@ class INSSolver:
         # the zero modes are sums over all points: finite iff every value is (NaN/inf spread)
         self._spectral_finite = bool(np.isfinite(ph.flat[0])
                                      and all(np.isfinite(r.flat[0]) for r in rh))
-        u_new = [scipy.fft.irfftn(r, s=sym.shape, workers=w, overwrite_x=True) for r in rh]
+        # no overwrite_x: on this machine it made irfftn slower, up to 3x with 2 threads
+        # in 3D (benchmarks/bench_irfftn.py)
+        u_new = [scipy.fft.irfftn(r, s=sym.shape, workers=w) for r in rh]
         if not pressure:
             self._ph_last = ph
             return u_new, None
         self._ph_last = None
-        p_new = scipy.fft.irfftn(ph, s=sym.shape, workers=w, overwrite_x=True)
+        p_new = scipy.fft.irfftn(ph, s=sym.shape, workers=w)
         return u_new, p_new
 
     # ------------------------------------------------------------------ projection
@@ -314,8 +316,8 @@ class INSSolver:
             w = self.workers
             uh = [scipy.fft.rfftn(a, workers=w) for a in u]
             ph = sym.solve_stokes(uh, 1.0, 0.0)
-            out = [scipy.fft.irfftn(r, s=sym.shape, workers=w, overwrite_x=True) for r in uh]
-            return out, scipy.fft.irfftn(ph, s=sym.shape, workers=w, overwrite_x=True)
+            out = [scipy.fft.irfftn(r, s=sym.shape, workers=w) for r in uh]
+            return out, scipy.fft.irfftn(ph, s=sym.shape, workers=w)
         out, phi, _ = self._mg.project(u)
         return out, phi
 
