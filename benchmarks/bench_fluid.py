@@ -35,6 +35,7 @@ import time  # noqa: E402
 import tracemalloc  # noqa: E402
 
 import numpy as np  # noqa: E402
+from timing import best_time  # noqa: E402
 
 from ib_solver.advection import advection_term  # noqa: E402
 from ib_solver.boundary import pad_velocity  # noqa: E402
@@ -42,16 +43,6 @@ from ib_solver.grid import Grid  # noqa: E402
 from ib_solver.navier_stokes import INSSolver  # noqa: E402
 from ib_solver.poisson_fft import FFTPoisson  # noqa: E402
 from kinematics.cli_output import emit  # noqa: E402
-
-
-def best_time(fn, repeat):
-    """Minimum wall time of ``repeat`` calls (robust to other load on a shared machine)."""
-    ts = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        ts.append(time.perf_counter() - t)
-    return float(np.min(ts))
 
 
 def interleaved(fa, fb, repeat):

@@ -10,21 +10,16 @@ copy is timed separately and subtracted.  Prints the medians and the ratio.
 """
 
 import argparse
-import time
 
 import numpy as np
 import scipy.fft
+from timing import median_time
 
 from kinematics.cli_output import emit
 
 
 def _median_ms(fn, repeats):
-    ts = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        ts.append(time.perf_counter() - t0)
-    return 1e3 * float(np.median(ts))
+    return 1e3 * median_time(fn, repeats)
 
 
 def main(argv=None):

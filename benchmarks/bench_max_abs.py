@@ -8,21 +8,12 @@ velocity component and step).
 """
 
 import argparse
-import time
 
 import numpy as np
+from timing import median_time
 
 from ib_solver.operators import max_abs
 from kinematics.cli_output import emit
-
-
-def _median(fn, repeats=15):
-    ts = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        ts.append(time.perf_counter() - t0)
-    return float(np.median(ts))
 
 
 def main(argv=None):
@@ -33,8 +24,8 @@ def main(argv=None):
     assert max_abs(u) == float(np.abs(u).max())
     tb, tc = [], []
     for _ in range(5):
-        tb.append(_median(lambda: float(np.abs(u).max())))
-        tc.append(_median(lambda: max_abs(u)))
+        tb.append(median_time(lambda: float(np.abs(u).max()), 15))
+        tc.append(median_time(lambda: max_abs(u), 15))
     base, cand = float(np.median(tb)), float(np.median(tc))
     emit({"shape": list(u.shape), "numpy_abs_max_s": base, "max_abs_s": cand, "ratio": base / cand},
          a.json, text=f"np.abs(u).max() {base * 1e3:.2f} ms, max_abs {cand * 1e3:.2f} ms, "

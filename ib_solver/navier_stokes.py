@@ -210,7 +210,7 @@ class INSSolver:
             Body-force density on the faces [N/m^3], same layout as ``u``.
         pressure : bool
             False: on a periodic grid skip the inverse transform of the pressure
-            (one of the step's five) and return ``None``; :meth:`last_pressure`
+            (one of the step's ``2 dim + 1``) and return ``None``; :meth:`last_pressure`
             gives it afterwards, bit-identical.  Non-periodic grids always compute it.
 
         Returns
@@ -291,8 +291,8 @@ class INSSolver:
         # the zero modes are sums over all points: finite iff every value is (NaN/inf spread)
         self._spectral_finite = bool(np.isfinite(ph.flat[0])
                                      and all(np.isfinite(r.flat[0]) for r in rh))
-        # no overwrite_x: on this machine it made irfftn slower, up to 3x with 2 threads
-        # in 3D (benchmarks/bench_irfftn.py)
+        # no overwrite_x: on this machine it made irfftn slower (1.06-1.39x in 7 of the 8
+        # cases of benchmarks/bench_irfftn.py)
         u_new = [scipy.fft.irfftn(r, s=sym.shape, workers=w) for r in rh]
         if not pressure:
             self._ph_last = ph
