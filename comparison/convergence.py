@@ -10,8 +10,12 @@ procedure of Celik et al. 2008, J. Fluids Eng. 130, 078001; it reduces to
 ``f_ext = f_1 + (f_1 - f_2)/(r_21^p - 1)`` and the fine-grid convergence index
 ``GCI = 1.25 |(f_1 - f_2)/f_1| / (r_21^p - 1)``. Oscillatory convergence
 (``s < 0``) is flagged. The *tolerance test* used by the comparison (our
-choice) is the relative change between the two finest grids,
-``|f_1 - f_2| / |f_1|``.
+choice) bounds the error of the finest grid, not the change:
+``error_estimate = |f_1 - f_2| / |f_1| / (r_21^q - 1)`` with ``q = min(p, 1)``
+(``q = 1`` when ``p`` is undefined).  The immersed interface is first order,
+so a faster observed order from a few coarse grids is not trusted: the
+resolved eel's 64/96/128 grids gave p = 1.88 for G2, a 192 grid then showed
+first order.  For ``r_21 = 1.5`` the bound is twice the change.
 """
 
 from __future__ import annotations
@@ -53,6 +57,13 @@ def observed_order(h, f) -> float:
     return float(brentq(g, lo, hi, xtol=1e-14, rtol=1e-14))
 
 
+def error_bound(rel_change: float, r21: float, order: float) -> float:
+    """Relative error of the finest grid implied by ``rel_change`` at refinement ratio ``r21``,
+    assuming convergence no faster than first order (``q = min(order, 1)``; 1 if undefined)."""
+    q = min(order, 1.0) if np.isfinite(order) and order > 0 else 1.0
+    return float(rel_change / (r21**q - 1.0)) if r21 > 1.0 else float("nan")
+
+
 def study(resolutions, values, tolerance: float) -> dict:
     """Convergence summary of ``values`` computed at ``resolutions`` (cells per L).
 
@@ -61,7 +72,8 @@ def study(resolutions, values, tolerance: float) -> dict:
     dict with ``resolutions``, ``values`` (ascending resolution), ``finest``
     (value on the finest grid), ``rel_change`` (two finest), ``order``
     (observed, NaN with fewer than 3 grids), ``oscillatory``, ``extrapolated``,
-    ``gci``, ``tolerance`` and ``converged`` (``rel_change <= tolerance``).
+    ``gci``, ``error_estimate`` (:func:`error_bound`), ``tolerance`` and
+    ``converged`` (``error_estimate <= tolerance``).
     """
     res = np.asarray(resolutions, float)
     val = np.asarray(values, float)
@@ -84,5 +96,7 @@ def study(resolutions, values, tolerance: float) -> dict:
     else:
         out["extrapolated"] = float("nan")
         out["gci"] = float("nan")
-    out["converged"] = bool(np.isfinite(rel) and rel <= tolerance)
+    err = error_bound(rel, res[-1] / res[-2], p) if res.size >= 2 else float("nan")
+    out["error_estimate"] = err
+    out["converged"] = bool(np.isfinite(err) and err <= tolerance)
     return out

@@ -20,14 +20,15 @@ GAIT_COLUMNS = [
     "gait", *PARAM_NAMES, "alpha_head", "alpha_com", "alpha_momentum_free",
     "alpha_chain_run", "U_eq24_reduced", "U_reduced", "V_reduced", "kappa_error",
     "resolution", "U_resolved", "V_resolved", "speed_resolved", "ratio",
-    "U_resolved_extrapolated", "rel_change", "order", "converged",
+    "U_resolved_extrapolated", "rel_change", "error_estimate", "order", "converged",
     "rank_alpha", "rank_reduced", "rank_resolved",
 ]
 CONV_COLUMNS = ["gait", "resolution", "h", "U_resolved", "V_resolved", "speed_resolved",
                 "U_periods", "steps", "rel_change_to_finer"]
 STUDY_COLUMNS = ["gait", "resolutions", "values", "finest", "rel_change", "order",
-                 "oscillatory", "extrapolated", "gci", "tolerance", "converged",
-                 "relative_to", "relative_values", "relative_rel_change", "relative_converged"]
+                 "oscillatory", "extrapolated", "gci", "error_estimate", "tolerance", "converged",
+                 "relative_to", "relative_values", "relative_rel_change",
+                 "relative_error_estimate", "relative_converged"]
 WAKE_COLUMNS = ["gait", "resolution", "time", "enstrophy", "enstrophy_wake", "n_vortices",
                 "gamma_pos", "gamma_neg", "gamma_abs_max", "gamma_abs_mean", "max_abs_vorticity"]
 RANK_COLUMNS = ["score_a", "score_b", "kendall_tau", "same_order", "discordant",
@@ -66,7 +67,8 @@ def gait_rows(gaits: dict[str, Gait], alpha: dict, reduced: dict, resolved: dict
                  speed_resolved=rs["speed"],
                  ratio=rd["U_mean"] / rs["U"] if rs["U"] != 0 else float("nan"),
                  U_resolved_extrapolated=st["extrapolated"], rel_change=st["rel_change"],
-                 order=st["order"], converged=st["converged"])
+                 error_estimate=st["error_estimate"], order=st["order"],
+                 converged=st["converged"])
         rows.append(r)
     for col, key in (("rank_alpha", FRAME_COLS[rank_frame]), ("rank_reduced", "U_reduced"),
                      ("rank_resolved", "U_resolved")):
@@ -107,8 +109,9 @@ def relative_studies(conv_rows: list[dict], tolerance: float) -> dict[str, dict]
     """Grid convergence of each gait's resolved speed *relative to a reference gait*.
 
     The reference is G0 when present, else the first gait.  At each resolution run
-    by both, ``U_gait / U_ref``; its relative change between the two finest common
-    grids is tested against ``tolerance`` (``relative_converged``).  Ratios can
+    by both, ``U_gait / U_ref``; the first-order error bound of its change between
+    the two finest common grids (:func:`comparison.convergence.error_bound`) is tested
+    against ``tolerance`` (``relative_converged``).  Ratios can
     converge much faster than the speeds themselves when the error is common.
     """
     by = _speeds_by_gait(conv_rows)
@@ -120,8 +123,11 @@ def relative_studies(conv_rows: list[dict], tolerance: float) -> dict[str, dict]
         common = sorted(set(us) & set(by[ref]))
         rel = [us[k] / by[ref][k] if by[ref][k] else float("nan") for k in common]
         ch = abs(rel[-1] - rel[-2]) / abs(rel[-1]) if len(rel) >= 2 and rel[-1] else float("nan")
+        err = (convergence.error_bound(ch, common[-1] / common[-2], float("nan"))
+               if len(rel) >= 2 else float("nan"))
         out[g] = {"relative_to": ref, "relative_values": rel, "relative_rel_change": float(ch),
-                  "relative_converged": bool(np.isfinite(ch) and ch <= tolerance)}
+                  "relative_error_estimate": err,
+                  "relative_converged": bool(np.isfinite(err) and err <= tolerance)}
     return out
 
 

@@ -18,7 +18,22 @@ def test_observed_order_of_f_plus_c_h_to_the_p(p, res):
     assert not st["oscillatory"]
     rel = abs(f[-1] - f[-2]) / f[-1]
     assert st["rel_change"] == pytest.approx(rel)
-    assert st["converged"] == (rel <= 0.05)
+    # error bound of the finest grid: at most first order is trusted
+    err = rel / ((res[-1] / res[-2]) ** min(p, 1.0) - 1.0)
+    assert st["error_estimate"] == pytest.approx(err)
+    assert st["converged"] == (err <= 0.05)
+    if p == 1.0:  # exact for a first-order sequence
+        assert st["error_estimate"] == pytest.approx(abs(f[-1] - 0.4) / f[-1], rel=1e-8)
+
+
+def test_a_small_change_at_first_order_is_not_convergence():
+    """Change 4.7 % from 128 to 192 cells at first order: the finest grid is 9.3 % off."""
+    res = np.array([96.0, 128.0, 192.0])
+    f = 1.0 - 0.128 * (128.0 / res)  # f* = 1, first order
+    st = convergence.study(res, f, tolerance=0.05)
+    assert st["rel_change"] < 0.05
+    assert st["error_estimate"] == pytest.approx(abs(f[-1] - 1.0) / f[-1], rel=1e-8)
+    assert st["error_estimate"] > 0.05 and not st["converged"]
 
 
 def test_oscillatory_sequence_is_flagged_and_order_uses_three_finest():
