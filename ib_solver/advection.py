@@ -49,26 +49,43 @@ SCHEMES = {"centered": 0, "upwind3": 1, "koren": 2}
 
 @numba.njit(cache=True, inline="always")
 def reconstruct(qm, q0, qp, qpp, a, scheme):
-    """Face value between ``q0`` and ``qp`` for advecting velocity ``a`` (see module doc)."""
+    """Face value between ``q0`` and ``qp`` for advecting velocity ``a`` (see module doc).
+
+    Written with selects instead of early returns so that the row loops below vectorise
+    (``benchmarks/bench_advection_kernel.py``); the arithmetic is that of the branching form.
+    """
     if scheme == 0:
         return 0.5 * (q0 + qp)
-    if a >= 0.0:
-        c, d1, d2 = q0, q0 - qm, qp - q0
-    else:
-        c, d1, d2 = qp, qp - qpp, q0 - qp
+    pos = a >= 0.0
+    c = q0 if pos else qp
+    d1 = (q0 - qm) if pos else (qp - qpp)
+    d2 = (qp - q0) if pos else (q0 - qp)
     if scheme == 1:
         return c + d1 / 6.0 + d2 / 3.0
-    # Koren-limited kappa = 1/3: c + 0.5 psi(r) d1 with r = d2 / d1
-    if d1 * d2 <= 0.0:
-        return c
-    s = abs(d1)
-    t = abs(d2)
-    if t < s:
-        s = t
-    t = abs(d1 + 2.0 * d2) / 6.0
-    if t < s:
-        s = t
-    return c + s if d1 > 0.0 else c - s
+    # Koren-limited kappa = 1/3: c + 0.5 psi(r) d1 with r = d2 / d1, i.e.
+    # c + sign(d1) min(|d1|, |d2|, |d1 + 2 d2| / 6) where d1 d2 > 0, else c.
+    s = min(abs(d1), abs(d2))
+    s = min(s, abs(d1 + 2.0 * d2) / 6.0)
+    s = s if d1 * d2 > 0.0 else 0.0
+    return c + (s if d1 > 0.0 else -s)
+
+
+@numba.njit(cache=True, inline="always")
+def _flux_row_same(rm, r0, rp, rpp, f, scheme):
+    """One row of fluxes of ``u_d`` along its own axis (``a`` from ``q`` itself)."""
+    for k in range(f.size):
+        q0 = r0[k]
+        qp = rp[k]
+        a = 0.5 * (q0 + qp)
+        f[k] = a * reconstruct(rm[k], q0, qp, rpp[k], a, scheme)
+
+
+@numba.njit(cache=True, inline="always")
+def _flux_row_cross(rm, r0, rp, rpp, ua, ub, f, scheme):
+    """One row of fluxes of ``u_d`` along another axis (``a`` averaged from ``ua``, ``ub``)."""
+    for k in range(f.size):
+        a = 0.5 * (ua[k] + ub[k])
+        f[k] = a * reconstruct(rm[k], r0[k], rp[k], rpp[k], a, scheme)
 
 
 def _face_flux_py(q, uj, F, ax, d, scheme, g0, g):
@@ -101,24 +118,25 @@ def _face_flux_py(q, uj, F, ax, d, scheme, g0, g):
     d0 = 1 if d == 0 else 0
     d1 = 1 if d == 1 else 0
     d2 = 1 if d == 2 else 0
-    same = ax == d
+    K = g - e2
     for ij in numba.prange(n0 * n1):
         i = ij // n1
         j = ij - i * n1
         I = i + g0 - e0
         J = j + g - e1
-        for k in range(n2):
-            K = k + g - e2
-            qm = q[I - e0, J - e1, K - e2]
-            q0 = q[I, J, K]
-            qp = q[I + e0, J + e1, K + e2]
-            qpp = q[I + 2 * e0, J + 2 * e1, K + 2 * e2]
-            if same:
-                a = 0.5 * (q0 + qp)
-            else:
-                a = 0.5 * (uj[I + e0 - d0, J + e1 - d1, K + e2 - d2]
-                           + uj[I + e0, J + e1, K + e2])
-            F[i, j, k] = a * reconstruct(qm, q0, qp, qpp, a, scheme)
+        # contiguous rows along the last axis: element k of each row is the stencil
+        # value for F[i, j, k] (unit stride, no index arithmetic in the inner loop)
+        f = F[i, j, :]
+        rm = q[I - e0, J - e1, K - e2:K - e2 + n2]
+        r0 = q[I, J, K:K + n2]
+        rp = q[I + e0, J + e1, K + e2:K + e2 + n2]
+        rpp = q[I + 2 * e0, J + 2 * e1, K + 2 * e2:K + 2 * e2 + n2]
+        if ax == d:
+            _flux_row_same(rm, r0, rp, rpp, f, scheme)
+        else:
+            ua = uj[I + e0 - d0, J + e1 - d1, K + e2 - d2:K + e2 - d2 + n2]
+            ub = uj[I + e0, J + e1, K + e2:K + e2 + n2]
+            _flux_row_cross(rm, r0, rp, rpp, ua, ub, f, scheme)
 
 
 def _add_flux_difference_py(F, out, ax, inv_h, assign):
@@ -131,12 +149,15 @@ def _add_flux_difference_py(F, out, ax, inv_h, assign):
     for ij in numba.prange(n0 * n1):
         i = ij // n1
         j = ij - i * n1
+        o = out[i, j, :]
+        fu = F[i + e0, j + e1, e2:e2 + n2]
+        fl = F[i, j, :n2]
         if assign:
             for k in range(n2):
-                out[i, j, k] = (F[i + e0, j + e1, k + e2] - F[i, j, k]) * inv_h
+                o[k] = (fu[k] - fl[k]) * inv_h
         else:
             for k in range(n2):
-                out[i, j, k] += (F[i + e0, j + e1, k + e2] - F[i, j, k]) * inv_h
+                o[k] += (fu[k] - fl[k]) * inv_h
 
 
 face_flux = numba.njit(cache=True)(_face_flux_py)

@@ -80,3 +80,63 @@ def test_unlimited_schemes_overshoot():
     for scheme in ("upwind3", "centered"):
         q = pulse_run(scheme, steps=60)
         assert q.max() > 1.01 or q.min() < -0.01
+
+
+def _reference_term(U, d, scheme, h):
+    """N_d transcribed from the module docstring with NumPy (periodic arrays, np.roll)."""
+    dim = len(U)
+
+    def at(a, shift):  # a[P + shift]
+        return np.roll(a, [-s for s in shift], axis=tuple(range(dim)))
+
+    def e(j, k=1):
+        return [k if i == j else 0 for i in range(dim)]
+
+    N = np.zeros_like(U[d])
+    for j in range(dim):
+        q = [at(U[d], e(j, k)) for k in (-1, 0, 1, 2)]
+        if j == d:
+            a = 0.5 * (q[1] + q[2])
+        else:
+            a = 0.5 * (at(U[j], [x - y for x, y in zip(e(j), e(d), strict=True)]) + at(U[j], e(j)))
+        if scheme == "centered":
+            face = 0.5 * (q[1] + q[2])
+        else:
+            pos = a >= 0.0
+            c = np.where(pos, q[1], q[2])
+            d1 = np.where(pos, q[1] - q[0], q[2] - q[3])
+            d2 = np.where(pos, q[2] - q[1], q[1] - q[2])
+            if scheme == "upwind3":
+                face = c + d1 / 6.0 + d2 / 3.0
+            else:  # Koren: c + 0.5 psi(r) d1, psi(r) = max(0, min(2r, (1 + 2r)/3, 2)), r = d2/d1
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    r = np.where(d1 != 0.0, d2 / d1, 0.0)
+                psi = np.maximum(0.0, np.minimum(np.minimum(2.0 * r, (1.0 + 2.0 * r) / 3.0), 2.0))
+                face = c + 0.5 * psi * d1
+        F = a * face
+        N += (F - at(F, e(j, -1))) / h
+    return N
+
+
+@pytest.mark.parametrize("scheme", ["centered", "upwind3", "koren"])
+@pytest.mark.parametrize("n", [(12, 8), (6, 5, 4)])
+def test_kernels_match_numpy_transcription(scheme, n):
+    """The row-wise kernels against an independent NumPy transcription of the formulas, on a
+    random field (both signs of every advecting velocity, limiter active and inactive)."""
+    dim = len(n)
+    g = Grid(n, (0.0,) * dim, tuple(0.1 * m for m in n), ("periodic",) * dim)
+    rng = np.random.default_rng(7)
+    U = [rng.standard_normal(g.face_shape(d)) for d in range(dim)]
+    N = advection_term(pad_velocity(g, U), scheme, g.dx)
+    for d in range(dim):
+        ref = _reference_term(U, d, scheme, g.dx)
+        np.testing.assert_allclose(N[d], ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+
+
+def test_threaded_build_equals_serial():
+    g = Grid((16, 12, 8), (0.0,) * 3, (1.6, 1.2, 0.8), ("periodic",) * 3)
+    rng = np.random.default_rng(1)
+    up = pad_velocity(g, [rng.standard_normal(g.face_shape(d)) for d in range(3)])
+    serial = advection_term(up, "koren", g.dx)
+    threaded = advection_term(up, "koren", g.dx, parallel=True)
+    assert all(np.array_equal(a, b) for a, b in zip(serial, threaded, strict=True))
