@@ -13,6 +13,8 @@ printed, together with the split of the IB step into its fluid solve and its
 Lagrangian part (interpolation, constraint, spreading, body kinematics), the
 step that transforms the pressure back every step (the baseline of the
 on-demand pressure, :meth:`ib_solver.navier_stokes.INSSolver.last_pressure`), the
+step with the indexed, branching advection kernels kept in
+``bench_advection_kernel.py`` (the baseline of the row-wise ones), the
 throughput in Mcell-steps/s, the ``tracemalloc`` peak of one step and the
 process high-water mark ``ru_maxrss``.
 """
@@ -27,7 +29,9 @@ import time
 import tracemalloc
 
 import numpy as np
+from bench_advection_kernel import advection_baseline
 
+import ib_solver.navier_stokes as navier_stokes
 from ib_solver.config import DEFAULTS, merge
 from ib_solver.poisson_fft import FFTPoisson
 from ib_solver.simulation import Simulation
@@ -79,23 +83,36 @@ def bench(dim, n, repeats, workers):
     # shared machine affects all three alike; medians over the repeats.
     # The eager step (pressure transformed back every step, as before the on-demand
     # pressure) is the baseline of the lazy one.
-    tp, ts, tf, te = [], [], [], []
+    # The step with the indexed, branching advection kernels (bench_advection_kernel.py)
+    # is the baseline of the row-wise ones.
+    tp, ts, tf, te, ta = [], [], [], [], []
     def eager():
         ib._lazy_p = False
         ib.step(dt)
         ib._lazy_p = True
 
+    rowwise = navier_stokes.advection_term
+
+    def indexed_advection(up, scheme, h, out=None, parallel=False, work=None):
+        return advection_baseline(up, scheme, h, out, work)
+
+    def indexed():
+        navier_stokes.advection_term = indexed_advection
+        try:
+            ib.step(dt)
+        finally:
+            navier_stokes.advection_term = rowwise
+
+    indexed()  # compile the baseline kernels
     for k in range(repeats):
         tp.append(_time(lambda: fft.solve_poisson(f)))
-        if k % 2:  # alternate which of the two goes first
-            ts.append(_time(lambda: ib.step(dt)))
-            te.append(_time(eager))
-        else:
-            te.append(_time(eager))
-            ts.append(_time(lambda: ib.step(dt)))
+        pairs = [(ts, lambda: ib.step(dt)), (te, eager), (ta, indexed)]
+        for store, fn in (pairs if k % 2 else pairs[::-1]):  # alternate the order
+            store.append(_time(fn))
         u = ib.u
         tf.append(_time(lambda u=u: sim.fluid.advance(u, None, dt, pressure=False)))
-    t_poisson, t_step, t_fluid, t_eager = (float(np.median(x)) for x in (tp, ts, tf, te))
+    t_poisson, t_step, t_fluid, t_eager, t_indexed = (float(np.median(x))
+                                                      for x in (tp, ts, tf, te, ta))
     tracemalloc.start()
     ib.step(dt)
     _, peak = tracemalloc.get_traced_memory()
@@ -107,6 +124,8 @@ def bench(dim, n, repeats, workers):
         "t_poisson_s": t_poisson, "t_fluid_s": t_fluid, "t_step_s": t_step,
         "t_lagrangian_s": t_step - t_fluid,
         "t_step_eager_pressure_s": t_eager, "eager_over_lazy": t_eager / t_step,
+        "t_step_indexed_advection_s": t_indexed, "indexed_over_rowwise": t_indexed / t_step,
+        "indexed_step_over_poisson": t_indexed / t_poisson,
         "step_over_poisson": t_step / t_poisson, "fluid_over_poisson": t_fluid / t_poisson,
         "mcell_steps_per_s": cells / t_step / 1e6,
         "tracemalloc_peak_step_MiB": peak / 2**20,
@@ -142,6 +161,9 @@ def main(argv=None):
         f"ratio IB step / Poisson  : {r['step_over_poisson']:8.2f}",
         f"step with eager pressure : {r['t_step_eager_pressure_s'] * 1e3:8.2f} ms "
         f"(eager / on-demand = {r['eager_over_lazy']:.2f})",
+        f"step, indexed advection  : {r['t_step_indexed_advection_s'] * 1e3:8.2f} ms "
+        f"(indexed / row-wise = {r['indexed_over_rowwise']:.2f}; "
+        f"/ Poisson {r['indexed_step_over_poisson']:.2f})",
         f"ratio fluid / Poisson    : {r['fluid_over_poisson']:8.2f}",
         f"throughput               : {r['mcell_steps_per_s']:8.2f} Mcell-steps/s",
         f"memory                   : step peak (tracemalloc) {r['tracemalloc_peak_step_MiB']:.0f} MiB, "
