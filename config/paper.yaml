@@ -5,6 +5,9 @@
 # finest spacing L/128, convective CFL 0.1. Our grids are uniform, so the
 # study brackets that spacing: 64, 128, 256 cells per L (2D), CFL 0.1, and
 # a uniform 3D G0 run at L/64.
+# Measured on one workstation (CFL 0.3, not 0.1): G2's U/(Lf) was 0.693 / 0.728 /
+# 0.744 at 128 / 192 / 256 cells per L (observed order 1.1-1.9), so expect the
+# 2 % tolerance below not to be met at 256 on a uniform grid.
 comparison:
   resolved:
     resolutions: [64, 128, 256]
