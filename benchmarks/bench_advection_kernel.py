@@ -16,7 +16,7 @@ import numpy as np
 from timing import median_time
 
 from ib_solver.advection import SCHEMES, advection_term
-from ib_solver.operators import G, as3d, ghost_offsets
+from ib_solver.operators import G
 from kinematics.cli_output import emit
 
 
@@ -78,20 +78,14 @@ def _add_flux_difference_indexed(F, out, ax, inv_h, assign):
             out[i, j, k] = v if assign else out[i, j, k] + v
 
 
+BASELINE = (_face_flux_indexed, _add_flux_difference_indexed)
+
+
 def advection_baseline(u_padded, scheme, h, out, work):
-    dim = len(u_padded)
-    g0, g = ghost_offsets(dim)
-    v = [as3d(a) for a in u_padded]
-    off = 3 - dim
-    for d in range(dim):
-        o = as3d(out[d])
-        for ax in range(dim):
-            shp = list(o.shape)
-            shp[ax + off] += 1
-            F = work[: int(np.prod(shp))].reshape(shp)
-            _face_flux_indexed(v[d], v[ax], F, ax + off, d + off, SCHEMES[scheme], g0, g)
-            _add_flux_difference_indexed(F, o, ax + off, 1.0 / h, ax == 0)
-    return out
+    """The advection term through the baseline kernels."""
+    return advection_term(u_padded, scheme, h, out=out, work=work, kernels=BASELINE)
+
+
 # ------------------------------------------------------------------------------------
 
 
