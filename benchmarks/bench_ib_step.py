@@ -22,6 +22,7 @@ process high-water mark ``ru_maxrss``.
 from __future__ import annotations
 
 import argparse
+import functools
 import os
 import resource
 import sys
@@ -29,7 +30,7 @@ import time
 import tracemalloc
 
 import numpy as np
-from bench_advection_kernel import advection_baseline
+from bench_advection_kernel import BASELINE
 
 import ib_solver.navier_stokes as navier_stokes
 from ib_solver.config import DEFAULTS, merge
@@ -93,11 +94,8 @@ def bench(dim, n, repeats, workers):
 
     rowwise = navier_stokes.advection_term
 
-    def indexed_advection(up, scheme, h, out=None, parallel=False, work=None):
-        return advection_baseline(up, scheme, h, out, work)
-
     def indexed():
-        navier_stokes.advection_term = indexed_advection
+        navier_stokes.advection_term = functools.partial(rowwise, kernels=BASELINE)
         try:
             ib.step(dt)
         finally:
