@@ -10,12 +10,22 @@ procedure of Celik et al. 2008, J. Fluids Eng. 130, 078001; it reduces to
 ``f_ext = f_1 + (f_1 - f_2)/(r_21^p - 1)`` and the fine-grid convergence index
 ``GCI = 1.25 |(f_1 - f_2)/f_1| / (r_21^p - 1)``. Oscillatory convergence
 (``s < 0``) is flagged. The *tolerance test* used by the comparison (our
-choice) bounds the error of the finest grid, not the change:
-``error_estimate = |f_1 - f_2| / |f_1| / (r_21^q - 1)`` with ``q = min(p, 1)``
-(``q = 1`` when ``p`` is undefined).  The immersed interface is first order,
-so a faster observed order from a few coarse grids is not trusted: the
-resolved eel's 64/96/128 grids gave p = 1.88 for G2, a 192 grid then showed
-first order.  For ``r_21 = 1.5`` the bound is twice the change.
+choice) bounds the error of the finest grid, not the change, and assumes
+convergence no faster than first order, ``q = min(p, 1)`` (``q = 1`` when ``p``
+is undefined): the immersed interface is first order, so a faster observed
+order from a few coarse grids is not trusted (the resolved eel's 64/96/128
+grids gave p = 1.88 for G2; a 192 grid then showed first order).  Each of the
+two finest changes implies an error of the finest grid,
+
+    E_21 = |f_1 - f_2| / (r_21^q - 1),
+    E_32 = |f_2 - f_3| / (r_32^q - 1) / r_21^q     (grid 2's error carried to grid 1),
+
+and ``error_estimate = max(E_21, E_32) / |f_1|`` (``E_21`` alone with two
+grids).  The two agree for an exactly first-order sequence; the maximum guards
+against a spuriously small last change, which a single change cannot reveal:
+the Gglobal eel's 96 -> 128 change (2.2 %, so ``E_21`` = 6.6 %) was followed by
+7.1 % from 128 to 192, while ``E_32`` from 64 -> 96 gave 26 %.  For
+``r_21 = 1.5`` ``E_21`` is twice the change.
 """
 
 from __future__ import annotations
@@ -57,11 +67,32 @@ def observed_order(h, f) -> float:
     return float(brentq(g, lo, hi, xtol=1e-14, rtol=1e-14))
 
 
-def error_bound(rel_change: float, r21: float, order: float) -> float:
-    """Relative error of the finest grid implied by ``rel_change`` at refinement ratio ``r21``,
-    assuming convergence no faster than first order (``q = min(order, 1)``; 1 if undefined)."""
-    q = min(order, 1.0) if np.isfinite(order) and order > 0 else 1.0
-    return float(rel_change / (r21**q - 1.0)) if r21 > 1.0 else float("nan")
+def _trusted_order(order: float) -> float:
+    return min(order, 1.0) if np.isfinite(order) and order > 0 else 1.0
+
+
+def finest_error(resolutions, values, order: float = float("nan")) -> float:
+    """``max(E_21, E_32) / |f_1|`` of the module docstring (``E_21`` alone with two grids).
+
+    ``resolutions`` ascending with at least two entries; ``order`` the observed order
+    (``q = min(order, 1)``, 1 if undefined).  NaN if ``f_1 = 0`` or a ratio is not > 1.
+    """
+    res = np.asarray(resolutions, float)
+    val = np.asarray(values, float)
+    if res.size < 2 or res.shape != val.shape:
+        raise ParameterError("finest_error needs at least two (resolution, value) pairs")
+    f1 = val[-1]
+    r21 = res[-1] / res[-2]
+    if f1 == 0 or not r21 > 1.0:
+        return float("nan")
+    q = _trusted_order(order)
+    err = abs(f1 - val[-2]) / (r21**q - 1.0)
+    if res.size >= 3:
+        r32 = res[-2] / res[-3]
+        if not r32 > 1.0:
+            return float("nan")
+        err = max(err, abs(val[-2] - val[-3]) / (r32**q - 1.0) / r21**q)
+    return float(err / abs(f1))
 
 
 def study(resolutions, values, tolerance: float) -> dict:
@@ -72,7 +103,7 @@ def study(resolutions, values, tolerance: float) -> dict:
     dict with ``resolutions``, ``values`` (ascending resolution), ``finest``
     (value on the finest grid), ``rel_change`` (two finest), ``order``
     (observed, NaN with fewer than 3 grids), ``oscillatory``, ``extrapolated``,
-    ``gci``, ``error_estimate`` (:func:`error_bound`), ``tolerance`` and
+    ``gci``, ``error_estimate`` (:func:`finest_error`), ``tolerance`` and
     ``converged`` (``error_estimate <= tolerance``).
     """
     res = np.asarray(resolutions, float)
@@ -96,7 +127,7 @@ def study(resolutions, values, tolerance: float) -> dict:
     else:
         out["extrapolated"] = float("nan")
         out["gci"] = float("nan")
-    err = error_bound(rel, res[-1] / res[-2], p) if res.size >= 2 else float("nan")
+    err = finest_error(res, val, p) if res.size >= 2 else float("nan")
     out["error_estimate"] = err
     out["converged"] = bool(np.isfinite(err) and err <= tolerance)
     return out

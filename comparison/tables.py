@@ -109,9 +109,10 @@ def relative_studies(conv_rows: list[dict], tolerance: float) -> dict[str, dict]
     """Grid convergence of each gait's resolved speed *relative to a reference gait*.
 
     The reference is G0 when present, else the first gait.  At each resolution run
-    by both, ``U_gait / U_ref``; the first-order error bound of its change between
-    the two finest common grids (:func:`comparison.convergence.error_bound`) is tested
-    against ``tolerance`` (``relative_converged``).  Ratios can
+    by both, ``U_gait / U_ref``; the first-order error estimate of the finest common
+    grid from the (up to) three finest common grids
+    (:func:`comparison.convergence.finest_error`) is tested against ``tolerance``
+    (``relative_converged``).  Ratios can
     converge much faster than the speeds themselves when the error is common.
     """
     by = _speeds_by_gait(conv_rows)
@@ -123,8 +124,7 @@ def relative_studies(conv_rows: list[dict], tolerance: float) -> dict[str, dict]
         common = sorted(set(us) & set(by[ref]))
         rel = [us[k] / by[ref][k] if by[ref][k] else float("nan") for k in common]
         ch = abs(rel[-1] - rel[-2]) / abs(rel[-1]) if len(rel) >= 2 and rel[-1] else float("nan")
-        err = (convergence.error_bound(ch, common[-1] / common[-2], float("nan"))
-               if len(rel) >= 2 else float("nan"))
+        err = convergence.finest_error(common, rel) if len(rel) >= 2 else float("nan")
         out[g] = {"relative_to": ref, "relative_values": rel, "relative_rel_change": float(ch),
                   "relative_error_estimate": err,
                   "relative_converged": bool(np.isfinite(err) and err <= tolerance)}

@@ -79,7 +79,7 @@ comparison:
     t_end: 10.0                  # s (10 periods: steady swimming within ~2%)
     snapshot_time: 5.0           # the paper's t = 5/f
     field_interval: 1.0          # s between field frames (divides snapshot_time)
-    tolerance: 0.05              # bound on the finest grid's relative error of U (change / (r^min(p,1) - 1))
+    tolerance: 0.05              # on the finest grid's relative error of U estimated from the last two changes (comparison.convergence)
     overrides: {}
   resolved_3d: {enabled: true, resolution: 16, t_end: 0.5}
   # The chain (Taylor drag) takes tens of periods to reach its speed: it runs on

@@ -18,9 +18,16 @@ def test_observed_order_of_f_plus_c_h_to_the_p(p, res):
     assert not st["oscillatory"]
     rel = abs(f[-1] - f[-2]) / f[-1]
     assert st["rel_change"] == pytest.approx(rel)
-    # error bound of the finest grid: at most first order is trusted
-    err = rel / ((res[-1] / res[-2]) ** min(p, 1.0) - 1.0)
+    # error of the finest grid: at most first order is trusted, and the larger of the
+    # errors implied by the last two changes is taken
+    q = min(p, 1.0)
+    r21, r32 = res[-1] / res[-2], res[-2] / res[-3]
+    e21 = rel / (r21**q - 1.0)
+    e32 = abs(f[-2] - f[-3]) / f[-1] / (r32**q - 1.0) / r21**q
+    err = max(e21, e32)
     assert st["error_estimate"] == pytest.approx(err)
+    # faster than first order: the earlier, larger change governs (the estimate is cautious)
+    assert (e32 > e21) == (p > 1.0)
     assert st["converged"] == (err <= 0.05)
     if p == 1.0:  # exact for a first-order sequence
         assert st["error_estimate"] == pytest.approx(abs(f[-1] - 0.4) / f[-1], rel=1e-8)
@@ -39,10 +46,38 @@ def test_a_small_change_at_first_order_is_not_convergence():
 def test_oscillatory_sequence_is_flagged_and_order_uses_three_finest():
     st = convergence.study([16, 32, 64, 128], [9.0, 1.0, 0.5, 0.55], tolerance=0.2)
     assert st["oscillatory"]
-    assert st["converged"]  # |0.55 - 0.5| / 0.55 = 0.09 <= 0.2
     assert st["values"] == [9.0, 1.0, 0.5, 0.55]
+    # the last change alone would pass (|0.55 - 0.5| / 0.55 = 0.09 <= 0.2), the one before
+    # does not: grid 64 was 0.5 off at first order, so grid 128 is 0.25 / 0.55 off
+    assert st["error_estimate"] == pytest.approx(0.25 / 0.55)
+    assert not st["converged"]
+    # a smaller earlier change: the last one governs, at the observed order log2(0.08 / 0.05)
+    st = convergence.study([16, 32, 64, 128], [9.0, 0.58, 0.5, 0.55], tolerance=0.2)
+    q = np.log2(0.08 / 0.05)
+    assert st["order"] == pytest.approx(q)
+    assert st["error_estimate"] == pytest.approx(0.05 / (2**q - 1) / 0.55) and st["converged"]
+
+
+def test_a_spuriously_small_last_change_is_caught_by_the_one_before():
+    """The resolved Gglobal eel at 64 / 96 / 128 cells per L (U/(Lf)): the 96 -> 128 change
+    (2.2 %) alone implies 6.6 %; the 64 -> 96 change implies 25.8 % (the 192 grid's
+    7.1 % change later showed the larger one to be the realistic one)."""
+    res, f = [64, 96, 128], [0.3369, 0.4087, 0.4179]
+    st = convergence.study(res, f, tolerance=0.05)
+    e21 = (0.4179 - 0.4087) / 0.4179 / (128 / 96 - 1)
+    e32 = (0.4087 - 0.3369) / 0.4179 / (96 / 64 - 1) / (128 / 96)
+    assert e21 == pytest.approx(0.066, abs=5e-4) and e32 == pytest.approx(0.258, abs=5e-4)
+    assert st["error_estimate"] == pytest.approx(e32)
+    assert not convergence.study(res, f, tolerance=0.10)["converged"]
 
 
 def test_two_grids_have_no_order():
     st = convergence.study([32, 64], [1.0, 1.1], tolerance=0.01)
     assert np.isnan(st["order"]) and not st["converged"]
+    # first order assumed: the finest grid is off by the change / (r - 1)
+    assert st["error_estimate"] == pytest.approx(0.1 / 1.1)
+
+
+def test_finest_error_refuses_a_single_grid():
+    with pytest.raises(convergence.ParameterError, match="at least two"):
+        convergence.finest_error([64], [1.0])

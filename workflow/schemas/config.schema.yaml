@@ -325,7 +325,7 @@ properties:
           t_end: {type: number, exclusiveMinimum: 0, description: simulated time (s)}
           snapshot_time: {type: number, minimum: 0, description: vorticity snapshot time (s)}
           field_interval: {type: number, exclusiveMinimum: 0, description: s between field frames}
-          tolerance: {type: number, exclusiveMinimum: 0, description: "grid-convergence tolerance on the finest grid's error bound, change / (r^min(p,1) - 1)"}
+          tolerance: {type: number, exclusiveMinimum: 0, description: "grid-convergence tolerance on the finest grid's relative error of U, max over the last two changes of change / (r^min(p,1) - 1) carried to the finest grid (comparison.convergence.finest_error)"}
           overrides: {type: object, description: extra ib_solver overrides}
       resolved_3d:
         type: object
