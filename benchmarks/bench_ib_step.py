@@ -15,6 +15,11 @@ step that transforms the pressure back every step (the baseline of the
 on-demand pressure, :meth:`ib_solver.navier_stokes.INSSolver.last_pressure`), the
 step with the indexed, branching advection kernels kept in
 ``bench_advection_kernel.py`` (the baseline of the row-wise ones), the
+*run-loop step* -- the step plus what :meth:`ib_solver.simulation.Simulation.run`
+does around it (the time step from the CFL limit, which reuses the step's
+``max|u_d|``, baseline recomputing them; the field diagnostics every
+``output.field_diag_every`` steps, amortised; baseline the same numbers from the
+stored vorticity with NumPy reductions) -- the
 throughput in Mcell-steps/s, the ``tracemalloc`` peak of one step and the
 process high-water mark ``ru_maxrss``.
 """
@@ -72,6 +77,18 @@ def build(dim, n, workers):
     return sim
 
 
+def field_diagnostics_numpy(sim):
+    """Baseline of :meth:`Simulation.field_diagnostics`: the same three numbers from the
+    stored cell-centred vorticity and NumPy reductions (grid-sized temporaries)."""
+    f, u = sim.fluid, sim.ib.u
+    w = f.vorticity(u)
+    w = [w] if sim.dim == 2 else list(w)
+    dv = sim.grid.cell_volume
+    return {"div_max": float(np.abs(f.divergence(u)).max()),
+            "kinetic_energy": 0.5 * f.rho * sum(float(np.sum(c**2)) for c in u) * dv,
+            "enstrophy": 0.5 * sum(float(np.sum(c**2)) for c in w) * dv}
+
+
 def bench(dim, n, repeats, workers):
     sim = build(dim, n, workers)
     ib, dt = sim.ib, 2e-4
@@ -86,7 +103,11 @@ def bench(dim, n, repeats, workers):
     # pressure) is the baseline of the lazy one.
     # The step with the indexed, branching advection kernels (bench_advection_kernel.py)
     # is the baseline of the row-wise ones.
-    tp, ts, tf, te, ta = [], [], [], [], []
+    tp, ts, tf, te, ta, tc, tu, td, tn = [], [], [], [], [], [], [], [], []
+    a, b = sim.field_diagnostics(), field_diagnostics_numpy(sim)
+    for k in a:  # the kernels sum in another order: equal to round-off
+        if not np.isclose(a[k], b[k], rtol=1e-12, atol=0.0):
+            raise AssertionError(f"field diagnostics differ from the NumPy baseline: {k} {a[k]} {b[k]}")
     def eager():
         ib._lazy_p = False
         ib.step(dt)
@@ -109,8 +130,19 @@ def bench(dim, n, repeats, workers):
             store.append(_time(fn))
         u = ib.u
         tf.append(_time(lambda u=u: sim.fluid.advance(u, None, dt, pressure=False)))
-    t_poisson, t_step, t_fluid, t_eager, t_indexed = (float(np.median(x))
-                                                      for x in (tp, ts, tf, te, ta))
+        # what Simulation.run adds to ib.step: the time step (the CFL limit reusing the
+        # step's max|u_d|; its baseline recomputes them) and the field diagnostics every
+        # output.field_diag_every steps
+        tc.append(_time(sim.choose_dt))
+        ib._speeds = None
+        tu.append(_time(sim.choose_dt))
+        diag = [(td, sim.field_diagnostics), (tn, lambda: field_diagnostics_numpy(sim))]
+        for store, fn in (diag if k % 2 else diag[::-1]):
+            store.append(_time(fn))
+    t_poisson, t_step, t_fluid, t_eager, t_indexed, t_dt, t_dt_unc, t_diag, t_diag_np = (
+        float(np.median(x)) for x in (tp, ts, tf, te, ta, tc, tu, td, tn))
+    every = int(sim.cfg["output"]["field_diag_every"])
+    t_run = t_step + t_dt + t_diag / every
     tracemalloc.start()
     ib.step(dt)
     _, peak = tracemalloc.get_traced_memory()
@@ -125,6 +157,11 @@ def bench(dim, n, repeats, workers):
         "t_step_indexed_advection_s": t_indexed, "indexed_over_rowwise": t_indexed / t_step,
         "indexed_step_over_poisson": t_indexed / t_poisson,
         "step_over_poisson": t_step / t_poisson, "fluid_over_poisson": t_fluid / t_poisson,
+        "t_choose_dt_s": t_dt, "t_choose_dt_recomputed_s": t_dt_unc,
+        "recomputed_over_reused": t_dt_unc / t_dt,
+        "t_field_diagnostics_s": t_diag, "field_diag_every": every,
+        "t_field_diagnostics_numpy_s": t_diag_np, "numpy_over_kernels": t_diag_np / t_diag,
+        "t_run_loop_step_s": t_run, "run_loop_step_over_poisson": t_run / t_poisson,
         "mcell_steps_per_s": cells / t_step / 1e6,
         "tracemalloc_peak_step_MiB": peak / 2**20,
     }
@@ -157,6 +194,13 @@ def main(argv=None):
         f"full IB step (with eel)  : {r['t_step_s'] * 1e3:8.2f} ms",
         f"Lagrangian part (approx.): {r['t_lagrangian_s'] * 1e3:8.2f} ms",
         f"ratio IB step / Poisson  : {r['step_over_poisson']:8.2f}",
+        f"run-loop step            : {r['t_run_loop_step_s'] * 1e3:8.2f} ms (+ time step "
+        f"{r['t_choose_dt_s'] * 1e3:.2f} ms, + field diagnostics {r['t_field_diagnostics_s'] * 1e3:.1f}"
+        f" ms / {r['field_diag_every']}; / Poisson {r['run_loop_step_over_poisson']:.2f})",
+        f"time step, max|u| again  : {r['t_choose_dt_recomputed_s'] * 1e3:8.2f} ms "
+        f"(recomputed / reused = {r['recomputed_over_reused']:.1f})",
+        f"field diagnostics, NumPy : {r['t_field_diagnostics_numpy_s'] * 1e3:8.2f} ms "
+        f"(NumPy / kernels = {r['numpy_over_kernels']:.2f})",
         f"step with eager pressure : {r['t_step_eager_pressure_s'] * 1e3:8.2f} ms "
         f"(eager / on-demand = {r['eager_over_lazy']:.2f})",
         f"step, indexed advection  : {r['t_step_indexed_advection_s'] * 1e3:8.2f} ms "

@@ -2,7 +2,7 @@
 
 The Navier-Stokes solver and the Lagrangian coupling meet through one narrow
 interface: the fluid object's ``advance(u, p, dt, force) -> (u, p)``,
-``stable_dt(u)`` and ``project(u)``.  One step ``t^n -> t^{n+1}`` follows
+``stable_dt(u, speeds=None)`` and ``project(u)``.  One step ``t^n -> t^{n+1}`` follows
 IBAMR's ``ConstraintIBMethod`` (Bhalla, Bale, Griffith & Patankar 2013, JCP
 250:446, Sec. 3.2; Shirgaonkar, MacIver & Patankar 2009, JCP 228:2366):
 
@@ -144,6 +144,9 @@ class IBIntegrator:
         self.step_index = 0
         self.u = None
         self._p = None
+        # (u, max|u_d| per component) found by the last step's blow-up check: the
+        # next stable_dt reuses them while self.u is still that list
+        self._speeds = None
         # periodic fluids skip the pressure's inverse transform until it is asked for
         self._lazy_p = bool(getattr(fluid, "grid", None) is not None and fluid.grid.all_periodic
                             and hasattr(fluid, "last_pressure"))
@@ -244,8 +247,15 @@ class IBIntegrator:
         return [self.rho * self._sigma[d] * (U[d] - u[d]) for d in range(self.grid.dim)]
 
     def stable_dt(self) -> float:
-        """The fluid solver's stable time step for the current velocity (s)."""
-        return float(self.fluid.stable_dt(self.u))
+        """The fluid solver's stable time step for the current velocity (s).
+
+        The component maxima ``max|u_d|`` found by the last step's blow-up check are
+        reused while ``self.u`` is still the list that step produced (assigning a new
+        list, as a restart does, makes them be recomputed); the result is the same.
+        """
+        sp = self._speeds
+        speeds = sp[1] if sp is not None and sp[0] is self.u else None
+        return float(self.fluid.stable_dt(self.u, speeds=speeds))
 
     def step(self, dt: float) -> None:
         """Advance the coupled system by ``dt`` (s)."""
@@ -313,8 +323,11 @@ class IBIntegrator:
     def _check(self, dt: float) -> None:
         h = self.grid.dx
         worst, d = 0.0, 0
+        speeds = []
+        self._speeds = None
         for k, c in enumerate(self.u):
             v = max_abs(c)
+            speeds.append(v)
             if v * dt / h > worst:
                 worst, d = v * dt / h, k
             if not math.isfinite(v):
@@ -327,6 +340,7 @@ class IBIntegrator:
                 f"blow-up at step {self.step_index}, t = {self.t:.6g} s: "
                 f"{'NaN velocity' if math.isinf(worst) else f'CFL {worst:.3g} > {self.cfl_hard}'}"
                 f" in u[{d}] at x = {x} m")
+        self._speeds = (self.u, tuple(speeds))
 
     # ------------------------------------------------------------------ state
     def state_dict(self) -> dict:

@@ -51,7 +51,16 @@ import scipy.fft
 from ib_solver.advection import SCHEMES, advection_term
 from ib_solver.boundary import pad_velocity
 from ib_solver.grid import Grid
-from ib_solver.operators import G, as3d, divergence, ghost_offsets, momentum_rhs_kernel
+from ib_solver.operators import (
+    G,
+    as3d,
+    axis3,
+    cell_average_square_sum,
+    divergence,
+    edge_curl_kernel,
+    ghost_offsets,
+    momentum_rhs_kernel,
+)
 from ib_solver.poisson_fft import FourierSymbols
 from ib_solver.projection import BoundedStokes
 from ib_solver.timestep import ab2_weights, convective_dt, viscous_dt
@@ -119,6 +128,7 @@ class INSSolver:
         self._work = np.empty(max(int(np.prod([m + 1 for m in grid.face_shape(d)]))
                                   for d in range(self.dim)))  # advection flux scratch
         self._n_now = [np.empty(grid.face_shape(d)) for d in range(self.dim)]
+        self._curl_work = None  # edge-curl buffer of enstrophy()
         self._n_prev = None
         self._dt_prev = 0.0
         self.steps = 0
@@ -182,13 +192,14 @@ class INSSolver:
         return self._up
 
     # ------------------------------------------------------------------ time step
-    def stable_dt(self, u) -> float:
+    def stable_dt(self, u, speeds=None) -> float:
         """Largest time step [s] allowed by the CFL number and the viscous limit.
 
-        ``dt = min(cfl * h / sum_d max|u_d|, viscous_number * rho h^2 / (2 dim mu))``.
+        ``dt = min(cfl * h / sum_d max|u_d|, viscous_number * rho h^2 / (2 dim mu))``;
+        ``speeds``, if given, are the ``max|u_d|`` already known (not recomputed).
         """
         self._check_velocity(u)
-        dt = min(convective_dt(u, self.h, self.cfl, self.grid.inflow_peak),
+        dt = min(convective_dt(u, self.h, self.cfl, self.grid.inflow_peak, speeds=speeds),
                  viscous_dt(self.rho, self.mu, self.h, self.dim, self.viscous_number))
         if not np.isfinite(dt):
             raise ParameterError("stable_dt: fluid at rest and inviscid, no time-step limit")
@@ -372,7 +383,8 @@ class INSSolver:
         self._check_velocity(u)
         e = 0.0
         for d in range(self.dim):
-            s = float(np.sum(u[d] ** 2))
+            c = np.ascontiguousarray(u[d], dtype=float)
+            s = float(np.vdot(c, c))  # no grid-sized temporary
             if self.grid.bc[d] != "periodic":
                 idx0 = [slice(None)] * self.dim
                 idx1 = [slice(None)] * self.dim
@@ -383,10 +395,24 @@ class INSSolver:
         return 0.5 * self.rho * e * self.grid.cell_volume
 
     def enstrophy(self, u) -> float:
-        """Enstrophy ``(1/2) sum |omega|^2 dV`` [m^dim / s^2] from the cell-centred vorticity."""
-        w = self.vorticity(u)
-        if self.dim == 2:
-            s = float(np.sum(w**2))
-        else:
-            s = sum(float(np.sum(c**2)) for c in w)
+        """Enstrophy ``(1/2) sum |omega|^2 dV`` [m^dim / s^2] of the cell-centred vorticity
+        of :meth:`vorticity` (the same field, summed by Numba kernels without storing it)."""
+        self._check_velocity(u)
+        up = [as3d(a) for a in self._pad(u)]  # the advection's buffer: re-padded every step
+        dim = self.dim
+        g0, g = ghost_offsets(dim)
+        n3 = (1,) * (3 - dim) + tuple(self.grid.n)
+        pairs = [(0, 1)] if dim == 2 else [(1, 2), (2, 0), (0, 1)]
+        size = max(int(np.prod([m + 1 for m in n3])), 1)
+        if self._curl_work is None or self._curl_work.size < size:
+            self._curl_work = np.empty(size)
+        s = 0.0
+        for a, b in pairs:
+            A, B = axis3(a, dim), axis3(b, dim)
+            shape = list(n3)
+            shape[A] += 1
+            shape[B] += 1
+            E = self._curl_work[:int(np.prod(shape))].reshape(shape)
+            edge_curl_kernel(up[a], up[b], A, B, g0, g, self.h, E)
+            s += cell_average_square_sum(E, A, B, *n3)
         return 0.5 * s * self.grid.cell_volume

@@ -197,6 +197,47 @@ def momentum_rhs_kernel(q, out, h, g0, g, c_u, c_l, n_now, c_now, n_old, c_old,
                 out[i, j, k] = r
 
 
+@numba.njit(cache=True)
+def edge_curl_kernel(ua, ub, a, b, g0, g, h, E):
+    """MAC curl ``d u_b/d x_a - d u_a/d x_b`` on the edges (3-D) or corners (2-D) that
+    surround the cells, from the padded 3-D views ``ua``, ``ub`` of components ``a``,
+    ``b`` (axes of the view; ghost offsets ``g0``, ``g`` as in :func:`laplacian_kernel`).
+
+    ``E[i, j, k]`` is the curl at the padded point ``(i + g0, j + g, k + g)`` -- the edge
+    between the faces of index ``i`` and ``i - 1`` along ``a`` and ``b``; ``E`` has one
+    more entry than the cell grid along ``a`` and ``b`` [1/s].
+    """
+    a0, a1, a2 = int(a == 0), int(a == 1), int(a == 2)
+    b0, b1, b2 = int(b == 0), int(b == 1), int(b == 2)
+    inv = 1.0 / h
+    m0, m1, m2 = E.shape
+    for i in range(m0):
+        I = i + g0
+        for j in range(m1):
+            J = j + g
+            for k in range(m2):
+                K = k + g
+                E[i, j, k] = ((ub[I, J, K] - ub[I - a0, J - a1, K - a2])
+                              - (ua[I, J, K] - ua[I - b0, J - b1, K - b2])) * inv
+
+
+@numba.njit(cache=True, fastmath={"reassoc"})
+def cell_average_square_sum(E, a, b, n0, n1, n2):
+    """``sum over cells of w^2``, ``w`` the mean of the four values of :func:`edge_curl_kernel`'s
+    ``E`` around the cell (the cell-centred vorticity component of
+    :meth:`ib_solver.navier_stokes.INSSolver.vorticity`); summed in any order."""
+    a0, a1, a2 = int(a == 0), int(a == 1), int(a == 2)
+    b0, b1, b2 = int(b == 0), int(b == 1), int(b == 2)
+    total = 0.0
+    for i in range(n0):
+        for j in range(n1):
+            for k in range(n2):
+                w = 0.25 * ((E[i, j, k] + E[i + a0, j + a1, k + a2])
+                            + (E[i + b0, j + b1, k + b2] + E[i + a0 + b0, j + a1 + b1, k + a2 + b2]))
+                total += w * w
+    return total
+
+
 def max_abs(a: np.ndarray) -> float:
     """``max |a|`` as ``max(max a, -min a)``; ``inf`` if any value is NaN or inf.
 

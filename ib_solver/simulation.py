@@ -41,6 +41,7 @@ from ib_solver.grid import Grid
 from ib_solver.integrator import Fringe, IBIntegrator
 from ib_solver.kernels import KERNEL_WIDTH
 from ib_solver.navier_stokes import INSSolver
+from ib_solver.operators import max_abs
 
 
 def build_body(cfg: dict, h: float):
@@ -165,6 +166,8 @@ class Simulation:
         return rem / n
 
     def record(self) -> None:
+        """Append the bodies' diagnostics, and every ``output.field_diag_every`` steps the
+        field diagnostics (:meth:`field_diagnostics`), to the histories."""
         ib = self.ib
         rec = {"t": ib.t}
         for i, st in enumerate(ib.states):
@@ -172,10 +175,13 @@ class Simulation:
                         f"b{i}_omega": st.omega, f"b{i}_F": st.F, f"b{i}_T": st.T})
         self.history.append(**rec)
         if ib.step_index % int(self.cfg["output"]["field_diag_every"]) == 0:
-            f = self.fluid
-            self.field_history.append(
-                t=ib.t, div_max=float(np.abs(f.divergence(ib.u)).max()),
-                kinetic_energy=f.kinetic_energy(ib.u), enstrophy=f.enstrophy(ib.u))
+            self.field_history.append(t=ib.t, **self.field_diagnostics())
+
+    def field_diagnostics(self) -> dict:
+        """``div_max`` [1/s], ``kinetic_energy`` and ``enstrophy`` of the current velocity."""
+        f, u = self.fluid, self.ib.u
+        return {"div_max": max_abs(f.divergence(u)),
+                "kinetic_energy": f.kinetic_energy(u), "enstrophy": f.enstrophy(u)}
 
     def cell_velocity(self) -> np.ndarray:
         """Velocity averaged to cell centres, shape (*n, dim)."""

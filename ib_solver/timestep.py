@@ -17,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from ib_solver.operators import max_abs
+from kinematics.validation import ParameterError
 
 
 def ab2_weights(dt: float, dt_prev: float, has_prev: bool) -> tuple[float, float]:
@@ -27,12 +28,18 @@ def ab2_weights(dt: float, dt_prev: float, has_prev: bool) -> tuple[float, float
     return 1.0 + 0.5 * r, -0.5 * r
 
 
-def convective_dt(u, h: float, cfl: float, extra_speed: float = 0.0) -> float:
+def convective_dt(u, h: float, cfl: float, extra_speed: float = 0.0, speeds=None) -> float:
     """``cfl * h / (sum_d max|u_d|)`` [s]; ``inf`` for a fluid at rest.
 
-    ``extra_speed`` [m/s] is a lower bound of the speed sum (e.g. the inflow speed).
+    ``extra_speed`` [m/s] is a lower bound of the speed sum (e.g. the inflow speed);
+    ``speeds`` the ``max|u_d|`` of the components if already known (else computed).
     """
-    s = max(sum(max_abs(a) for a in u), abs(extra_speed))
+    if speeds is None:
+        speeds = [max_abs(a) for a in u]
+    elif len(speeds) != len(u):
+        raise ParameterError(f"speeds must have {len(u)} entries (one per component), "
+                             f"got {len(speeds)}")
+    s = max(sum(speeds), abs(extra_speed))
     return cfl * h / s if s > 0.0 else np.inf
 
 

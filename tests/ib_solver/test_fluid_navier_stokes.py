@@ -268,3 +268,34 @@ def test_pressure_on_demand_is_bit_identical():
     assert np.array_equal(pa, b.last_pressure())
     with pytest.raises(RuntimeError, match="last_pressure"):
         b.last_pressure()  # consumed; nothing pending
+
+
+@pytest.mark.parametrize("dim, bc", [(2, ["periodic", "periodic"]), (3, ["periodic"] * 3),
+                                     (2, ["inflow-outflow", "wall"]),
+                                     (3, ["periodic", "wall", "slip"])])
+def test_enstrophy_kernels_sum_the_squares_of_the_vorticity_field(dim, bc):
+    """enstrophy() (Numba, nothing stored) against 1/2 sum |w|^2 dV of vorticity() (NumPy
+    slicing), and kinetic_energy() against np.sum, on a random field with wall ghosts."""
+    rng = np.random.default_rng(3)
+    n = (16, 12) if dim == 2 else (10, 8, 6)
+    kw = {"inflow": 0.7} if bc[0] == "inflow-outflow" else {}
+    g = Grid(n, [0.0] * dim, [m / 8.0 for m in n], bc, **kw)
+    s = INSSolver(g, 1.3, 0.01)
+    u = [rng.standard_normal(g.face_shape(d)) for d in range(dim)]
+    w = s.vorticity(u)
+    w = [w] if dim == 2 else list(w)
+    ref = 0.5 * sum(float(np.sum(c**2)) for c in w) * g.cell_volume
+    assert s.enstrophy(u) == pytest.approx(ref, rel=1e-13)
+    # a second call reuses the buffers and gives the same number
+    assert s.enstrophy(u) == s.enstrophy(u)
+    e = 0.0
+    for d in range(dim):
+        wgt = np.ones(g.face_shape(d))
+        if bc[d] != "periodic":
+            idx = [slice(None)] * dim
+            idx[d] = 0
+            wgt[tuple(idx)] = 0.5
+            idx[d] = -1
+            wgt[tuple(idx)] = 0.5
+        e += float(np.sum(wgt * u[d] ** 2))
+    assert s.kinetic_energy(u) == pytest.approx(0.5 * 1.3 * e * g.cell_volume, rel=1e-13)

@@ -7,6 +7,7 @@ from ib_solver.config import DEFAULTS, merge
 from ib_solver.constraint import solve_constraint
 from ib_solver.lagrangian import cross
 from ib_solver.simulation import Simulation
+from kinematics.validation import ParameterError
 
 
 def _cfg(**over):
@@ -220,3 +221,24 @@ def test_lazy_pressure_matches_the_eager_step():
     assert np.abs(eager.ib.p).max() > 0
     assert np.array_equal(lazy.ib.p, eager.ib.p)
     assert np.array_equal(lazy.ib.states[0].F, eager.ib.states[0].F)
+
+
+def test_stable_dt_reuses_the_checks_speeds_only_for_the_velocity_they_belong_to():
+    """After a step the CFL limit uses the blow-up check's max|u_d| (same value as computing
+    them again); a velocity assigned afterwards (a restart, a user) is measured afresh."""
+    cfg = _cfg(body={"type": "cylinder", "centre": [1.0, 1.0], "diameter": 0.5},
+               fluid={"U_inf": [1.0, 0.0], "perturbation": 0.1})
+    sim = Simulation(cfg)
+    ib = sim.ib
+    ib.step(0.01)
+    assert ib._speeds is not None and ib._speeds[0] is ib.u
+    assert ib.stable_dt() == sim.fluid.stable_dt(ib.u)
+    # the cached maxima are the ones used: doctor them and the limit follows
+    ib._speeds = (ib.u, tuple(10.0 * v for v in ib._speeds[1]))
+    assert ib.stable_dt() < 0.5 * sim.fluid.stable_dt(ib.u)
+    # a new velocity list is not mistaken for the checked one
+    ib.u = [3.0 * c for c in ib.u]
+    assert ib.stable_dt() == sim.fluid.stable_dt(ib.u)
+    assert ib.stable_dt() < 0.5 * sim.fluid.stable_dt([c / 3.0 for c in ib.u])
+    with pytest.raises(ParameterError, match="speeds must have 2 entries"):
+        sim.fluid.stable_dt(ib.u, speeds=(1.0,))
