@@ -38,7 +38,9 @@ import numpy as np
 from bench_advection_kernel import BASELINE
 
 import ib_solver.navier_stokes as navier_stokes
+from ib_solver.boundary import pad_velocity
 from ib_solver.config import DEFAULTS, merge
+from ib_solver.operators import curl_cell_reference
 from ib_solver.poisson_fft import FFTPoisson
 from ib_solver.simulation import Simulation
 from kinematics.cli_output import emit
@@ -78,12 +80,14 @@ def build(dim, n, workers):
 
 
 def field_diagnostics_numpy(sim):
-    """Baseline of :meth:`Simulation.field_diagnostics`: the same three numbers from the
-    stored cell-centred vorticity and NumPy reductions (grid-sized temporaries)."""
-    f, u = sim.fluid, sim.ib.u
-    w = f.vorticity(u)
-    w = [w] if sim.dim == 2 else list(w)
-    dv = sim.grid.cell_volume
+    """Baseline of :meth:`Simulation.field_diagnostics`: the same three numbers with the
+    vorticity by NumPy slicing (:func:`ib_solver.operators.curl_cell_reference`) and NumPy
+    reductions (grid-sized temporaries)."""
+    f, u, grid = sim.fluid, sim.ib.u, sim.grid
+    up = pad_velocity(grid, u)
+    pairs = [(0, 1)] if sim.dim == 2 else [(1, 2), (2, 0), (0, 1)]
+    w = [curl_cell_reference(up, a, b, grid.n, grid.dx) for a, b in pairs]
+    dv = grid.cell_volume
     return {"div_max": float(np.abs(f.divergence(u)).max()),
             "kinetic_energy": 0.5 * f.rho * sum(float(np.sum(c**2)) for c in u) * dv,
             "enstrophy": 0.5 * sum(float(np.sum(c**2)) for c in w) * dv}

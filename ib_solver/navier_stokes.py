@@ -52,10 +52,9 @@ from ib_solver.advection import SCHEMES, advection_term
 from ib_solver.boundary import pad_velocity
 from ib_solver.grid import Grid
 from ib_solver.operators import (
-    G,
     as3d,
     axis3,
-    cell_average_square_sum,
+    cell_average_kernel,
     divergence,
     edge_curl_kernel,
     ghost_offsets,
@@ -339,31 +338,22 @@ class INSSolver:
         return divergence(u, self.h)
 
     def _curl_cell(self, up, a, b):
-        """Cell-centred ``d u_b/d x_a - d u_a/d x_b`` from padded ``up``."""
-        n = self.grid.n
-        h = self.h
-
-        def sl(comp, shift_a, shift_b):
-            idx = []
-            for ax in range(self.dim):
-                if ax == a:
-                    idx.append(slice(G - 1 + shift_a, G + n[ax] + shift_a))
-                elif ax == b:
-                    idx.append(slice(G - 1 + shift_b, G + n[ax] + shift_b))
-                else:
-                    idx.append(slice(G, G + n[ax]))
-            return up[comp][tuple(idx)]
-
-        # edge values at edge indices 0..n along a and b
-        w = (sl(b, 1, 1) - sl(b, 0, 1) - sl(a, 1, 1) + sl(a, 1, 0)) / h
-        ia0 = [slice(None)] * self.dim
-        ia1 = [slice(None)] * self.dim
-        ia0[a], ia1[a] = slice(0, -1), slice(1, None)
-        w = 0.5 * (w[tuple(ia0)] + w[tuple(ia1)])
-        ib0 = [slice(None)] * self.dim
-        ib1 = [slice(None)] * self.dim
-        ib0[b], ib1[b] = slice(0, -1), slice(1, None)
-        return 0.5 * (w[tuple(ib0)] + w[tuple(ib1)])
+        """Cell-centred ``d u_b/d x_a - d u_a/d x_b`` from the padded 3-D views ``up``."""
+        dim = self.dim
+        g0, g = ghost_offsets(dim)
+        n3 = (1,) * (3 - dim) + tuple(self.grid.n)
+        A, B = axis3(a, dim), axis3(b, dim)
+        shape = list(n3)
+        shape[A] += 1
+        shape[B] += 1
+        size = int(np.prod(shape))
+        if self._curl_work is None or self._curl_work.size < size:
+            self._curl_work = np.empty(int(np.prod([m + 1 for m in n3])))
+        E = self._curl_work[:size].reshape(shape)
+        edge_curl_kernel(up[a], up[b], A, B, g0, g, self.h, E)
+        out = np.empty(n3)
+        cell_average_kernel(E, A, B, out)
+        return out.reshape(self.grid.n)
 
     def vorticity(self, u):
         """Vorticity [1/s] at cell centres.
@@ -373,7 +363,7 @@ class INSSolver:
         :mod:`ib_solver.boundary`, averaged to the cell centres.
         """
         self._check_velocity(u)
-        up = pad_velocity(self.grid, u)
+        up = [as3d(c) for c in self._pad(u)]  # the advection's buffer: re-padded every step
         if self.dim == 2:
             return self._curl_cell(up, 0, 1)
         return (self._curl_cell(up, 1, 2), self._curl_cell(up, 2, 0), self._curl_cell(up, 0, 1))
@@ -395,24 +385,7 @@ class INSSolver:
         return 0.5 * self.rho * e * self.grid.cell_volume
 
     def enstrophy(self, u) -> float:
-        """Enstrophy ``(1/2) sum |omega|^2 dV`` [m^dim / s^2] of the cell-centred vorticity
-        of :meth:`vorticity` (the same field, summed by Numba kernels without storing it)."""
-        self._check_velocity(u)
-        up = [as3d(a) for a in self._pad(u)]  # the advection's buffer: re-padded every step
-        dim = self.dim
-        g0, g = ghost_offsets(dim)
-        n3 = (1,) * (3 - dim) + tuple(self.grid.n)
-        pairs = [(0, 1)] if dim == 2 else [(1, 2), (2, 0), (0, 1)]
-        size = max(int(np.prod([m + 1 for m in n3])), 1)
-        if self._curl_work is None or self._curl_work.size < size:
-            self._curl_work = np.empty(size)
-        s = 0.0
-        for a, b in pairs:
-            A, B = axis3(a, dim), axis3(b, dim)
-            shape = list(n3)
-            shape[A] += 1
-            shape[B] += 1
-            E = self._curl_work[:int(np.prod(shape))].reshape(shape)
-            edge_curl_kernel(up[a], up[b], A, B, g0, g, self.h, E)
-            s += cell_average_square_sum(E, A, B, *n3)
+        """Enstrophy ``(1/2) sum |omega|^2 dV`` [m^dim / s^2] of :meth:`vorticity`."""
+        w = self.vorticity(u)
+        s = sum(float(np.vdot(c, c)) for c in ([w] if self.dim == 2 else w))
         return 0.5 * s * self.grid.cell_volume

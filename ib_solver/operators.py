@@ -199,17 +199,15 @@ def momentum_rhs_kernel(q, out, h, g0, g, c_u, c_l, n_now, c_now, n_old, c_old,
 
 @numba.njit(cache=True)
 def edge_curl_kernel(ua, ub, a, b, g0, g, h, E):
-    """MAC curl ``d u_b/d x_a - d u_a/d x_b`` on the edges (3-D) or corners (2-D) that
-    surround the cells, from the padded 3-D views ``ua``, ``ub`` of components ``a``,
-    ``b`` (axes of the view; ghost offsets ``g0``, ``g`` as in :func:`laplacian_kernel`).
+    """MAC curl ``d u_b/d x_a - d u_a/d x_b`` on the edges (3-D) or corners (2-D) around
+    the cells, from the padded 3-D views ``ua``, ``ub`` of components ``a``, ``b`` (axes
+    of the view; ghost offsets ``g0``, ``g`` as in :func:`laplacian_kernel`).
 
-    ``E[i, j, k]`` is the curl at the padded point ``(i + g0, j + g, k + g)`` -- the edge
-    between the faces of index ``i`` and ``i - 1`` along ``a`` and ``b``; ``E`` has one
-    more entry than the cell grid along ``a`` and ``b`` [1/s].
+    ``E[i, j, k]`` is the curl at the padded point ``(i + g0, j + g, k + g)``; ``E`` has
+    one more entry than the cell grid along ``a`` and ``b`` [1/s].
     """
     a0, a1, a2 = int(a == 0), int(a == 1), int(a == 2)
     b0, b1, b2 = int(b == 0), int(b == 1), int(b == 2)
-    inv = 1.0 / h
     m0, m1, m2 = E.shape
     for i in range(m0):
         I = i + g0
@@ -217,25 +215,56 @@ def edge_curl_kernel(ua, ub, a, b, g0, g, h, E):
             J = j + g
             for k in range(m2):
                 K = k + g
-                E[i, j, k] = ((ub[I, J, K] - ub[I - a0, J - a1, K - a2])
-                              - (ua[I, J, K] - ua[I - b0, J - b1, K - b2])) * inv
+                E[i, j, k] = (((ub[I, J, K] - ub[I - a0, J - a1, K - a2]) - ua[I, J, K])
+                              + ua[I - b0, J - b1, K - b2]) / h
 
 
-@numba.njit(cache=True, fastmath={"reassoc"})
-def cell_average_square_sum(E, a, b, n0, n1, n2):
-    """``sum over cells of w^2``, ``w`` the mean of the four values of :func:`edge_curl_kernel`'s
-    ``E`` around the cell (the cell-centred vorticity component of
-    :meth:`ib_solver.navier_stokes.INSSolver.vorticity`); summed in any order."""
+@numba.njit(cache=True)
+def cell_average_kernel(E, a, b, out):
+    """Mean of the four values of :func:`edge_curl_kernel`'s ``E`` around each cell
+    (along ``a``, then along ``b``) into the cell array ``out``."""
     a0, a1, a2 = int(a == 0), int(a == 1), int(a == 2)
     b0, b1, b2 = int(b == 0), int(b == 1), int(b == 2)
-    total = 0.0
+    n0, n1, n2 = out.shape
     for i in range(n0):
         for j in range(n1):
             for k in range(n2):
-                w = 0.25 * ((E[i, j, k] + E[i + a0, j + a1, k + a2])
-                            + (E[i + b0, j + b1, k + b2] + E[i + a0 + b0, j + a1 + b1, k + a2 + b2]))
-                total += w * w
-    return total
+                out[i, j, k] = 0.5 * (0.5 * (E[i, j, k] + E[i + a0, j + a1, k + a2])
+                                      + 0.5 * (E[i + b0, j + b1, k + b2]
+                                               + E[i + a0 + b0, j + a1 + b1, k + a2 + b2]))
+
+
+def curl_cell_reference(up, a: int, b: int, n, h: float) -> np.ndarray:
+    """Cell-centred MAC curl ``d u_b/d x_a - d u_a/d x_b`` by NumPy slicing of the padded
+    velocity ``up`` (list of ``dim`` arrays, ghost width :data:`G`), cell counts ``n``.
+
+    The reference that :func:`edge_curl_kernel` + :func:`cell_average_kernel` are tested
+    against (bit for bit) and the baseline of ``benchmarks/bench_ib_step.py``: edge values
+    ``((u_b[i] - u_b[i - e_a]) - u_a[i]) + u_a[i - e_b]`` over ``h``, then the mean of the
+    four around each cell, along ``a`` and then ``b``.  Builds grid-sized temporaries.
+    """
+    dim = len(n)
+
+    def sl(comp, sa, sb):
+        idx = []
+        for ax in range(dim):
+            if ax == a:
+                idx.append(slice(G - 1 + sa, G + n[ax] + sa))
+            elif ax == b:
+                idx.append(slice(G - 1 + sb, G + n[ax] + sb))
+            else:
+                idx.append(slice(G, G + n[ax]))
+        return up[comp][tuple(idx)]
+
+    w = (sl(b, 1, 1) - sl(b, 0, 1) - sl(a, 1, 1) + sl(a, 1, 0)) / h
+    lo = [slice(None)] * dim
+    hi = [slice(None)] * dim
+    lo[a], hi[a] = slice(0, -1), slice(1, None)
+    w = 0.5 * (w[tuple(lo)] + w[tuple(hi)])
+    lo = [slice(None)] * dim
+    hi = [slice(None)] * dim
+    lo[b], hi[b] = slice(0, -1), slice(1, None)
+    return 0.5 * (w[tuple(lo)] + w[tuple(hi)])
 
 
 def max_abs(a: np.ndarray) -> float:

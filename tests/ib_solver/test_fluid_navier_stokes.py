@@ -6,6 +6,7 @@ import pytest
 
 from ib_solver.grid import Grid
 from ib_solver.navier_stokes import INSSolver
+from ib_solver.operators import curl_cell_reference
 from kinematics.validation import ParameterError
 
 L = 2.0 * np.pi
@@ -273,21 +274,29 @@ def test_pressure_on_demand_is_bit_identical():
 @pytest.mark.parametrize("dim, bc", [(2, ["periodic", "periodic"]), (3, ["periodic"] * 3),
                                      (2, ["inflow-outflow", "wall"]),
                                      (3, ["periodic", "wall", "slip"])])
-def test_enstrophy_kernels_sum_the_squares_of_the_vorticity_field(dim, bc):
-    """enstrophy() (Numba, nothing stored) against 1/2 sum |w|^2 dV of vorticity() (NumPy
-    slicing), and kinetic_energy() against np.sum, on a random field with wall ghosts."""
+def test_vorticity_kernels_match_a_numpy_transcription_and_enstrophy_sums_them(dim, bc):
+    """vorticity() (Numba kernels) bit-for-bit against NumPy slicing of the padded field
+    (operators.curl_cell_reference)
+    (wall ghosts included); enstrophy() = 1/2 sum |w|^2 dV; kinetic_energy() against
+    np.sum with the boundary faces weighted 1/2."""
+    from ib_solver.boundary import pad_velocity
+
     rng = np.random.default_rng(3)
     n = (16, 12) if dim == 2 else (10, 8, 6)
     kw = {"inflow": 0.7} if bc[0] == "inflow-outflow" else {}
     g = Grid(n, [0.0] * dim, [m / 8.0 for m in n], bc, **kw)
     s = INSSolver(g, 1.3, 0.01)
     u = [rng.standard_normal(g.face_shape(d)) for d in range(dim)]
+    up = pad_velocity(g, u)
+    pairs = [(0, 1)] if dim == 2 else [(1, 2), (2, 0), (0, 1)]
+    ref = [curl_cell_reference(up, a, b, n, g.dx) for a, b in pairs]
     w = s.vorticity(u)
     w = [w] if dim == 2 else list(w)
-    ref = 0.5 * sum(float(np.sum(c**2)) for c in w) * g.cell_volume
-    assert s.enstrophy(u) == pytest.approx(ref, rel=1e-13)
-    # a second call reuses the buffers and gives the same number
-    assert s.enstrophy(u) == s.enstrophy(u)
+    for c, r in zip(w, ref, strict=True):
+        assert c.shape == tuple(n)
+        assert np.array_equal(c, r)
+    ens = 0.5 * sum(float(np.sum(c**2)) for c in ref) * g.cell_volume
+    assert s.enstrophy(u) == pytest.approx(ens, rel=1e-13)
     e = 0.0
     for d in range(dim):
         wgt = np.ones(g.face_shape(d))
