@@ -127,7 +127,7 @@ class INSSolver:
         self._work = np.empty(max(int(np.prod([m + 1 for m in grid.face_shape(d)]))
                                   for d in range(self.dim)))  # advection flux scratch
         self._n_now = [np.empty(grid.face_shape(d)) for d in range(self.dim)]
-        self._curl_work = None  # edge-curl buffer of enstrophy()
+        self._curl_work = None  # edge-curl scratch of vorticity() (and so enstrophy())
         self._n_prev = None
         self._dt_prev = 0.0
         self.steps = 0
