@@ -25,6 +25,12 @@ Units are SI throughout.
     ``kernel`` (``IB_4``, ``IB_3``), ``projection`` (bool: the optional projection).
 ``fringe``
     ``enabled``, ``x0``, ``x1`` (m), ``sigma_max`` (1/s).
+``frame``
+    ``enabled`` (bool: solve in a frame that translates along x with body 0, for
+    self-propelled or free bodies in a periodic box, see
+    :class:`ib_solver.integrator.FollowingFrame`), ``tau`` (s, > 0: the frame
+    controller's time scale, about a tail-beat period).  Recorded centres and
+    velocities are lab-frame; fields and points are in the moving frame.
 ``body``
     ``type`` (``cylinder``, ``sphere``, ``oscillating_cylinder``, ``free_cylinder``,
     ``eel``, ``none``), ``centre`` (m), ``diameter`` (m), ``amplitude`` (m),
@@ -71,6 +77,7 @@ DEFAULTS: dict[str, Any] = {
               "perturbation": 0.0, "workers": 2},
     "ib": {"kernel": "IB_4", "projection": False},
     "fringe": {"enabled": True, "x0": 20.0, "x1": 24.0, "sigma_max": 5.0},
+    "frame": {"enabled": False, "tau": 1.0},
     "body": {"type": "cylinder", "centre": [6.0, 6.0], "diameter": 1.0, "amplitude": 0.0,
              "frequency": 1.0, "gait": "G0", "gait_results": None, "length": 1.0,
              "tail_beat_frequency": 1.0, "ramp": True, "profile": "ibamr"},
@@ -196,6 +203,18 @@ def validate(cfg: dict) -> dict:
     require_choice("body.profile", b["profile"], ("ibamr", "kk"))
     if not isinstance(b["ramp"], bool):
         raise ParameterError(f"body.ramp must be true or false, got {b['ramp']!r}")
+    fm = cfg["frame"]
+    if not isinstance(fm["enabled"], bool):
+        raise ParameterError(f"frame.enabled must be true or false, got {fm['enabled']!r}")
+    require_positive("frame.tau", fm["tau"])
+    if fm["enabled"]:
+        if b["type"] not in ("eel", "free_cylinder"):
+            raise ParameterError("frame.enabled: a following frame needs a body free to "
+                                 f"translate ('eel' or 'free_cylinder'), got body.type = "
+                                 f"{b['type']!r}")
+        if any(k != "periodic" for k in dom["bc"]):
+            raise ParameterError("frame.enabled: a following frame needs domain.bc periodic "
+                                 f"on every axis, got {dom['bc']!r}")
     tm = cfg["time"]
     require_positive("time.t_end", tm["t_end"])
     require_positive("time.dt_max", tm["dt_max"])

@@ -45,6 +45,25 @@ band ``x in [x_0, x_1]`` the force density ``rho sigma(x) (U_inf - u)`` with
 ``sigma = sigma_max sin^2(pi (x - x_0) / (x_1 - x_0))`` relaxes the wake back
 to the free stream before it re-enters the box.  It is evaluated from
 ``u^n`` (explicit).
+
+Following frame (optional, our choice for self-propelled swimmers; see
+:class:`FollowingFrame`): the grid translates along x with the velocity
+``W(t)`` of a frame that keeps body 0 near where it started, so that a
+swimmer needs a box only a few body lengths long instead of one it crosses.
+Everything the integrator holds (``u``, body centres and velocities) is
+relative to that frame; in it the momentum equation gains the uniform
+fictitious force ``-rho dW/dt`` and the fringe relaxes the flow to
+``U_inf - W`` (the lab-frame free stream).  ``dW/dt = a`` is constant over a
+step (``a^n``, set at the end of the previous step by the controller below),
+so ``W^{n+1} = W^n + dt a^n`` and the frame origin's lab position advances by
+the same midpoint rule as a body centre, ``S^{n+1} = S^n + dt (W^n + W^{n+1}) / 2``.
+Lab-frame centres and velocities are ``X_c + S`` and ``V + W``
+(:meth:`IBIntegrator.lab_state`); the hydrodynamic force uses the lab-frame
+acceleration, ``F_h = rho vol (V^{n+1} - V^n + dt a^n) / dt - rho sum dU dV / dt``.
+The continuum equations are exactly those of the lab frame for any ``W(t)``;
+the discrete ones differ by the advection scheme's lack of Galilean
+invariance (truncation-order), which is why a following-frame run is checked
+against a lab-frame run of the same swimmer (see ``VALIDATION.md``).
 """
 
 from __future__ import annotations
@@ -114,6 +133,28 @@ class Fringe:
     U_inf: tuple
 
 
+@dataclass(frozen=True)
+class FollowingFrame:
+    """A frame translating along x that holds body 0's centre near ``target``.
+
+    The frame's acceleration after each step comes from a critically damped
+    controller of time scale ``tau`` (s) on body 0's frame-relative x-position
+    error ``e = X_c - target`` and velocity ``V`` (our choice)::
+
+        dW/dt = 2 V / tau + e / tau^2
+
+    so that with the body swimming steadily ``e`` and ``V`` decay like
+    ``(1 + t/tau) exp(-t/tau)`` and ``W`` settles on the swimming speed; a
+    steady lab-frame acceleration ``A`` of the body leaves a lag ``e = A tau^2``.
+    Any ``W(t)`` gives the same continuum flow; ``tau`` of about a tail-beat
+    period keeps ``W`` from following the within-period oscillation of the
+    swimming speed.
+    """
+
+    target: float
+    tau: float
+
+
 class IBIntegrator:
     """Couple a Navier-Stokes solver with immersed bodies by the constraint method.
 
@@ -126,11 +167,13 @@ class IBIntegrator:
     kernel : delta kernel name.
     projection : apply the optional divergence-free projection after the correction.
     fringe : optional :class:`Fringe`.
+    frame : optional :class:`FollowingFrame` (body 0 must be free to translate along x).
     cfl_hard : hard CFL limit; above it (or on a NaN) the step raises :class:`SimulationBlowUp`.
     """
 
     def __init__(self, fluid, grid, bodies: list[Body], rho: float, kernel: str = "IB_4",
-                 projection: bool = False, fringe: Fringe | None = None, cfl_hard: float = 1.0):
+                 projection: bool = False, fringe: Fringe | None = None, cfl_hard: float = 1.0,
+                 frame: FollowingFrame | None = None):
         self.fluid = fluid
         self.grid = grid
         self.bodies = list(bodies)
@@ -139,6 +182,18 @@ class IBIntegrator:
         self.projection = bool(projection)
         self.fringe = fringe
         self.cfl_hard = float(cfl_hard)
+        if frame is not None:
+            if not self.bodies or not self.bodies[0].free_translation[0]:
+                raise ValueError("frame: a following frame needs body 0 free to translate "
+                                 "along x (a self-propelled or free body)")
+            if not grid.all_periodic:
+                raise ValueError("frame: a following frame needs a periodic domain (the walls "
+                                 "and inflow of a bounded one are lab-frame conditions)")
+        self.frame = frame
+        # frame velocity W, its lab position S and the acceleration a for the next step
+        self.W = np.zeros(grid.dim)
+        self.S = np.zeros(grid.dim)
+        self.a = np.zeros(grid.dim)
         self._sigma = self._fringe_rates() if fringe is not None else None
         self.t = 0.0
         self.step_index = 0
@@ -187,6 +242,7 @@ class IBIntegrator:
         self.p = np.zeros(self.grid.n)
         self.t = float(t0)
         self.step_index = 0
+        self.W, self.S, self.a = (np.zeros(self.grid.dim) for _ in range(3))
         self.states = []
         for b in self.bodies:
             c, v, ang, w = b.prescribed(self.t)
@@ -240,11 +296,37 @@ class IBIntegrator:
 
     # ------------------------------------------------------------------ step
     def external_force(self, u):
-        """Fringe force density (list of face arrays, N/m^3) from ``u``, or None."""
-        if self._sigma is None:
-            return None
-        U = self.fringe.U_inf
-        return [self.rho * self._sigma[d] * (U[d] - u[d]) for d in range(self.grid.dim)]
+        """Fringe and frame force densities (list of face arrays, N/m^3) from ``u``, or None.
+
+        The fringe relaxes ``u`` to ``U_inf - W``; a following frame adds ``-rho a``.
+        """
+        f = None
+        if self._sigma is not None:
+            U = np.asarray(self.fringe.U_inf, float) - self.W
+            f = [self.rho * self._sigma[d] * (U[d] - u[d]) for d in range(self.grid.dim)]
+        if self.frame is not None and np.any(self.a != 0.0):
+            if f is None:
+                f = [np.zeros_like(c) for c in u]
+            for d in range(self.grid.dim):
+                if self.a[d] != 0.0:
+                    f[d] -= self.rho * self.a[d]
+        return f
+
+    def lab_state(self, i: int = 0) -> tuple[np.ndarray, np.ndarray]:
+        """Body ``i``'s lab-frame centre (m) and velocity (m/s): ``X_c + S``, ``V + W``."""
+        st = self.states[i]
+        return st.centre + self.S, st.V + self.W
+
+    def _steer(self, dt: float) -> None:
+        """Advance the frame by the step just taken and set its next acceleration."""
+        W_new = self.W + dt * self.a
+        self.S = self.S + 0.5 * dt * (self.W + W_new)
+        self.W = W_new
+        if self.frame is not None:
+            st, fr = self.states[0], self.frame
+            e = float(st.centre[0]) - fr.target
+            self.a = np.zeros(self.grid.dim)
+            self.a[0] = 2.0 * float(st.V[0]) / fr.tau + e / fr.tau**2
 
     def stable_dt(self) -> float:
         """The fluid solver's stable time step for the current velocity (s).
@@ -308,12 +390,13 @@ class IBIntegrator:
             I_new = self._inertia(b, st_new, t_new)
             L_old = I_old * st.omega if b.dim == 2 else I_old @ st.omega
             L_new = I_new * W_new if b.dim == 2 else I_new @ W_new
-            st_new.F = self.rho * (vol * (V_new - st.V) - Fc) / dt
+            st_new.F = self.rho * (vol * (V_new - st.V + dt * self.a) - Fc) / dt
             st_new.T = self.rho * ((L_new - L_old) - Tc) / dt
             st.__dict__.update(st_new.__dict__)
         self.u, self.p = u_new, p_new
         self.t = t_new
         self.step_index += 1
+        self._steer(dt)
         self._check(dt)
 
     def _inertia(self, b: Body, st: BodyState, t: float | None = None):
@@ -345,7 +428,8 @@ class IBIntegrator:
     # ------------------------------------------------------------------ state
     def state_dict(self) -> dict:
         """Everything the next step uses (for a bit-for-bit restart)."""
-        d = {"t": self.t, "step": self.step_index, "p": self.p}
+        d = {"t": self.t, "step": self.step_index, "p": self.p,
+             "frame_W": self.W, "frame_S": self.S, "frame_a": self.a}
         for k, c in enumerate(self.u):
             d[f"u{k}"] = c
         for i, st in enumerate(self.states):
@@ -361,6 +445,9 @@ class IBIntegrator:
         self.t = float(d["t"])
         self.step_index = int(d["step"])
         self.p = np.array(d["p"])
+        zero = np.zeros(self.grid.dim)
+        self.W, self.S, self.a = (np.array(d.get(f"frame_{k}", zero), dtype=float)
+                                  for k in ("W", "S", "a"))
         self.u = [np.array(d[f"u{k}"]) for k in range(self.grid.dim)]
         self.states = []
         for i in range(len(self.bodies)):

@@ -38,7 +38,7 @@ from ib_solver.diagnostics import (
     swimming_speed,
 )
 from ib_solver.grid import Grid
-from ib_solver.integrator import Fringe, IBIntegrator
+from ib_solver.integrator import FollowingFrame, Fringe, IBIntegrator
 from ib_solver.kernels import KERNEL_WIDTH
 from ib_solver.navier_stokes import INSSolver
 from ib_solver.operators import max_abs
@@ -96,9 +96,12 @@ class Simulation:
         fr = cfg["fringe"]
         fringe = (Fringe(float(fr["x0"]), float(fr["x1"]), float(fr["sigma_max"]),
                          tuple(map(float, fl["U_inf"]))) if fr["enabled"] else None)
+        fm = cfg["frame"]
+        frame = (FollowingFrame(target=float(cfg["body"]["centre"][0]), tau=float(fm["tau"]))
+                 if fm["enabled"] else None)
         self.ib = IBIntegrator(self.fluid, self.grid, self.bodies, fl["rho"],
                                kernel=cfg["ib"]["kernel"], projection=cfg["ib"]["projection"],
-                               fringe=fringe, cfl_hard=cfg["time"]["cfl_hard"])
+                               fringe=fringe, cfl_hard=cfg["time"]["cfl_hard"], frame=frame)
         U = fl["U_inf"]
         u0 = [np.full(self.grid.face_shape(d), float(U[d])) for d in range(self.dim)]
         A = float(fl["perturbation"])
@@ -167,12 +170,18 @@ class Simulation:
 
     def record(self) -> None:
         """Append the bodies' diagnostics, and every ``output.field_diag_every`` steps the
-        field diagnostics (:meth:`field_diagnostics`), to the histories."""
+        field diagnostics (:meth:`field_diagnostics`), to the histories.
+
+        Centres and velocities are lab-frame; with a following frame its velocity
+        ``frame_W`` and origin ``frame_S`` are recorded too."""
         ib = self.ib
         rec = {"t": ib.t}
         for i, st in enumerate(ib.states):
-            rec.update({f"b{i}_centre": st.centre, f"b{i}_V": st.V, f"b{i}_angle": st.angle,
+            centre, V = ib.lab_state(i)
+            rec.update({f"b{i}_centre": centre, f"b{i}_V": V, f"b{i}_angle": st.angle,
                         f"b{i}_omega": st.omega, f"b{i}_F": st.F, f"b{i}_T": st.T})
+        if ib.frame is not None:
+            rec.update(frame_W=ib.W, frame_S=ib.S)
         self.history.append(**rec)
         if ib.step_index % int(self.cfg["output"]["field_diag_every"]) == 0:
             self.field_history.append(t=ib.t, **self.field_diagnostics())
