@@ -25,6 +25,13 @@ can be changed again with ``--set``.  Set-ups (our choices, see the report):
 * ``eel2d`` (gait G0), ``eel2d-G1``, ``eel2d-G2``, ``eel2d-Gglobal`` -- IBAMR's
   eel2d: ``L = 1``, ``rho = 1``, ``mu = 0.785 / 5609``, periodic ``8L x 4L``,
   ``f = 1``, tanh ramp, fluid at rest, no fringe.
+* ``eel2d-frame`` -- the same eel (gait G0; ``--set body.gait=G1`` etc.) in a
+  periodic ``5L x 2L`` box that follows it (``frame.enabled``,
+  :class:`ib_solver.integrator.FollowingFrame`): the eel is held near
+  ``x = 1.5 L``, the flow enters from the fringe ``x in [4L, 5L]`` (relaxed to
+  the lab-frame fluid at rest) and its wake leaves through it.  A quarter of
+  the cells of ``eel2d``; the speed differs from ``eel2d``'s by the box and the
+  frame (-2.1 % at 64 and -1.5 % at 128 cells per L for G2, see ``VALIDATION.md``).
 """
 
 from __future__ import annotations
@@ -122,6 +129,14 @@ CASES: dict[str, dict] = {
     "eel2d-G1": _eel("G1"),
     "eel2d-G2": _eel("G2"),
     "eel2d-Gglobal": _eel("Gglobal"),
+    "eel2d-frame": {
+        **_eel("G0"),
+        "case": "eel2d-frame",
+        "domain": {"lower": [0.0, 0.0], "upper": [5.0, 2.0], "bc": ["periodic", "periodic"]},
+        "fringe": {"enabled": True, "x0": 4.0, "x1": 5.0, "sigma_max": 10.0},
+        "frame": {"enabled": True, "tau": 1.0},
+        "body": {**_eel("G0")["body"], "centre": [1.5, 1.0]},
+    },
 }
 
 
