@@ -30,7 +30,8 @@ Units are SI throughout.
     self-propelled or free bodies in a periodic box, see
     :class:`ib_solver.integrator.FollowingFrame`), ``tau`` (s, > 0: the frame
     controller's time scale, about a tail-beat period).  Recorded centres and
-    velocities are lab-frame; fields and points are in the moving frame.
+    velocities are lab-frame; fields, points and the kinetic energy are in the moving
+    frame (vorticity and enstrophy are the same in both).
 ``body``
     ``type`` (``cylinder``, ``sphere``, ``oscillating_cylinder``, ``free_cylinder``,
     ``eel``, ``none``), ``centre`` (m), ``diameter`` (m), ``amplitude`` (m),
