@@ -37,6 +37,9 @@ class ResolvedSettings:
     tolerance : grid-convergence tolerance on the relative change of the
         mean swimming speed between the two finest grids.
     overrides : further :mod:`ib_solver` overrides (nested or dotted keys).
+    box : ``lab`` -- the shipped ``eel2d[-<gait>]`` cases (periodic 8L x 4L, lab
+        frame, the paper's domain); ``frame`` -- ``eel2d-frame`` (periodic 5L x 2L
+        that follows the eel, a quarter of the cells; see ``VALIDATION.md``).
     """
 
     resolutions: tuple = (64, 96, 128)
@@ -45,8 +48,10 @@ class ResolvedSettings:
     field_interval: float = 1.0
     tolerance: float = 0.05
     overrides: dict = field(default_factory=dict)
+    box: str = "lab"
 
     def __post_init__(self):
+        require_choice("comparison.resolved.box", self.box, ("lab", "frame"))
         res = tuple(require_int(f"comparison.resolved.resolutions[{i}]", r, 4, None)
                     for i, r in enumerate(self.resolutions))
         if not res or list(res) != sorted(set(res)):

@@ -2,7 +2,9 @@
 
 A run is :func:`ib_solver.simulation.run_case` of the shipped case
 ``eel2d[-<gait>]`` (IBAMR eel2d body, L = 1, rho = 1, mu = 0.785/5609,
-periodic 8L x 4L, tanh ramp) with the resolution, end time and field
+periodic 8L x 4L, tanh ramp) -- or, with ``comparison.resolved.box: frame``,
+of ``eel2d-frame`` (the same eel in a periodic 5L x 2L box that follows it)
+with the gait set by ``body.gait`` -- with the resolution, end time and field
 interval of the comparison on top of the ``ib_solver`` section's common and
 eel overrides. Nothing of the solver is duplicated here.
 
@@ -56,6 +58,12 @@ def run_resolved(gait_name: str, gait: Gait, resolution: int, settings: Resolved
     from ib_solver.simulation import run_case
 
     over = overrides(ib_cfg, settings, resolution)
+    if settings.box == "frame":
+        over["case"]["case"] = f"eel2d-frame-{gait_name}"
+        over["case"]["body.gait"] = (gait_name if gait_name in NAMED
+                                     else [float(x) for x in gait.params])
+        return run_case("eel2d-frame", over, outdir, gait_results=gait_results,
+                        progress=progress)
     if gait_name in NAMED:
         return run_case(case_name(gait_name), over, outdir, gait_results=gait_results,
                         progress=progress)

@@ -99,12 +99,24 @@ def test_extra_gait_reaches_the_solver_as_its_five_parameters(monkeypatch, tmp_p
         cfg = sim._apply_overrides(merge(DEFAULTS, get_case(case)), over["case"])
         seen["body"] = sim.build_body(cfg, 1.0 / 16)
         seen["case"] = cfg["case"]
+        seen["frame"] = cfg["frame"]["enabled"]
+        seen["upper"] = cfg["domain"]["upper"]
         return {}
 
     monkeypatch.setattr(sim, "run_case", fake_run_case)
     resolved.run_resolved("Gmine", g, 16, ResolvedSettings(), None, tmp_path, progress=False)
     assert seen["body"].law.gait == g
     assert seen["case"] == "eel2d-Gmine"
+    # the following-frame box: the eel2d-frame case with the same gait, named or not
+    for name, gait in (("Gmine", g), ("G1", None)):
+        resolved.run_resolved(name, gait, 16, ResolvedSettings(box="frame"), None, tmp_path,
+                              progress=False)
+        assert seen["case"] == f"eel2d-frame-{name}"
+        assert seen["frame"] is True and seen["upper"] == [5.0, 2.0]
+        want = g if name == "Gmine" else GAITS["G1"]
+        assert seen["body"].law.gait == want
+    with pytest.raises(ParameterError, match=r"comparison\.resolved\.box"):
+        ResolvedSettings(box="moving")
 
 
 def test_chain_drag_law_is_selectable_and_checked():
