@@ -82,7 +82,8 @@ comparison:
     tolerance: 0.05              # on the finest grid's relative error of U estimated from the last two changes (comparison.convergence)
     overrides: {}
     # lab: the eel2d cases (periodic 8L x 4L, the paper's domain); frame: eel2d-frame
-    # (periodic 5L x 2L that follows the eel: 1/4 of the cells, see VALIDATION.md)
+    # (periodic 5L x 2L that follows the eel: 1/4 of the cells, 1-2 % slower than lab for
+    # G0-G2; not for Gglobal, 7 % apart at 192 cells per L -- see VALIDATION.md)
     box: lab
   resolved_3d: {enabled: true, resolution: 16, t_end: 0.5}
   # The chain (Taylor drag) takes tens of periods to reach its speed: it runs on

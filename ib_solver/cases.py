@@ -31,7 +31,8 @@ can be changed again with ``--set``.  Set-ups (our choices, see the report):
   ``x = 1.5 L``, the flow enters from the fringe ``x in [4L, 5L]`` (relaxed to
   the lab-frame fluid at rest) and its wake leaves through it.  A quarter of
   the cells of ``eel2d``; the speed differs from ``eel2d``'s by the box and the
-  frame (-2.1 % at 64 and -1.5 % at 128 cells per L for G2, see ``VALIDATION.md``).
+  frame (-2.1 % at 64 and -1.5 % at 128 cells per L for G2, see ``VALIDATION.md``);
+  not for Gglobal, whose frame and lab runs part by 7 % at 192 cells per L.
 """
 
 from __future__ import annotations
