@@ -208,14 +208,8 @@ def validate(cfg: dict) -> dict:
     if not isinstance(fm["enabled"], bool):
         raise ParameterError(f"frame.enabled must be true or false, got {fm['enabled']!r}")
     require_positive("frame.tau", fm["tau"])
-    if fm["enabled"]:
-        if b["type"] not in ("eel", "free_cylinder"):
-            raise ParameterError("frame.enabled: a following frame needs a body free to "
-                                 f"translate ('eel' or 'free_cylinder'), got body.type = "
-                                 f"{b['type']!r}")
-        if any(k != "periodic" for k in dom["bc"]):
-            raise ParameterError("frame.enabled: a following frame needs domain.bc periodic "
-                                 f"on every axis, got {dom['bc']!r}")
+    # what the frame needs of the body and the domain is checked where both are built
+    # (IBIntegrator), before the first step
     tm = cfg["time"]
     require_positive("time.t_end", tm["t_end"])
     require_positive("time.dt_max", tm["dt_max"])

@@ -85,6 +85,7 @@ from ib_solver.lagrangian import (
 )
 from ib_solver.operators import max_abs, where_max_abs
 from ib_solver.transfer import Transfer
+from kinematics.validation import ParameterError
 
 
 class SimulationBlowUp(RuntimeError):
@@ -184,11 +185,14 @@ class IBIntegrator:
         self.cfl_hard = float(cfl_hard)
         if frame is not None:
             if not self.bodies or not self.bodies[0].free_translation[0]:
-                raise ValueError("frame: a following frame needs body 0 free to translate "
-                                 "along x (a self-propelled or free body)")
+                kind = self.bodies[0].name if self.bodies else "no body"
+                raise ParameterError("frame.enabled: a following frame needs body 0 free to "
+                                     f"translate along x (a self-propelled or free body), got "
+                                     f"{kind!r}")
             if not grid.all_periodic:
-                raise ValueError("frame: a following frame needs a periodic domain (the walls "
-                                 "and inflow of a bounded one are lab-frame conditions)")
+                raise ParameterError("frame.enabled: a following frame needs domain.bc periodic "
+                                     f"on every axis (walls and inflow are lab-frame "
+                                     f"conditions), got {list(grid.bc)!r}")
         self.frame = frame
         # frame velocity W, its lab position S and the acceleration a for the next step
         self.W = np.zeros(grid.dim)
