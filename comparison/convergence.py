@@ -95,6 +95,36 @@ def finest_error(resolutions, values, order: float = float("nan")) -> float:
     return float(err / abs(f1))
 
 
+def first_order_fit(resolutions, values) -> dict:
+    """Least-squares fit of ``f = f* - C / N`` (first order in ``h = 1/N``) to every grid.
+
+    The immersed interface is first order; where the observed order of three
+    grids is swamped by small irregularities (the eel's per-period speeds wander
+    by about 0.1 %, and a 0.2 % irregularity in a 2 % change moves the observed
+    order far from 1), fitting the known order to all grids and reporting how
+    well it fits is the more robust estimate.  Returns ``limit`` (``f*``), ``C``,
+    ``error`` (``|f* - f_1| / |f*|``, the finest grid's error if the sequence is
+    first order) and ``residual`` (the largest ``|f_k - fit_k| / |f*|``: how far
+    the data are from first order); all NaN with fewer than three grids (two
+    grids determine the fit exactly and test nothing).
+    """
+    res = np.asarray(resolutions, float)
+    val = np.asarray(values, float)
+    if res.shape != val.shape or np.any(res <= 0):
+        raise ParameterError("first_order_fit needs resolutions > 0 and one value per resolution")
+    nan = {"limit": float("nan"), "C": float("nan"), "error": float("nan"),
+           "residual": float("nan")}
+    if res.size < 3:
+        return nan
+    A = np.column_stack([np.ones_like(res), -1.0 / res])
+    (limit, C), *_ = np.linalg.lstsq(A, val, rcond=None)
+    if limit == 0 or not np.isfinite(limit):
+        return nan
+    finest = val[np.argmax(res)]
+    return {"limit": float(limit), "C": float(C), "error": float(abs(limit - finest) / abs(limit)),
+            "residual": float(np.max(np.abs(val - A @ [limit, C])) / abs(limit))}
+
+
 def study(resolutions, values, tolerance: float) -> dict:
     """Convergence summary of ``values`` computed at ``resolutions`` (cells per L).
 
@@ -103,8 +133,10 @@ def study(resolutions, values, tolerance: float) -> dict:
     dict with ``resolutions``, ``values`` (ascending resolution), ``finest``
     (value on the finest grid), ``rel_change`` (two finest), ``order``
     (observed, NaN with fewer than 3 grids), ``oscillatory``, ``extrapolated``,
-    ``gci``, ``error_estimate`` (:func:`finest_error`), ``tolerance`` and
-    ``converged`` (``error_estimate <= tolerance``).
+    ``gci``, ``error_estimate`` (:func:`finest_error`), ``tolerance``,
+    ``converged`` (``error_estimate <= tolerance``) and the first-order fit to
+    every grid, ``fit_limit``, ``fit_error``, ``fit_residual``
+    (:func:`first_order_fit`; reported, not used by ``converged``).
     """
     res = np.asarray(resolutions, float)
     val = np.asarray(values, float)
@@ -130,4 +162,6 @@ def study(resolutions, values, tolerance: float) -> dict:
     err = finest_error(res, val, p) if res.size >= 2 else float("nan")
     out["error_estimate"] = err
     out["converged"] = bool(np.isfinite(err) and err <= tolerance)
+    fit = first_order_fit(res, val)
+    out.update(fit_limit=fit["limit"], fit_error=fit["error"], fit_residual=fit["residual"])
     return out

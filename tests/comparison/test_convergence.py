@@ -81,3 +81,36 @@ def test_two_grids_have_no_order():
 def test_finest_error_refuses_a_single_grid():
     with pytest.raises(convergence.ParameterError, match="at least two"):
         convergence.finest_error([64], [1.0])
+
+
+def test_first_order_fit_recovers_an_exact_first_order_sequence():
+    res = np.array([128.0, 192.0, 256.0, 384.0])
+    f = 0.79 - 13.8 / res
+    fit = convergence.first_order_fit(res, f)
+    assert fit["limit"] == pytest.approx(0.79, rel=1e-12)
+    assert fit["C"] == pytest.approx(13.8, rel=1e-10)
+    assert fit["error"] == pytest.approx(13.8 / 384.0 / 0.79, rel=1e-10)
+    assert fit["residual"] < 1e-12
+    st = convergence.study(res[::-1], f[::-1], tolerance=0.05)  # any order of the grids
+    assert st["fit_limit"] == pytest.approx(0.79, rel=1e-12)
+    assert st["fit_error"] == pytest.approx(fit["error"])
+
+
+def test_first_order_fit_sees_noise_and_a_different_order():
+    """Irregularities of 0.2 % leave the first-order fit close (the observed order does not);
+    a second-order sequence is fitted badly, and the residual says so."""
+    res = np.array([128.0, 192.0, 256.0, 384.0])
+    exact = 0.79 - 13.8 / res
+    noisy = exact + 0.79 * np.array([0.0, 1.5e-3, -2e-3, 1e-3])
+    fit = convergence.first_order_fit(res, noisy)
+    assert abs(fit["limit"] - 0.79) / 0.79 < 5e-3
+    assert 5e-4 < fit["residual"] < 3e-3
+    assert abs(convergence.observed_order(1 / res[1:], noisy[1:]) - 1.0) > 0.3
+    second = 0.79 - 2000.0 / res**2
+    assert convergence.first_order_fit(res, second)["residual"] > max(5e-3, 3 * fit["residual"])
+
+
+def test_first_order_fit_needs_three_grids_and_positive_resolutions():
+    assert np.isnan(convergence.first_order_fit([128, 256], [0.7, 0.75])["limit"])
+    with pytest.raises(convergence.ParameterError, match="resolutions"):
+        convergence.first_order_fit([0, 128, 256], [0.6, 0.7, 0.75])
