@@ -60,6 +60,16 @@ def test_checkpoint_restart_is_bit_for_bit(tmp_path):
     assert not (tmp_path / "cut" / "checkpoint.h5").exists()
 
 
+def test_restart_refuses_a_checkpoint_of_another_configuration(tmp_path):
+    killed = Simulation(_eel_cfg(), outdir=tmp_path / "cut")
+    assert killed.run(progress=False, max_steps=27) is None
+    with pytest.raises(ValueError, match="different configuration"):
+        Simulation(_eel_cfg(body={"gait": "G0"}), outdir=tmp_path / "cut", restart=True)
+    # t_end is run control, not physics: a longer run may continue the same checkpoint
+    longer = Simulation(_eel_cfg(time={"t_end": 0.5}), outdir=tmp_path / "cut", restart=True)
+    assert 0 < longer.ib.step_index < 27
+
+
 def _read_image(path):
     import vtk
     from vtk.util.numpy_support import vtk_to_numpy
