@@ -8,6 +8,16 @@ velocity ``omega`` (rad/s) and the hydrodynamic force ``F_h`` and torque
 discrete divergence ``max |D u|`` (1/s), kinetic energy and enstrophy (from
 the fluid solver's definitions).
 
+``div_max`` is measured on ``u^{n+1} = u* + S dU``, the velocity after the
+constraint correction.  The fluid solve leaves ``u*`` divergence-free to
+round-off, but the spread correction ``S dU`` is not discretely solenoidal,
+so with the default ``ib.projection = false`` ``div_max`` is O(1) near a
+deforming body and does not fall with the grid (eel, G1: median 1.7, 1.7 and
+2.4 1/s at 32, 64 and 128 cells per L, while ``max |D u*|`` stays below
+1e-13); the next step's fluid solve removes it.  With ``ib.projection =
+true`` it is round-off.  See ``VALIDATION.md`` for what the projection does to
+the swimming speed.
+
 Coefficients (2D forces are per unit span):
 
 * 2D: ``C_d = F_x / (rho U^2 D / 2)``, ``C_l = F_y / (rho U^2 D / 2)``;

@@ -187,7 +187,9 @@ class Simulation:
             self.field_history.append(t=ib.t, **self.field_diagnostics())
 
     def field_diagnostics(self) -> dict:
-        """``div_max`` [1/s], ``kinetic_energy`` and ``enstrophy`` of the current velocity."""
+        """``div_max`` [1/s], ``kinetic_energy`` and ``enstrophy`` of the current velocity
+        (after the constraint correction: see :mod:`ib_solver.diagnostics` for why
+        ``div_max`` is O(1) unless ``ib.projection`` is on)."""
         f, u = self.fluid, self.ib.u
         return {"div_max": max_abs(f.divergence(u)),
                 "kinetic_energy": f.kinetic_energy(u), "enstrophy": f.enstrophy(u)}
