@@ -122,15 +122,16 @@ def integrate_fine(law, t, n_fine: int = DEFAULT_N_FINE) -> MidlineState:
     s = np.linspace(0.0, law.L, n_fine + 1)
     h = s[1] - s[0]
     S, T = s[None, :], t[:, None]
-    kap = np.broadcast_to(law.kappa(S, T), (t.size, s.size))
-    kap_t = np.broadcast_to(law.kappa_t(S, T), (t.size, s.size))
-    theta = cumulative_simpson(kap, dx=h, axis=-1, initial=0.0)
-    theta_t = cumulative_simpson(kap_t, dx=h, axis=-1, initial=0.0)
+    # The integrands are stacked so that each cumulative_simpson call does several
+    # (row by row, the same arithmetic: bit-identical to one call per field, and
+    # 2.3x cheaper for one time, see benchmarks/bench_backbone.py).
+    kap = np.empty((2, t.size, s.size))
+    kap[0] = law.kappa(S, T)
+    kap[1] = law.kappa_t(S, T)
+    theta, theta_t = cumulative_simpson(kap, dx=h, axis=-1, initial=0.0)
     c, sn = np.cos(theta), np.sin(theta)
-    x = cumulative_simpson(c, dx=h, axis=-1, initial=0.0)
-    y = cumulative_simpson(sn, dx=h, axis=-1, initial=0.0)
-    x_t = cumulative_simpson(-sn * theta_t, dx=h, axis=-1, initial=0.0)
-    y_t = cumulative_simpson(c * theta_t, dx=h, axis=-1, initial=0.0)
+    x, y, x_t, y_t = cumulative_simpson(np.stack([c, sn, -sn * theta_t, c * theta_t]),
+                                        dx=h, axis=-1, initial=0.0)
     if not np.all(np.isfinite(x)) or not np.all(np.isfinite(y_t)):
         bad = np.argwhere(~np.isfinite(x + y_t))[0]
         raise FloatingPointError(f"non-finite backbone at t={t[bad[0]]:g}, s={s[bad[1]]:g}")
@@ -155,19 +156,11 @@ def resample(fine: MidlineState, law, s) -> MidlineState:
     kap = np.broadcast_to(law.kappa(sf[None, :], T), fine.x.shape)
     kap_t = np.broadcast_to(law.kappa_t(sf[None, :], T), fine.x.shape)
     c, sn = np.cos(fine.theta), np.sin(fine.theta)
-    derivs = {
-        "x": c,
-        "y": sn,
-        "theta": kap,
-        "x_t": -sn * fine.theta_t,
-        "y_t": c * fine.theta_t,
-        "theta_t": kap_t,
-    }
-    out = {}
-    for name in _FIELDS:
-        spl = CubicHermiteSpline(sf, getattr(fine, name), derivs[name], axis=-1)
-        out[name] = spl(s)
-    return MidlineState(s, fine.t, frame=fine.frame, **out)
+    # the exact s-derivatives of the fields, in the order of _FIELDS
+    derivs = np.stack([c, sn, kap, -sn * fine.theta_t, c * fine.theta_t, kap_t])
+    values = np.stack([getattr(fine, name) for name in _FIELDS])
+    out = CubicHermiteSpline(sf, values, derivs, axis=-1)(s)   # one spline for all fields
+    return MidlineState(s, fine.t, frame=fine.frame, **dict(zip(_FIELDS, out, strict=True)))
 
 
 def _check_s(s, L):
