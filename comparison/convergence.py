@@ -125,6 +125,59 @@ def first_order_fit(resolutions, values) -> dict:
             "residual": float(np.max(np.abs(val - A @ [limit, C])) / abs(limit))}
 
 
+ORDER_RANGE = (0.05, 8.0)
+
+
+def power_law_fit(resolutions, values) -> dict:
+    """Least-squares fit of ``f = f* + C h^p`` with ``h = 1/N`` to every grid, ``p`` free.
+
+    A check of :func:`first_order_fit`'s assumption: with four or more grids the
+    observed order comes from all of them, not from the three finest alone (it is
+    still sensitive to irregular grids: with four grids of a first-order sequence
+    and misfits of 0.2 % it came out 0.71, the three finest giving 0.51).  For each ``p``
+    the fit is linear in ``(f*, C)``; ``p`` minimises the sum of squared misfits
+    on ``ORDER_RANGE`` (a scan of 97 orders, then Brent's method in the best
+    bracket; a ``p`` at a bound means the best fit lies outside the range).  Returns ``order``, ``limit``, ``error`` (``|f* - f_1| /
+    |f*|``) and ``residual`` (the largest misfit relative to ``|f*|``); all NaN
+    with fewer than four grids (three determine the fit exactly).
+    """
+    from scipy.optimize import minimize_scalar
+
+    res = np.asarray(resolutions, float)
+    val = np.asarray(values, float)
+    if res.shape != val.shape or np.any(res <= 0):
+        raise ParameterError("power_law_fit needs resolutions > 0 and one value per resolution")
+    nan = {"order": float("nan"), "limit": float("nan"), "error": float("nan"),
+           "residual": float("nan")}
+    if res.size < 4 or np.unique(res).size < 4:
+        return nan
+    h = 1.0 / res
+    scale = max(float(np.max(np.abs(val))), 1e-300)
+
+    def linear_fit(p):
+        A = np.column_stack([np.ones_like(h), (h / h.max())**p])
+        coef, *_ = np.linalg.lstsq(A, val / scale, rcond=None)
+        return coef, A
+
+    def misfit(p):
+        coef, A = linear_fit(p)
+        return float(np.sum((A @ coef - val / scale)**2))
+
+    # coarse scan (the misfit can have several minima in p), then Brent in the best bracket
+    ps = np.geomspace(*ORDER_RANGE, 97)
+    k = int(np.argmin([misfit(q) for q in ps]))
+    lo, hi = ps[max(k - 1, 0)], ps[min(k + 1, ps.size - 1)]
+    p = float(minimize_scalar(misfit, bounds=(lo, hi), method="bounded",
+                              options={"xatol": 1e-12}).x)
+    coef, A = linear_fit(p)
+    limit = float(coef[0] * scale)
+    if limit == 0 or not np.isfinite(limit):
+        return nan
+    finest = val[np.argmax(res)]
+    return {"order": p, "limit": limit, "error": float(abs(limit - finest) / abs(limit)),
+            "residual": float(np.max(np.abs(A @ coef * scale - val)) / abs(limit))}
+
+
 def study(resolutions, values, tolerance: float) -> dict:
     """Convergence summary of ``values`` computed at ``resolutions`` (cells per L).
 
@@ -136,7 +189,9 @@ def study(resolutions, values, tolerance: float) -> dict:
     ``gci``, ``error_estimate`` (:func:`finest_error`), ``tolerance``,
     ``converged`` (``error_estimate <= tolerance``) and the first-order fit to
     every grid, ``fit_limit``, ``fit_error``, ``fit_residual``
-    (:func:`first_order_fit`; reported, not used by ``converged``).
+    (:func:`first_order_fit`; reported, not used by ``converged``), and the
+    free-order fit to every grid, ``lsq_order``, ``lsq_limit``, ``lsq_error``
+    (:func:`power_law_fit`, four or more grids; reported, not used).
     """
     res = np.asarray(resolutions, float)
     val = np.asarray(values, float)
@@ -164,4 +219,6 @@ def study(resolutions, values, tolerance: float) -> dict:
     out["converged"] = bool(np.isfinite(err) and err <= tolerance)
     fit = first_order_fit(res, val)
     out.update(fit_limit=fit["limit"], fit_error=fit["error"], fit_residual=fit["residual"])
+    lsq = power_law_fit(res, val)
+    out.update(lsq_order=lsq["order"], lsq_limit=lsq["limit"], lsq_error=lsq["error"])
     return out

@@ -27,7 +27,7 @@ CONV_COLUMNS = ["gait", "resolution", "h", "U_resolved", "V_resolved", "speed_re
                 "U_periods", "steps", "rel_change_to_finer"]
 STUDY_COLUMNS = ["gait", "resolutions", "values", "finest", "rel_change", "order",
                  "oscillatory", "extrapolated", "gci", "error_estimate", "tolerance", "converged",
-                 "fit_limit", "fit_error", "fit_residual",
+                 "fit_limit", "fit_error", "fit_residual", "lsq_order", "lsq_limit", "lsq_error",
                  "relative_to", "relative_values", "relative_rel_change",
                  "relative_error_estimate", "relative_converged"]
 WAKE_COLUMNS = ["gait", "resolution", "time", "enstrophy", "enstrophy_wake", "n_vortices",

@@ -114,3 +114,37 @@ def test_first_order_fit_needs_three_grids_and_positive_resolutions():
     assert np.isnan(convergence.first_order_fit([128, 256], [0.7, 0.75])["limit"])
     with pytest.raises(convergence.ParameterError, match="resolutions"):
         convergence.first_order_fit([0, 128, 256], [0.6, 0.7, 0.75])
+
+
+@pytest.mark.parametrize("p", [0.7, 1.0, 1.5, 2.5])
+@pytest.mark.parametrize("res", [(20, 32, 48, 64), (32, 48, 64, 96, 128), (128, 384, 192, 256)])
+def test_power_law_fit_recovers_the_order_and_limit_of_an_exact_sequence(p, res):
+    N = np.array(res, float)
+    f = 0.4 - 3.0 * N**-p
+    fit = convergence.power_law_fit(N, f)
+    assert fit["order"] == pytest.approx(p, rel=1e-6)
+    assert fit["limit"] == pytest.approx(0.4, rel=1e-7)
+    assert fit["error"] == pytest.approx(3.0 * N.max()**-p / 0.4, rel=1e-5)
+    assert fit["residual"] < 1e-8
+    st = convergence.study(N, f, tolerance=0.05)
+    assert st["lsq_order"] == pytest.approx(p, rel=1e-6)
+    assert st["lsq_limit"] == pytest.approx(0.4, rel=1e-7)
+
+
+def test_power_law_fit_needs_four_grids_and_positive_resolutions():
+    fit = convergence.power_law_fit([32, 64, 128], [0.3, 0.35, 0.375])
+    assert all(np.isnan(v) for v in fit.values())
+    st = convergence.study([32, 64, 128], [0.3, 0.35, 0.375], tolerance=0.05)
+    assert np.isnan(st["lsq_order"]) and np.isnan(st["lsq_limit"])
+    with pytest.raises(convergence.ParameterError, match="resolutions > 0"):
+        convergence.power_law_fit([0, 32, 64, 128], [0.1, 0.3, 0.35, 0.375])
+
+
+def test_power_law_fit_differs_from_the_first_order_fit_when_the_order_is_not_one():
+    N = np.array([32, 48, 64, 96, 128], float)
+    f = 0.4 - 3.0 * N**-2.0
+    first = convergence.first_order_fit(N, f)
+    free = convergence.power_law_fit(N, f)
+    assert free["order"] == pytest.approx(2.0, rel=1e-6)
+    assert abs(first["limit"] - 0.4) > 100 * abs(free["limit"] - 0.4)
+    assert first["residual"] > 1e3 * free["residual"]
