@@ -95,6 +95,23 @@ def finest_error(resolutions, values, order: float = float("nan")) -> float:
     return float(err / abs(f1))
 
 
+def _fit_data(name: str, resolutions, values) -> tuple[np.ndarray, np.ndarray]:
+    res = np.asarray(resolutions, float)
+    val = np.asarray(values, float)
+    if res.shape != val.shape or np.any(res <= 0):
+        raise ParameterError(f"{name} needs resolutions > 0 and one value per resolution")
+    return res, val
+
+
+def _fit_summary(keys, res, val, limit, fitted, **extra) -> dict:
+    """``limit``, ``error`` and ``residual`` of a fit (all of ``keys`` NaN if the limit is 0 or not finite)."""
+    if limit == 0 or not np.isfinite(limit):
+        return dict.fromkeys(keys, float("nan"))
+    finest = val[np.argmax(res)]
+    return {**extra, "limit": float(limit), "error": float(abs(limit - finest) / abs(limit)),
+            "residual": float(np.max(np.abs(val - fitted)) / abs(limit))}
+
+
 def first_order_fit(resolutions, values) -> dict:
     """Least-squares fit of ``f = f* - C / N`` (first order in ``h = 1/N``) to every grid.
 
@@ -108,21 +125,13 @@ def first_order_fit(resolutions, values) -> dict:
     the data are from first order); all NaN with fewer than three grids (two
     grids determine the fit exactly and test nothing).
     """
-    res = np.asarray(resolutions, float)
-    val = np.asarray(values, float)
-    if res.shape != val.shape or np.any(res <= 0):
-        raise ParameterError("first_order_fit needs resolutions > 0 and one value per resolution")
-    nan = {"limit": float("nan"), "C": float("nan"), "error": float("nan"),
-           "residual": float("nan")}
+    keys = ("limit", "C", "error", "residual")
+    res, val = _fit_data("first_order_fit", resolutions, values)
     if res.size < 3:
-        return nan
+        return dict.fromkeys(keys, float("nan"))
     A = np.column_stack([np.ones_like(res), -1.0 / res])
     (limit, C), *_ = np.linalg.lstsq(A, val, rcond=None)
-    if limit == 0 or not np.isfinite(limit):
-        return nan
-    finest = val[np.argmax(res)]
-    return {"limit": float(limit), "C": float(C), "error": float(abs(limit - finest) / abs(limit)),
-            "residual": float(np.max(np.abs(val - A @ [limit, C])) / abs(limit))}
+    return _fit_summary(keys, res, val, limit, A @ [limit, C], C=float(C))
 
 
 ORDER_RANGE = (0.05, 8.0)
@@ -133,35 +142,32 @@ def power_law_fit(resolutions, values) -> dict:
 
     A check of :func:`first_order_fit`'s assumption: with four or more grids the
     observed order comes from all of them, not from the three finest alone (it is
-    still sensitive to irregular grids: with four grids of a first-order sequence
-    and misfits of 0.2 % it came out 0.71, the three finest giving 0.51).  For each ``p``
-    the fit is linear in ``(f*, C)``; ``p`` minimises the sum of squared misfits
-    on ``ORDER_RANGE`` (a scan of 97 orders, then Brent's method in the best
-    bracket; a ``p`` at a bound means the best fit lies outside the range).  Returns ``order``, ``limit``, ``error`` (``|f* - f_1| /
-    |f*|``) and ``residual`` (the largest misfit relative to ``|f*|``); all NaN
-    with fewer than four grids (three determine the fit exactly).
+    still sensitive to irregular grids: ``0.79 - 13.8/N`` at N = 128, 192, 256,
+    384 with misfits +0.0015, -0.0010, -0.0015, +0.0012 gives 0.71, the three
+    finest 0.51).  For
+    each ``p`` the fit is linear in ``(f*, C)``; ``p`` minimises the sum of
+    squared misfits on ``ORDER_RANGE`` (a scan of 97 orders, then Brent's method
+    in the best bracket; a ``p`` at a bound means the best fit lies outside the
+    range).  Returns ``order``, ``limit``, ``error`` (``|f* - f_1| / |f*|``) and
+    ``residual`` (the largest misfit relative to ``|f*|``); all NaN with fewer
+    than four distinct grids (three determine the fit exactly).
     """
     from scipy.optimize import minimize_scalar
 
-    res = np.asarray(resolutions, float)
-    val = np.asarray(values, float)
-    if res.shape != val.shape or np.any(res <= 0):
-        raise ParameterError("power_law_fit needs resolutions > 0 and one value per resolution")
-    nan = {"order": float("nan"), "limit": float("nan"), "error": float("nan"),
-           "residual": float("nan")}
-    if res.size < 4 or np.unique(res).size < 4:
-        return nan
-    h = 1.0 / res
+    keys = ("order", "limit", "error", "residual")
+    res, val = _fit_data("power_law_fit", resolutions, values)
+    if np.unique(res).size < 4:
+        return dict.fromkeys(keys, float("nan"))
+    x = res.min() / res                       # h / h_max, in (0, 1]
     scale = max(float(np.max(np.abs(val))), 1e-300)
 
     def linear_fit(p):
-        A = np.column_stack([np.ones_like(h), (h / h.max())**p])
+        A = np.column_stack([np.ones_like(x), x**p])
         coef, *_ = np.linalg.lstsq(A, val / scale, rcond=None)
-        return coef, A
+        return A @ coef * scale, coef[0] * scale
 
     def misfit(p):
-        coef, A = linear_fit(p)
-        return float(np.sum((A @ coef - val / scale)**2))
+        return float(np.sum((linear_fit(p)[0] - val)**2))
 
     # coarse scan (the misfit can have several minima in p), then Brent in the best bracket
     ps = np.geomspace(*ORDER_RANGE, 97)
@@ -169,13 +175,8 @@ def power_law_fit(resolutions, values) -> dict:
     lo, hi = ps[max(k - 1, 0)], ps[min(k + 1, ps.size - 1)]
     p = float(minimize_scalar(misfit, bounds=(lo, hi), method="bounded",
                               options={"xatol": 1e-12}).x)
-    coef, A = linear_fit(p)
-    limit = float(coef[0] * scale)
-    if limit == 0 or not np.isfinite(limit):
-        return nan
-    finest = val[np.argmax(res)]
-    return {"order": p, "limit": limit, "error": float(abs(limit - finest) / abs(limit)),
-            "residual": float(np.max(np.abs(A @ coef * scale - val)) / abs(limit))}
+    fitted, limit = linear_fit(p)
+    return _fit_summary(keys, res, val, limit, fitted, order=p)
 
 
 def study(resolutions, values, tolerance: float) -> dict:

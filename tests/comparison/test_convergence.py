@@ -148,3 +148,11 @@ def test_power_law_fit_differs_from_the_first_order_fit_when_the_order_is_not_on
     assert free["order"] == pytest.approx(2.0, rel=1e-6)
     assert abs(first["limit"] - 0.4) > 100 * abs(free["limit"] - 0.4)
     assert first["residual"] > 1e3 * free["residual"]
+
+
+def test_power_law_fit_is_still_moved_by_irregular_grids():
+    """The docstring's example: a first-order sequence with misfits of about 0.2 %."""
+    N = np.array([128, 192, 256, 384], float)
+    f = 0.79 - 13.8 / N + np.array([0.0015, -0.0010, -0.0015, 0.0012])
+    assert convergence.power_law_fit(N, f)["order"] == pytest.approx(0.71, abs=0.01)
+    assert convergence.observed_order(1.0 / N, f) == pytest.approx(0.51, abs=0.01)
