@@ -1,18 +1,15 @@
 """The Snakemake workflow: config validation, dry runs, and the smoke study end to end."""
 
 import copy
-import os
-import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 import yaml
 
+from tests.conftest import run_snakemake as _snakemake
+
 REPO = Path(__file__).resolve().parents[1]
 SCHEMA = REPO / "workflow" / "schemas" / "config.schema.yaml"
-SNAKEMAKE = shutil.which("snakemake") or f"{sys.executable} -m snakemake"
 
 
 def _config(name="config.yaml"):
@@ -44,13 +41,6 @@ def test_schema_rejects_unknown_section():
         _validate(cfg)
 
 
-def _snakemake(args, cwd, timeout=900):
-    env = dict(os.environ)
-    env.setdefault("MPLBACKEND", "Agg")
-    cmd = SNAKEMAKE.split() + ["-s", str(REPO / "Snakefile"), "-d", str(cwd)] + args
-    return subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
-
-
 def test_bad_config_stops_the_run_with_the_key(tmp_path):
     bad = _config("smoke.yaml")
     bad["results_dir"] = ["not", "a", "string"]
@@ -72,13 +62,13 @@ def test_slurm_profile_dry_run(tmp_path):
     assert res.returncode == 0, res.stderr[-3000:]
 
 
-def test_smoke_study_end_to_end(tmp_path):
+def test_smoke_study_end_to_end(smoke_study):
     """`config/smoke.yaml` builds every target through Snakemake in a fresh directory."""
-    res = _snakemake(["--cores", "2", "all", "--configfile", str(REPO / "config" / "smoke.yaml")], tmp_path)
+    res = smoke_study.run
     assert res.returncode == 0, (res.stdout[-2000:], res.stderr[-4000:])
-    listed = _snakemake(["--list-target-rules"], tmp_path)
+    listed = _snakemake(["--list-target-rules"], smoke_study.dir)
     targets = [t.strip() for t in listed.stdout.split() if t.strip() and t.strip() != "all"]
-    results = tmp_path / _config("smoke.yaml")["results_dir"]
+    results = smoke_study.results
     # every rule wrote its log and benchmark
     for name in targets:
         assert (results / "logs" / f"{name}.log").exists(), name

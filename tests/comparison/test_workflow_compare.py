@@ -3,33 +3,18 @@
 import csv
 import json
 import math
-import os
-import shutil
-import subprocess
-import sys
-from pathlib import Path
 
 import h5py
 import numpy as np
 import pytest
-import yaml
-
-REPO = Path(__file__).resolve().parents[2]
-SNAKEMAKE = shutil.which("snakemake") or f"{sys.executable} -m snakemake"
 
 
 @pytest.fixture(scope="module")
-def smoke(tmp_path_factory):
-    d = tmp_path_factory.mktemp("cmp_smoke")
-    env = dict(os.environ)
-    env.setdefault("MPLBACKEND", "Agg")
-    cmd = SNAKEMAKE.split() + ["-s", str(REPO / "Snakefile"), "-d", str(d), "--cores", "2",
-                               "compare", "fig10", "fig11", "--configfile",
-                               str(REPO / "config" / "smoke.yaml")]
-    res = subprocess.run(cmd, cwd=d, env=env, capture_output=True, text=True, timeout=900)
+def smoke(smoke_study):
+    """The shared smoke study (``tests/conftest.py``; its ``all`` includes compare, fig10, fig11)."""
+    res = smoke_study.run
     assert res.returncode == 0, res.stderr[-4000:]
-    cfg = yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())
-    return d / cfg["results_dir"], cfg
+    return smoke_study.results, smoke_study.cfg
 
 
 def _rows(path):
