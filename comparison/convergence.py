@@ -104,7 +104,8 @@ def _fit_data(name: str, resolutions, values) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _fit_summary(keys, res, val, limit, fitted, **extra) -> dict:
-    """``limit``, ``error`` and ``residual`` of a fit (all of ``keys`` NaN if the limit is 0 or not finite)."""
+    """``limit``, ``error`` and ``residual`` of a fit, with ``extra``; every one of
+    ``keys`` NaN if the limit is 0 or not finite."""
     if limit == 0 or not np.isfinite(limit):
         return dict.fromkeys(keys, float("nan"))
     finest = val[np.argmax(res)]
@@ -144,11 +145,10 @@ def power_law_fit(resolutions, values) -> dict:
     observed order comes from all of them, not from the three finest alone (it is
     still sensitive to irregular grids: ``0.79 - 13.8/N`` at N = 128, 192, 256,
     384 with misfits +0.0015, -0.0010, -0.0015, +0.0012 gives 0.71, the three
-    finest 0.51).  For
-    each ``p`` the fit is linear in ``(f*, C)``; ``p`` minimises the sum of
-    squared misfits on ``ORDER_RANGE`` (a scan of 97 orders, then Brent's method
-    in the best bracket; a ``p`` at a bound means the best fit lies outside the
-    range).  Returns ``order``, ``limit``, ``error`` (``|f* - f_1| / |f*|``) and
+    finest 0.51).  For each ``p`` the fit is linear in ``(f*, C)``; ``p``
+    minimises the sum of squared misfits on ``ORDER_RANGE`` (a scan of 97 orders,
+    then Brent's method in the best bracket; a ``p`` at a bound means the best fit
+    lies outside the range).  Returns ``order``, ``limit``, ``error`` (``|f* - f_1| / |f*|``) and
     ``residual`` (the largest misfit relative to ``|f*|``); all NaN with fewer
     than four distinct grids (three determine the fit exactly).
     """

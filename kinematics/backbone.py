@@ -123,8 +123,9 @@ def integrate_fine(law, t, n_fine: int = DEFAULT_N_FINE) -> MidlineState:
     h = s[1] - s[0]
     S, T = s[None, :], t[:, None]
     # The integrands are stacked so that each cumulative_simpson call does several
-    # (row by row, the same arithmetic: bit-identical to one call per field, and
-    # 2.3x cheaper for one time, see benchmarks/bench_backbone.py).
+    # (row by row, the same arithmetic: bit-identical to one call per field; with the
+    # stacked resampling the backbone at one time costs about half, see
+    # benchmarks/bench_backbone.py).
     kap = np.empty((2, t.size, s.size))
     kap[0] = law.kappa(S, T)
     kap[1] = law.kappa_t(S, T)
