@@ -88,12 +88,9 @@ def main(argv=None) -> dict:
     if a.repeats < 3:
         ap.error(f"--repeats must be >= 3, got {a.repeats}")
 
-    from kinematics.curvature_law import CurvatureLaw, get_gait
-
     sim = _eel_sim(a.resolution)
     body = sim.bodies[0]
-    s = body._s
-    law = CurvatureLaw(get_gait("G1"), L=1.0, f=1.0, ramp=True)
+    s, law = body._s, body.law             # the arclengths and the law the IB step uses
     times = [0.37, 3.0, 7.77]
     for t in times:                                   # bit-identical, or no timing
         old = baseline_resample(baseline_integrate_fine(law, [t]), law, s)

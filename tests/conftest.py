@@ -1,11 +1,7 @@
 """Test-session settings (headless plotting, a private Numba cache) and the shared smoke study."""
 
 import os
-import shutil
-import subprocess
-import sys
 import tempfile
-from pathlib import Path
 from types import SimpleNamespace
 
 import pytest
@@ -15,16 +11,7 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 os.environ.setdefault("NUMBA_CACHE_DIR", os.path.join(tempfile.gettempdir(), "undulate-numba-cache"))
 os.environ.setdefault("NUMBA_THREADING_LAYER", "workqueue")
 
-REPO = Path(__file__).resolve().parents[1]
-SNAKEMAKE = shutil.which("snakemake") or f"{sys.executable} -m snakemake"
-
-
-def run_snakemake(args, cwd, timeout=900):
-    """Run this repository's Snakefile in ``cwd`` with ``args``; the completed process."""
-    env = dict(os.environ)
-    env.setdefault("MPLBACKEND", "Agg")
-    cmd = SNAKEMAKE.split() + ["-s", str(REPO / "Snakefile"), "-d", str(cwd)] + list(args)
-    return subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
+from tests.snakemake_run import REPO, run_snakemake  # noqa: E402
 
 
 @pytest.fixture(scope="session")
