@@ -1,5 +1,6 @@
 """Command line: ``python -m ib_solver run (--config case.yaml | --case NAME) [--set k=v ...]``.
 
+``--init-from CKPT`` starts from another resolution's state (:mod:`ib_solver.regrid`).
 ``--json`` prints exactly one JSON object (the run summary, or ``{"error": ...}``)
 on stdout; the progress bar goes to stderr.  ``python -m ib_solver cases``
 lists the shipped cases.  Exit status 0 on success, 2 on a refused
@@ -27,6 +28,9 @@ def main(argv=None) -> int:
     r.add_argument("--out", default=None, help="output folder (default: no files)")
     r.add_argument("--restart", action="store_true",
                    help="resume from OUT/checkpoint.h5 when it exists")
+    r.add_argument("--init-from", default=None, metavar="CHECKPOINT",
+                   help="start from the state of the same run at another resolution "
+                        "(a checkpoint.h5 or final_state.h5; periodic domains only)")
     r.add_argument("--json", action="store_true", help="one JSON object on stdout")
     c = sub.add_parser("cases", help="list shipped cases")
     c.add_argument("--json", action="store_true")
@@ -47,7 +51,7 @@ def main(argv=None) -> int:
         from ib_solver.integrator import SimulationBlowUp
         from ib_solver.simulation import Simulation
 
-        sim = Simulation(cfg, outdir=args.out, restart=args.restart)
+        sim = Simulation(cfg, outdir=args.out, restart=args.restart, init_from=args.init_from)
     except (ParameterError, FileNotFoundError, ValueError) as e:
         return fail(str(e), args.json)
     try:

@@ -4,7 +4,8 @@ A checkpoint holds the integrator's state (velocity, pressure, time, step,
 every body's centre/velocity/rotation/force, the fluid solver's history such
 as the previous advection term and time step), the diagnostics recorded so
 far, the Lagrangian-point frames kept for output, the number of field frames
-already written and the next output/checkpoint times.  Arrays are stored
+already written, the next output/checkpoint times and, for a run started from
+another resolution's state, where that state came from (:mod:`ib_solver.regrid`).  Arrays are stored
 unchanged (float64), so a run killed and restarted from its last checkpoint
 continues with exactly the same numbers as an uninterrupted run.  The file is
 written by :func:`ib_solver.io.write_checkpoint` (atomically).
@@ -31,7 +32,24 @@ def to_tree(sim) -> dict:
         "n_field_frames": 0 if sim.fields is None else sim.fields.n,
         "next": {"field": sim.next_field, "points": sim.next_points, "ckpt": sim.next_ckpt},
         "config_json": json.dumps(sim.config_for_record(), sort_keys=True),
+        "init_json": json.dumps(sim.init_from),
     }
+
+
+def flat_integrator_state(tree: dict) -> dict:
+    """The integrator's state of a checkpoint tree as the flat dict of
+    :meth:`~ib_solver.integrator.IBIntegrator.load_state_dict` (keys ``body<i>/<key>``,
+    ``fluid/<key>``)."""
+    flat = dict(tree["integrator"])
+    fluid = flat.pop("fluid", None)
+    if isinstance(fluid, dict):
+        for k, v in fluid.items():
+            flat[f"fluid/{k}"] = v
+    # Bodies were written as nested groups body<i>/<key>.
+    for k in [k for k in flat if k.startswith("body") and isinstance(flat[k], dict)]:
+        for kk, vv in flat.pop(k).items():
+            flat[f"{k}/{kk}"] = vv
+    return flat
 
 
 def save(sim, path) -> None:
@@ -49,16 +67,8 @@ def restore(sim, path) -> int:
     tree = io.read_checkpoint(path)
     if tree["config_json"] != json.dumps(sim.config_for_record(), sort_keys=True):
         raise ValueError(f"checkpoint {path} was written by a different configuration")
-    flat = dict(tree["integrator"])
-    fluid = flat.pop("fluid", None)
-    if isinstance(fluid, dict):
-        for k, v in fluid.items():
-            flat[f"fluid/{k}"] = v
-    # Bodies were written as nested groups body<i>/<key>.
-    for k in [k for k in flat if k.startswith("body") and isinstance(flat[k], dict)]:
-        for kk, vv in flat.pop(k).items():
-            flat[f"{k}/{kk}"] = vv
-    sim.ib.load_state_dict(flat)
+    sim.ib.load_state_dict(flat_integrator_state(tree))
+    sim.init_from = json.loads(tree.get("init_json", "null"))
     sim.history = History.from_state(tree["history"])
     sim.field_history = History.from_state(tree["field_history"])
     sim.points_t = list(np.atleast_1d(tree["points_t"]))

@@ -43,7 +43,8 @@ Units are SI throughout.
     ``t_end`` (s), ``dt_max`` (s), ``cfl_hard`` (hard CFL limit: the run stops above it).
 ``output``
     ``field_interval``, ``points_interval``, ``checkpoint_interval`` (s; 0 = none),
-    ``field_diag_every`` (steps).
+    ``field_diag_every`` (steps), ``final_state`` (bool: keep the state at ``t_end`` as
+    ``final_state.h5``, a checkpoint another run can start from with ``--init-from``).
 ``analysis``
     ``U_ref`` (m/s), ``t_avg`` (s; averages over ``t >= t_avg``).
 """
@@ -84,7 +85,7 @@ DEFAULTS: dict[str, Any] = {
              "tail_beat_frequency": 1.0, "ramp": True, "profile": "ibamr"},
     "time": {"t_end": 10.0, "dt_max": 0.05, "cfl_hard": 1.0},
     "output": {"field_interval": 0.0, "points_interval": 0.0, "checkpoint_interval": 0.0,
-               "field_diag_every": 10},
+               "field_diag_every": 10, "final_state": False},
     "analysis": {"U_ref": 1.0, "t_avg": 5.0},
 }
 
@@ -218,6 +219,8 @@ def validate(cfg: dict) -> dict:
     for k in ("field_interval", "points_interval", "checkpoint_interval"):
         require_nonnegative(f"output.{k}", out[k])
     require_int("output.field_diag_every", out["field_diag_every"], 1, None)
+    if not isinstance(out["final_state"], bool):
+        raise ParameterError(f"output.final_state must be true or false, got {out['final_state']!r}")
     an = cfg["analysis"]
     require_positive("analysis.U_ref", an["U_ref"])
     require_nonnegative("analysis.t_avg", an["t_avg"])

@@ -77,9 +77,12 @@ class Simulation:
     config : nested mapping (validated here; see :mod:`ib_solver.config`).
     outdir : output folder, or None for no files at all (tests).
     restart : resume from ``outdir/checkpoint.h5`` if it exists.
+    init_from : a checkpoint (or final state) of the same run at another resolution to
+        start from (:mod:`ib_solver.regrid`); ignored when resuming from ``outdir``'s own
+        checkpoint.
     """
 
-    def __init__(self, config: dict, outdir=None, restart: bool = False):
+    def __init__(self, config: dict, outdir=None, restart: bool = False, init_from=None):
         self.cfg = cfg = validate(config)
         self.dim = cfg["dim"]
         dom, fl = cfg["domain"], cfg["fluid"]
@@ -111,6 +114,7 @@ class Simulation:
             x = o[0] + self.grid.dx * np.arange(u0[1].shape[0]) - self.grid.lower[0]
             u0[1] += (A * np.sin(2 * np.pi * x / L)).reshape((-1,) + (1,) * (self.dim - 1))
         self.ib.initialize(u0)
+        self.init_from = None
         self.history = History()
         self.field_history = History()
         self.points_t: list[float] = []
@@ -127,6 +131,10 @@ class Simulation:
             ck = self.outdir / "checkpoint.h5"
             if restart and ck.exists():
                 n_frames = checkpoint.restore(self, ck)
+                init_from = None
+        if init_from is not None:
+            self._init_from(init_from)
+        if self.outdir is not None:
             if out["field_interval"] > 0:
                 h = self.grid.dx
                 origin = [self.grid.lower[a] + 0.5 * h for a in range(self.dim)]
@@ -135,11 +143,29 @@ class Simulation:
                     {"velocity": self.dim, "vorticity": 1 if self.dim == 2 else 3,
                      "pressure": 1}, resume_steps=n_frames)
 
+    def _init_from(self, path) -> None:
+        from ib_solver import regrid
+
+        self.init_from = regrid.load_into(self, path)
+        t0, out = self.ib.t, self.cfg["output"]
+        # the output schedule continues from t0: frames from t0 on, checkpoints after it
+        for name, key, after in (("next_field", "field_interval", False),
+                                 ("next_points", "points_interval", False),
+                                 ("next_ckpt", "checkpoint_interval", True)):
+            dt = float(out[key])
+            if dt > 0:
+                k = math.ceil(t0 / dt - 1e-9)
+                if after and k * dt <= t0 + 1e-12:
+                    k += 1
+                setattr(self, name, k * dt)
+
     def config_for_record(self) -> dict:
-        """The validated configuration minus run-control keys (compared on restart)."""
+        """The validated configuration minus run-control keys (``time.t_end``,
+        ``output.final_state``), compared on restart."""
         c = {k: v for k, v in self.cfg.items() if k != "_n"}
         c = json.loads(json.dumps(c))
         c["time"].pop("t_end", None)
+        c["output"].pop("final_state", None)    # may change on a restart
         return c
 
     # ------------------------------------------------------------------ stepping
@@ -283,6 +309,8 @@ class Simulation:
         io.write_diagnostics(self.outdir / "diagnostics.h5", series, summary,
                              self.config_for_record())
         io.write_json(self.outdir / "summary.json", summary)
+        if self.cfg["output"]["final_state"]:
+            checkpoint.save(self, self.outdir / "final_state.h5")
         ck = self.outdir / "checkpoint.h5"
         if ck.exists():
             ck.unlink()
@@ -315,13 +343,17 @@ class Simulation:
             s["U_over_Uw"] = spd / (L * f)
             # per-period means: steady periodic swimming when they stop changing
             per = []
-            for k in range(int(math.floor(t[-1] * f + 1e-9))):
+            k0 = math.ceil(t[0] * f - 1e-9)      # > 0 for a run started from another's state
+            for k in range(k0, int(math.floor(t[-1] * f + 1e-9))):
                 mk = (t >= k / f) & (t <= (k + 1) / f)
                 if mk.sum() > 1:
                     w = np.gradient(t[mk])
                     Vk = (H["b0_V"][mk] * w[:, None]).sum(0) / w.sum()
                     per.append(float(np.linalg.norm(Vk)) / (L * f))
             s["U_over_Uw_periods"] = per
+            if self.init_from is not None:
+                s["init_from"] = self.init_from
+                s["first_period"] = k0 + 1     # the period U_over_Uw_periods[0] is (1-based)
             m = t >= t[-1] - 1.0 / f
             s["V_mean_last_period"] = H["b0_V"][m].mean(axis=0)
             s["angle_final"] = float(H["b0_angle"][-1])

@@ -1,0 +1,147 @@
+"""Start a run from the state of the same run at another resolution (grid sequencing).
+
+A self-propelled eel needs several tail-beat periods to reach periodic
+swimming, and a fine grid pays for every one of them.  Starting the fine run
+from a coarser run's checkpoint at time ``t0`` (``python -m ib_solver run
+--init-from CKPT``) pays only for the periods after ``t0``.  What is carried
+over:
+
+- the face velocities, the advection history ``N^n`` of the fluid solver's
+  Adams-Bashforth step and the pressure, by separable linear interpolation
+  in the periodic box (second order; the same grid maps onto itself exactly);
+- every body's rigid state (centre, velocity, rotation, force), the following
+  frame's velocity, origin and acceleration, the time and the last step
+  (none of which depends on the grid).
+
+The interpolated velocity is not made discretely solenoidal here: a
+checkpointed velocity is not either (it is taken after the constraint
+correction, see :mod:`ib_solver.diagnostics`), and the first step's fluid
+solve projects it.  The Lagrangian points are rebuilt at the new spacing from
+the body's kinematics.  The diagnostics history starts again at ``t0``, so the
+run's per-period speeds are those of the new grid only.
+
+Only fully periodic domains are supported, and the two configurations must be
+the same apart from the resolution, the output and run-control settings
+(:data:`FREE_KEYS`).  How long the state takes to forget the coarse grid is
+measured, not assumed: see ``VALIDATION.md``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+
+from ib_solver import io
+from kinematics.validation import ParameterError
+
+# configuration keys that may differ between the source run and the new one
+FREE_KEYS = ("resolution", "output", "fluid.workers", "time.dt_max", "time.cfl_hard")
+
+
+def _drop(cfg: dict, dotted: str) -> None:
+    *head, last = dotted.split(".")
+    d = cfg
+    for k in head:
+        d = d.get(k, {})
+    d.pop(last, None)
+
+
+def _differences(a, b, where: str = "") -> list[str]:
+    if isinstance(a, dict) and isinstance(b, dict):
+        out = []
+        for k in sorted(set(a) | set(b)):
+            out += _differences(a.get(k), b.get(k), f"{where}.{k}" if where else k)
+        return out
+    return [] if a == b else [where]
+
+
+def periodic_linear(a: np.ndarray, src_origin, src_h: float, dst_origin, dst_h: float,
+                    dst_shape) -> np.ndarray:
+    """Values of the periodic grid function ``a`` (entry ``i`` at ``src_origin + i src_h``
+    per axis) at ``dst_origin + j dst_h``, ``j`` in ``dst_shape``, by separable linear
+    interpolation.  Positions that coincide with source entries (to 1e-9 of a cell) take
+    their values exactly."""
+    out = np.asarray(a, dtype=float)
+    for axis, (o_s, o_d, m) in enumerate(zip(src_origin, dst_origin, dst_shape, strict=True)):
+        n = out.shape[axis]
+        s = (o_d - o_s) / src_h + np.arange(m) * (dst_h / src_h)
+        near = np.rint(s)
+        s = np.where(np.abs(s - near) < 1e-9, near, s)
+        i0 = np.floor(s).astype(np.int64)
+        w = s - i0
+        shape = [1] * out.ndim
+        shape[axis] = m
+        w = w.reshape(shape)
+        lo = np.take(out, i0 % n, axis=axis)
+        hi = np.take(out, (i0 + 1) % n, axis=axis)
+        out = np.where(w == 0.0, lo, (1.0 - w) * lo + w * hi)
+    return out
+
+
+def _source_grid(cfg: dict):
+    from ib_solver.config import DEFAULTS, merge, validate
+    from ib_solver.grid import Grid
+
+    c = validate(merge(DEFAULTS, cfg))
+    dom = c["domain"]
+    return Grid(n=tuple(c["_n"]), lower=tuple(map(float, dom["lower"])),
+                upper=tuple(map(float, dom["upper"])), bc=tuple(dom["bc"]),
+                inflow=float(dom["inflow"]), inflow_profile=dom["inflow_profile"])
+
+
+def load_into(sim, path) -> dict:
+    """Set ``sim``'s integrator state from the checkpoint at ``path`` (another resolution).
+
+    Returns ``{"path", "t", "resolution"}`` of the source.  Raises ``ParameterError``
+    (naming ``init_from``) when the domain is not periodic, the configurations differ
+    in more than :data:`FREE_KEYS`, or the source is not before ``time.t_end``.
+    """
+    from ib_solver.checkpoint import flat_integrator_state
+
+    grid = sim.grid
+    if not grid.all_periodic:
+        raise ParameterError(f"init_from needs a periodic domain (domain.bc all 'periodic'), "
+                             f"got {list(grid.bc)!r}")
+    tree = io.read_checkpoint(path)
+    src_cfg = json.loads(tree["config_json"])
+    mine = sim.config_for_record()
+    a, b = json.loads(json.dumps(src_cfg)), json.loads(json.dumps(mine))
+    for k in FREE_KEYS:
+        _drop(a, k)
+        _drop(b, k)
+    diff = _differences(a, b)
+    if diff:
+        raise ParameterError(f"init_from {path}: the source run's configuration differs in "
+                             f"{', '.join(diff)} (only {', '.join(FREE_KEYS)} may differ)")
+    src_cfg["time"]["t_end"] = float(sim.cfg["time"]["t_end"])
+    src = _source_grid(src_cfg)
+    flat = flat_integrator_state(tree)
+    t0 = float(flat["t"])
+    t_end = float(sim.cfg["time"]["t_end"])
+    if not t0 < t_end:
+        raise ParameterError(f"init_from {path}: the source state is at t = {t0:g} s, "
+                             f"not before time.t_end = {t_end:g} s")
+
+    def faces(key_fmt: str) -> list[np.ndarray]:
+        return [periodic_linear(flat[key_fmt.format(d)], src.face_origin(d), src.dx,
+                                grid.face_origin(d), grid.dx, grid.face_shape(d))
+                for d in range(grid.dim)]
+
+    new = {k: v for k, v in flat.items() if k.startswith(("body", "frame_"))}
+    new.update(t=t0, step=0,
+               p=periodic_linear(flat["p"], src.cell_origin(), src.dx, grid.cell_origin(),
+                                 grid.dx, grid.n))
+    for d, c in enumerate(faces("u{}")):
+        new[f"u{d}"] = c
+    has_prev = int(np.asarray(flat.get("fluid/has_prev", 0)))
+    new["fluid/has_prev"] = has_prev
+    new["fluid/dt_prev"] = float(np.asarray(flat.get("fluid/dt_prev", 0.0)))
+    new["fluid/steps"] = int(np.asarray(flat.get("fluid/steps", 0)))
+    if has_prev:
+        for d, c in enumerate(faces("fluid/n_prev_{}")):
+            new[f"fluid/n_prev_{d}"] = c
+    sim.ib.load_state_dict(new)
+    res = float(src_cfg["resolution"])
+    return {"path": str(path), "t": t0, "resolution": res if math.isfinite(res) else None}

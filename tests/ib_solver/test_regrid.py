@@ -1,0 +1,160 @@
+"""Starting a run from another resolution's state (grid sequencing, ``--init-from``)."""
+
+import json
+
+import numpy as np
+import pytest
+
+from ib_solver.__main__ import main
+from ib_solver.config import DEFAULTS, merge
+from ib_solver.grid import Grid
+from ib_solver.regrid import periodic_linear
+from ib_solver.simulation import Simulation
+from kinematics.validation import ParameterError
+
+
+def _grid(n):
+    return Grid(n=(2 * n, n), lower=(0.0, 0.0), upper=(2.0, 1.0), bc=("periodic", "periodic"))
+
+
+def _smooth(x, y):
+    return np.sin(np.pi * x + 0.3) * np.cos(2 * np.pi * y) + 0.5 * np.cos(3 * np.pi * x)
+
+
+def _face_values(g, d):
+    X, Y = np.meshgrid(*[g.face_coords(d, a) for a in range(2)], indexing="ij")
+    return _smooth(X, Y)
+
+
+def test_periodic_linear_maps_a_grid_onto_itself_exactly():
+    g = _grid(12)
+    a = np.random.default_rng(0).standard_normal(g.face_shape(1))
+    b = periodic_linear(a, g.face_origin(1), g.dx, g.face_origin(1), g.dx, g.face_shape(1))
+    assert np.array_equal(a, b)
+
+
+@pytest.mark.parametrize("ratio", [2, 4 / 3, 0.5])
+def test_periodic_linear_is_second_order_on_staggered_grids(ratio):
+    errs = []
+    for n in (12, 24, 48, 96):
+        src, dst = _grid(n), _grid(round(n * ratio))
+        e = 0.0
+        for d in range(2):
+            out = periodic_linear(_face_values(src, d), src.face_origin(d), src.dx,
+                                  dst.face_origin(d), dst.dx, dst.face_shape(d))
+            e = max(e, float(np.abs(out - _face_values(dst, d)).max()))
+        errs.append(e)
+    orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    assert np.all(orders[1:] > 1.9) and orders[-1] > 1.95, (errs, orders)   # tends to 2
+
+
+def _eel_cfg(**over):
+    base = {
+        "domain": {"lower": [0.0, 0.0], "upper": [5.0, 2.0], "bc": ["periodic", "periodic"]},
+        "resolution": 24.0,
+        "fluid": {"rho": 1.0, "mu": 0.785 / 5609.0, "U_inf": [0.0, 0.0], "workers": 1},
+        "fringe": {"enabled": True, "x0": 4.0, "x1": 5.0, "sigma_max": 10.0},
+        "frame": {"enabled": True, "tau": 1.0},
+        "body": {"type": "eel", "centre": [1.5, 1.0], "gait": "G1", "ramp": True},
+        "time": {"t_end": 0.3, "dt_max": 0.01},
+        "output": {"checkpoint_interval": 0.1},
+        "analysis": {"t_avg": 0.0},
+    }
+    return merge(merge(DEFAULTS, base), over)
+
+
+@pytest.fixture(scope="module")
+def cut_run(tmp_path_factory):
+    """A G1 run at 24 cells per L stopped after its first checkpoint (t = 0.1)."""
+    out = tmp_path_factory.mktemp("cut")
+    sim = Simulation(_eel_cfg(), outdir=out)
+    assert sim.run(progress=False, max_steps=15) is None
+    assert (out / "checkpoint.h5").exists()
+    return out / "checkpoint.h5"
+
+
+def test_init_from_the_same_resolution_continues_like_a_restart(cut_run, tmp_path):
+    import shutil
+
+    shutil.copytree(cut_run.parent, tmp_path / "resumed")
+    resumed = Simulation(_eel_cfg(), outdir=tmp_path / "resumed", restart=True)
+    seq = Simulation(_eel_cfg(), outdir=tmp_path / "seq", init_from=cut_run)
+    assert seq.ib.t == resumed.ib.t and seq.ib.step_index == 0
+    resumed.run(progress=False)
+    s = seq.run(progress=False)
+    for d in range(2):
+        assert np.array_equal(seq.ib.u[d], resumed.ib.u[d])
+    for k in ("W", "S", "a"):
+        assert np.array_equal(getattr(seq.ib, k), getattr(resumed.ib, k))
+    for k in ("centre", "V", "angle", "omega", "F"):
+        assert np.array_equal(getattr(seq.ib.states[0], k), getattr(resumed.ib.states[0], k))
+    assert s["init_from"]["t"] == pytest.approx(0.1, abs=0.02)
+    assert s["init_from"]["resolution"] == 24.0
+    assert seq.history.arrays()["t"][0] == s["init_from"]["t"]   # its own history only
+
+
+def test_init_from_a_coarser_grid_interpolates_the_state(cut_run, tmp_path):
+    from ib_solver import io
+    from ib_solver.checkpoint import flat_integrator_state
+
+    fine = Simulation(_eel_cfg(resolution=36.0, output={"final_state": True}),
+                      outdir=tmp_path / "fine", init_from=cut_run)
+    src = flat_integrator_state(io.read_checkpoint(cut_run))
+    g24 = Grid(n=(120, 48), lower=(0.0, 0.0), upper=(5.0, 2.0), bc=("periodic", "periodic"))
+    for d in range(2):
+        want = periodic_linear(src[f"u{d}"], g24.face_origin(d), g24.dx,
+                               fine.grid.face_origin(d), fine.grid.dx, fine.grid.face_shape(d))
+        assert np.array_equal(fine.ib.u[d], want)
+    # the interpolated flow carries the coarse run's momentum (to the interpolation error)
+    for d in range(2):
+        m24 = float(src[f"u{d}"].sum()) * g24.dx**2
+        m36 = float(fine.ib.u[d].sum()) * fine.grid.dx**2
+        assert abs(m36 - m24) < 1e-3 * float(np.abs(src[f"u{d}"]).sum()) * g24.dx**2
+    np.testing.assert_array_equal(fine.ib.states[0].V, src["body0/V"])
+    s = fine.run(progress=False)
+    assert np.all(np.isfinite(fine.ib.u[0]))
+    assert s["init_from"]["resolution"] == 24.0
+    assert (tmp_path / "fine" / "final_state.h5").exists()
+    assert not (tmp_path / "fine" / "checkpoint.h5").exists()
+
+
+@pytest.mark.parametrize("over,key", [
+    ({"body": {"gait": "G0"}}, "body.gait"),
+    ({"fluid": {"mu": 1e-3}}, "fluid.mu"),
+    ({"time": {"t_end": 0.05}}, "time.t_end"),
+])
+def test_init_from_refuses_another_configuration_naming_it(cut_run, over, key):
+    with pytest.raises(ParameterError, match=key.replace(".", r"\.")):
+        Simulation(_eel_cfg(**over), init_from=cut_run)
+
+
+def test_init_from_needs_a_periodic_domain(cut_run):
+    cfg = _eel_cfg(domain={"bc": ["periodic", "wall"]}, frame={"enabled": False},
+                   fringe={"enabled": False})
+    with pytest.raises(ParameterError, match=r"domain\.bc"):
+        Simulation(cfg, init_from=cut_run)
+
+
+def test_final_state_is_kept_only_when_asked(tmp_path):
+    cfg = _eel_cfg(time={"t_end": 0.02})
+    Simulation(cfg, outdir=tmp_path / "a").run(progress=False)
+    assert not (tmp_path / "a" / "final_state.h5").exists()
+    with pytest.raises(ParameterError, match=r"output\.final_state"):
+        Simulation(_eel_cfg(output={"final_state": "yes"}))
+
+
+def test_cli_init_from_reports_the_source(cut_run, tmp_path, capsys):
+    import yaml
+
+    (tmp_path / "case.yaml").write_text(yaml.safe_dump(_eel_cfg()))
+    code = main(["run", "--config", str(tmp_path / "case.yaml"), "--set", "resolution=30",
+                 "--set", "time.t_end=0.15", "--init-from", str(cut_run), "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert code == 0, out
+    assert out["init_from"]["resolution"] == 24.0 and out["resolution"] == 30.0
+    assert out["grid"] == [150, 60]
+    code = main(["run", "--case", "eel2d-frame", "--set", "resolution=24",
+                 "--init-from", str(cut_run), "--json"])
+    out = json.loads(capsys.readouterr().out)
+    # the shipped case is not the test's configuration: refused, naming what differs
+    assert code == 2 and "differs in" in out["error"] and "init_from" in out["error"]
