@@ -73,3 +73,16 @@ def test_smoke_study_end_to_end(smoke_study):
     for name in targets:
         assert (results / "logs" / f"{name}.log").exists(), name
         assert (results / "benchmarks" / f"{name}.tsv").exists(), name
+
+
+def test_schema_knows_every_key_of_the_solver_configuration():
+    # ib_solver overrides in the workflow config are validated by the schema first: a
+    # key the solver accepts but the schema lacks would be refused there.
+    from ib_solver.config import DEFAULTS
+
+    props = yaml.safe_load(SCHEMA.read_text())["properties"]["ib_solver"]["$defs"][
+        "overrides"]["properties"]
+    for k, v in DEFAULTS.items():
+        assert k in props, k
+        if isinstance(v, dict):
+            assert set(v) <= set(props[k]["properties"]), (k, set(v) - set(props[k]["properties"]))

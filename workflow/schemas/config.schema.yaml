@@ -240,6 +240,7 @@ properties:
                 maxItems: 3
                 items: {enum: [periodic, wall, slip, inflow-outflow]}
               inflow: {type: number}
+              inflow_profile: {enum: [uniform, parabolic]}
           fluid:
             type: object
             additionalProperties: false
@@ -265,6 +266,12 @@ properties:
               x0: {type: number}
               x1: {type: number}
               sigma_max: {type: number, exclusiveMinimum: 0}
+          frame:
+            type: object
+            additionalProperties: false
+            properties:
+              enabled: {type: boolean}
+              tau: {type: number, exclusiveMinimum: 0}
           body:
             type: object
             additionalProperties: false
@@ -295,6 +302,7 @@ properties:
               points_interval: {type: number, minimum: 0}
               checkpoint_interval: {type: number, minimum: 0}
               field_diag_every: {type: integer, minimum: 1}
+              final_state: {type: boolean}
           analysis:
             type: object
             additionalProperties: false
