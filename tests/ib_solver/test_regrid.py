@@ -158,3 +158,19 @@ def test_cli_init_from_reports_the_source(cut_run, tmp_path, capsys):
     out = json.loads(capsys.readouterr().out)
     # the shipped case is not the test's configuration: refused, naming what differs
     assert code == 2 and "differs in" in out["error"] and "init_from" in out["error"]
+
+
+def test_a_sequenced_run_restarts_bit_for_bit_and_remembers_its_source(cut_run, tmp_path):
+    cfg = _eel_cfg(resolution=30.0)
+    full = Simulation(cfg, outdir=tmp_path / "full", init_from=cut_run)
+    s_full = full.run(progress=False)
+    cut = Simulation(cfg, outdir=tmp_path / "cut", init_from=cut_run)
+    assert cut.next_ckpt == pytest.approx(0.2)          # the schedule continues after t0
+    assert cut.run(progress=False, max_steps=12) is None
+    assert (tmp_path / "cut" / "checkpoint.h5").exists()
+    resumed = Simulation(cfg, outdir=tmp_path / "cut", restart=True, init_from=cut_run)
+    assert resumed.ib.t > 0.2 - 1e-9                     # from its own checkpoint, not the source
+    s = resumed.run(progress=False)
+    for d in range(2):
+        assert np.array_equal(resumed.ib.u[d], full.ib.u[d])
+    assert s["init_from"] == s_full["init_from"]
