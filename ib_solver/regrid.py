@@ -29,7 +29,6 @@ measured, not assumed: see ``VALIDATION.md``.
 from __future__ import annotations
 
 import json
-import math
 
 import numpy as np
 
@@ -76,19 +75,8 @@ def periodic_linear(a: np.ndarray, src_origin, src_h: float, dst_origin, dst_h: 
         w = w.reshape(shape)
         lo = np.take(out, i0 % n, axis=axis)
         hi = np.take(out, (i0 + 1) % n, axis=axis)
-        out = np.where(w == 0.0, lo, (1.0 - w) * lo + w * hi)
+        out = (1.0 - w) * lo + w * hi            # exactly lo where w = 0
     return out
-
-
-def _source_grid(cfg: dict):
-    from ib_solver.config import DEFAULTS, merge, validate
-    from ib_solver.grid import Grid
-
-    c = validate(merge(DEFAULTS, cfg))
-    dom = c["domain"]
-    return Grid(n=tuple(c["_n"]), lower=tuple(map(float, dom["lower"])),
-                upper=tuple(map(float, dom["upper"])), bc=tuple(dom["bc"]),
-                inflow=float(dom["inflow"]), inflow_profile=dom["inflow_profile"])
 
 
 def load_into(sim, path) -> dict:
@@ -99,15 +87,15 @@ def load_into(sim, path) -> dict:
     in more than :data:`FREE_KEYS`, or the source is not before ``time.t_end``.
     """
     from ib_solver.checkpoint import flat_integrator_state
+    from ib_solver.config import DEFAULTS, merge, validate
+    from ib_solver.simulation import build_grid
 
     grid = sim.grid
     if not grid.all_periodic:
         raise ParameterError(f"init_from needs a periodic domain (domain.bc all 'periodic'), "
                              f"got {list(grid.bc)!r}")
     tree = io.read_checkpoint(path)
-    src_cfg = json.loads(tree["config_json"])
-    mine = sim.config_for_record()
-    a, b = json.loads(json.dumps(src_cfg)), json.loads(json.dumps(mine))
+    a, b = json.loads(tree["config_json"]), sim.config_for_record()
     for k in FREE_KEYS:
         _drop(a, k)
         _drop(b, k)
@@ -115,8 +103,9 @@ def load_into(sim, path) -> dict:
     if diff:
         raise ParameterError(f"init_from {path}: the source run's configuration differs in "
                              f"{', '.join(diff)} (only {', '.join(FREE_KEYS)} may differ)")
+    src_cfg = merge(DEFAULTS, json.loads(tree["config_json"]))
     src_cfg["time"]["t_end"] = float(sim.cfg["time"]["t_end"])
-    src = _source_grid(src_cfg)
+    src = build_grid(validate(src_cfg))
     flat = flat_integrator_state(tree)
     t0 = float(flat["t"])
     t_end = float(sim.cfg["time"]["t_end"])
@@ -143,5 +132,4 @@ def load_into(sim, path) -> dict:
         for d, c in enumerate(faces("fluid/n_prev_{}")):
             new[f"fluid/n_prev_{d}"] = c
     sim.ib.load_state_dict(new)
-    res = float(src_cfg["resolution"])
-    return {"path": str(path), "t": t0, "resolution": res if math.isfinite(res) else None}
+    return {"path": str(path), "t": t0, "resolution": float(src_cfg["resolution"])}

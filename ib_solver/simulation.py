@@ -44,6 +44,14 @@ from ib_solver.navier_stokes import INSSolver
 from ib_solver.operators import max_abs
 
 
+def build_grid(cfg: dict) -> Grid:
+    """The MAC grid of a validated configuration."""
+    dom = cfg["domain"]
+    return Grid(n=tuple(cfg["_n"]), lower=tuple(map(float, dom["lower"])),
+                upper=tuple(map(float, dom["upper"])), bc=tuple(dom["bc"]),
+                inflow=float(dom["inflow"]), inflow_profile=dom["inflow_profile"])
+
+
 def build_body(cfg: dict, h: float):
     """The body described by ``cfg['body']`` on a lattice of spacing ``h`` (or None)."""
     b = cfg["body"]
@@ -85,11 +93,8 @@ class Simulation:
     def __init__(self, config: dict, outdir=None, restart: bool = False, init_from=None):
         self.cfg = cfg = validate(config)
         self.dim = cfg["dim"]
-        dom, fl = cfg["domain"], cfg["fluid"]
-        self.grid = Grid(n=tuple(cfg["_n"]), lower=tuple(map(float, dom["lower"])),
-                         upper=tuple(map(float, dom["upper"])), bc=tuple(dom["bc"]),
-                         inflow=float(dom["inflow"]),
-                         inflow_profile=dom["inflow_profile"])
+        fl = cfg["fluid"]
+        self.grid = build_grid(cfg)
         self.fluid = INSSolver(self.grid, fl["rho"], fl["mu"], advection=fl["advection"],
                                cfl=fl["cfl"], workers=fl["workers"])
         body = build_body(cfg, self.grid.dx)
