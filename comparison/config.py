@@ -34,8 +34,10 @@ class ResolvedSettings:
     t_end : simulated time (s); >= ``snapshot_time``.
     snapshot_time : time of the vorticity snapshot (s), the paper's ``5/f``.
     field_interval : time between field frames (s); must divide ``snapshot_time``.
-    tolerance : grid-convergence tolerance on the relative change of the
-        mean swimming speed between the two finest grids.
+    tolerance : grid-convergence tolerance on the finest grid's relative
+        error of the mean swimming speed: its least-squares uncertainty with
+        four or more grids, else the error implied by the two finest changes
+        (:func:`comparison.convergence.study`).
     overrides : further :mod:`ib_solver` overrides (nested or dotted keys).
     box : ``lab`` -- the shipped ``eel2d[-<gait>]`` cases (periodic 8L x 4L, lab
         frame, the paper's domain); ``frame`` -- ``eel2d-frame`` (periodic 5L x 2L

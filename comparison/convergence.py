@@ -26,6 +26,16 @@ against a spuriously small last change, which a single change cannot reveal:
 the Gglobal eel's 96 -> 128 change (2.2 %, so ``E_21`` = 6.6 %) was followed by
 7.1 % from 128 to 192, while ``E_32`` from 64 -> 96 gave 26 %.  For
 ``r_21 = 1.5`` ``E_21`` is twice the change.
+
+With four or more grids the comparison's test is instead the *least-squares
+uncertainty* of :func:`grid_uncertainty` (after Eça & Hoekstra 2014, J. Comput.
+Phys. 262, 104, adapted to a first-order method): a power law fitted to every
+grid, with a safety factor of 1.25 when its order is near the expected one and
+the fit is good, and 3 otherwise, plus the fit's scatter.  It uses every grid,
+and it does not degenerate when the observed order of the three finest grids
+does: on G0's 128-512 grids a 0.3 % change of the finest speed moved the
+estimate above from 5 % to 3000 % and the uncertainty from 5.2 % to 6.8 %
+(``VALIDATION.md``).
 """
 
 from __future__ import annotations
@@ -152,31 +162,131 @@ def power_law_fit(resolutions, values) -> dict:
     ``residual`` (the largest misfit relative to ``|f*|``); all NaN with fewer
     than four distinct grids (three determine the fit exactly).
     """
-    from scipy.optimize import minimize_scalar
-
     keys = ("order", "limit", "error", "residual")
     res, val = _fit_data("power_law_fit", resolutions, values)
     if np.unique(res).size < 4:
         return dict.fromkeys(keys, float("nan"))
+    p, limit, fitted = _power_law(res, val, np.ones_like(res))
+    return _fit_summary(keys, res, val, limit, fitted, order=p)
+
+
+def _power_law(res, val, w, order: float | None = None) -> tuple[float, float, np.ndarray]:
+    """Weighted least-squares fit of ``f* + C h^p`` (``h = 1/N``): ``(p, f*, fitted)``.
+
+    ``w`` are the weights of the squared misfits; ``order`` fixes ``p``, else it
+    minimises the weighted misfit on ``ORDER_RANGE`` (see :func:`power_law_fit`).
+    """
+    from scipy.optimize import minimize_scalar
+
     x = res.min() / res                       # h / h_max, in (0, 1]
     scale = max(float(np.max(np.abs(val))), 1e-300)
+    sw = np.sqrt(w)
 
     def linear_fit(p):
         A = np.column_stack([np.ones_like(x), x**p])
-        coef, *_ = np.linalg.lstsq(A, val / scale, rcond=None)
+        coef, *_ = np.linalg.lstsq(A * sw[:, None], val / scale * sw, rcond=None)
         return A @ coef * scale, coef[0] * scale
 
     def misfit(p):
-        return float(np.sum((linear_fit(p)[0] - val)**2))
+        return float(np.sum(w * (linear_fit(p)[0] - val)**2))
 
-    # coarse scan (the misfit can have several minima in p), then Brent in the best bracket
-    ps = np.geomspace(*ORDER_RANGE, 97)
-    k = int(np.argmin([misfit(q) for q in ps]))
-    lo, hi = ps[max(k - 1, 0)], ps[min(k + 1, ps.size - 1)]
-    p = float(minimize_scalar(misfit, bounds=(lo, hi), method="bounded",
-                              options={"xatol": 1e-12}).x)
-    fitted, limit = linear_fit(p)
-    return _fit_summary(keys, res, val, limit, fitted, order=p)
+    if order is None:
+        # coarse scan (the misfit can have several minima in p), then Brent in the best bracket
+        ps = np.geomspace(*ORDER_RANGE, 97)
+        k = int(np.argmin([misfit(q) for q in ps]))
+        lo, hi = ps[max(k - 1, 0)], ps[min(k + 1, ps.size - 1)]
+        order = float(minimize_scalar(misfit, bounds=(lo, hi), method="bounded",
+                                      options={"xatol": 1e-12}).x)
+    fitted, limit = linear_fit(order)
+    return float(order), float(limit), fitted
+
+
+#: Orders trusted by :func:`grid_uncertainty`: ``ORDER_BAND[0] <= p < expected_order +
+#: ORDER_BAND[1]`` (Eça & Hoekstra's 0.5 <= p < 2.1 for a second-order method).
+ORDER_BAND = (0.5, 0.1)
+
+
+def grid_uncertainty(resolutions, values, expected_order: float = 1.0) -> dict:
+    """Numerical uncertainty of the finest grid's value from a fit to every grid.
+
+    The procedure of Eça & Hoekstra (2014, J. Comput. Phys. 262, 104), with
+    their fixed-order fallback fits reduced to the first-order one of a
+    first-order method.  With ``n >= 4`` grids, ``h_i = 1/N_i``:
+
+    1. Fit ``f* + C h^p`` with ``p`` free, once with equal weights and once with
+       weights proportional to ``N_i``; keep the fit of the smaller standard
+       deviation ``sigma = sqrt(n / (n - 3) sum_i w_i (f_i - fit_i)^2)``
+       (weights summing to 1).
+    2. If ``0.5 <= p < expected_order + 0.1`` the error is ``eps = |f_1 - f*|``
+       of that fit.  Otherwise (slower than 0.5, or faster than the method's
+       order, which is not trusted) it is that of the fit with ``p`` fixed at
+       ``expected_order`` (the better weighted of the two, ``n - 2`` degrees of
+       freedom).
+    3. Data range ``Delta = (max f - min f) / (n - 1)``.  Safety factor
+       ``Fs = 1.25`` if ``p`` was in the band of step 2 and ``sigma < Delta``,
+       else 3.
+    4. ``U = Fs eps + sigma + |f_1 - fit_1|`` if ``sigma < Delta``, else
+       ``U = 3 sigma / Delta (eps + sigma + |f_1 - fit_1|)``.
+
+    Returns ``uncertainty`` (``U / |f_1|``), ``error`` (``eps / |f_1|``),
+    ``order`` (the free fit's ``p``), ``fit_order`` (the order used for ``eps``),
+    ``limit`` (that fit's ``f*``), ``sigma`` and ``data_range`` (relative to
+    ``|f_1|``), ``safety_factor`` and ``weighted``; all NaN (``weighted`` False)
+    with fewer than four distinct grids or ``f_1 = 0``.  Equal values give 0.
+    """
+    keys = ("uncertainty", "error", "order", "fit_order", "limit", "sigma", "data_range",
+            "safety_factor")
+    res, val = _fit_data("grid_uncertainty", resolutions, values)
+    if not expected_order > 0:
+        raise ParameterError(f"expected_order must be > 0, got {expected_order}")
+    o = np.argsort(res)
+    res, val = res[o], val[o]
+    n = res.size
+    f1 = val[-1]
+    nan = {**dict.fromkeys(keys, float("nan")), "weighted": False}
+    if np.unique(res).size < 4 or f1 == 0 or not np.all(np.isfinite(val)):
+        return nan
+    delta = float(val.max() - val.min()) / (n - 1)
+    if delta == 0.0:
+        return {"uncertainty": 0.0, "error": 0.0, "order": float("nan"),
+                "fit_order": float("nan"), "limit": float(f1), "sigma": 0.0, "data_range": 0.0,
+                "safety_factor": 1.25, "weighted": False}
+    weights = (np.full(n, 1.0 / n), res / res.sum())
+
+    def best(order, n_params):
+        fits = []
+        for weighted, w in enumerate(weights):
+            p, limit, fitted = _power_law(res, val, w, order)
+            sigma = math.sqrt(n / (n - n_params) * float(np.sum(w * (val - fitted)**2)))
+            fits.append((sigma, p, limit, fitted, bool(weighted)))
+        return min(fits, key=lambda a: a[0])
+
+    sigma, p, limit, fitted, weighted = best(None, 3)
+    in_band = ORDER_BAND[0] <= p < expected_order + ORDER_BAND[1]
+    fit_order = p
+    if not in_band:
+        sigma, fit_order, limit, fitted, weighted = best(expected_order, 2)
+    eps = abs(f1 - limit)
+    tail = abs(f1 - fitted[-1])
+    if sigma < delta:
+        fs = 1.25 if in_band else 3.0
+        U = fs * eps + sigma + tail
+    else:
+        fs = 3.0
+        U = 3.0 * sigma / delta * (eps + sigma + tail)
+    a = abs(f1)
+    return {"uncertainty": float(U / a), "error": float(eps / a), "order": p,
+            "fit_order": fit_order, "limit": limit, "sigma": float(sigma / a),
+            "data_range": float(delta / a), "safety_factor": fs, "weighted": weighted}
+
+
+def criterion_test(error_estimate: float, uncertainty: float, tolerance: float) -> dict:
+    """``criterion`` and ``converged`` of :func:`study`: the least-squares
+    ``uncertainty`` when it is defined (four or more grids), else ``error_estimate``."""
+    if np.isfinite(uncertainty):
+        return {"criterion": "least-squares uncertainty", "converged": bool(uncertainty <= tolerance)}
+    return {"criterion": "two finest changes",
+            "converged": bool(np.isfinite(error_estimate) and error_estimate <= tolerance)}
 
 
 def study(resolutions, values, tolerance: float) -> dict:
@@ -187,12 +297,15 @@ def study(resolutions, values, tolerance: float) -> dict:
     dict with ``resolutions``, ``values`` (ascending resolution), ``finest``
     (value on the finest grid), ``rel_change`` (two finest), ``order``
     (observed, NaN with fewer than 3 grids), ``oscillatory``, ``extrapolated``,
-    ``gci``, ``error_estimate`` (:func:`finest_error`), ``tolerance``,
-    ``converged`` (``error_estimate <= tolerance``) and the first-order fit to
-    every grid, ``fit_limit``, ``fit_error``, ``fit_residual``
-    (:func:`first_order_fit`; reported, not used by ``converged``), and the
-    free-order fit to every grid, ``lsq_order``, ``lsq_limit``, ``lsq_error``
-    (:func:`power_law_fit`, four or more grids; reported, not used).
+    ``gci``, ``error_estimate`` (:func:`finest_error`), ``uncertainty``,
+    ``uncertainty_order``, ``uncertainty_safety_factor`` (:func:`grid_uncertainty`,
+    four or more grids), ``tolerance``, ``criterion`` and ``converged``:
+    ``uncertainty <= tolerance`` with four or more grids (``criterion`` =
+    ``"least-squares uncertainty"``), else ``error_estimate <= tolerance``
+    (``"two finest changes"``); and the first-order fit to every grid,
+    ``fit_limit``, ``fit_error``, ``fit_residual`` (:func:`first_order_fit`), and
+    the free-order fit to every grid, ``lsq_order``, ``lsq_limit``, ``lsq_error``
+    (:func:`power_law_fit`, four or more grids), both reported only.
     """
     res = np.asarray(resolutions, float)
     val = np.asarray(values, float)
@@ -217,7 +330,10 @@ def study(resolutions, values, tolerance: float) -> dict:
         out["gci"] = float("nan")
     err = finest_error(res, val, p) if res.size >= 2 else float("nan")
     out["error_estimate"] = err
-    out["converged"] = bool(np.isfinite(err) and err <= tolerance)
+    unc = grid_uncertainty(res, val)
+    out.update(uncertainty=unc["uncertainty"], uncertainty_order=unc["fit_order"],
+               uncertainty_safety_factor=unc["safety_factor"])
+    out.update(criterion_test(err, unc["uncertainty"], tolerance))
     fit = first_order_fit(res, val)
     out.update(fit_limit=fit["limit"], fit_error=fit["error"], fit_residual=fit["residual"])
     lsq = power_law_fit(res, val)

@@ -20,16 +20,20 @@ GAIT_COLUMNS = [
     "gait", *PARAM_NAMES, "alpha_head", "alpha_com", "alpha_momentum_free",
     "alpha_chain_run", "U_eq24_reduced", "U_reduced", "V_reduced", "kappa_error",
     "resolution", "U_resolved", "V_resolved", "speed_resolved", "ratio",
-    "U_resolved_extrapolated", "rel_change", "error_estimate", "order", "converged",
+    "U_resolved_extrapolated", "rel_change", "error_estimate", "uncertainty", "order",
+    "criterion", "converged",
     "rank_alpha", "rank_reduced", "rank_resolved",
 ]
 CONV_COLUMNS = ["gait", "resolution", "h", "U_resolved", "V_resolved", "speed_resolved",
                 "U_periods", "steps", "rel_change_to_finer"]
 STUDY_COLUMNS = ["gait", "resolutions", "values", "finest", "rel_change", "order",
-                 "oscillatory", "extrapolated", "gci", "error_estimate", "tolerance", "converged",
+                 "oscillatory", "extrapolated", "gci", "error_estimate", "uncertainty",
+                 "uncertainty_order", "uncertainty_safety_factor", "tolerance", "criterion",
+                 "converged",
                  "fit_limit", "fit_error", "fit_residual", "lsq_order", "lsq_limit", "lsq_error",
                  "relative_to", "relative_values", "relative_rel_change",
-                 "relative_error_estimate", "relative_converged"]
+                 "relative_error_estimate", "relative_uncertainty", "relative_criterion",
+                 "relative_converged"]
 WAKE_COLUMNS = ["gait", "resolution", "time", "enstrophy", "enstrophy_wake", "n_vortices",
                 "gamma_pos", "gamma_neg", "gamma_abs_max", "gamma_abs_mean", "max_abs_vorticity"]
 RANK_COLUMNS = ["score_a", "score_b", "kendall_tau", "same_order", "discordant",
@@ -68,8 +72,8 @@ def gait_rows(gaits: dict[str, Gait], alpha: dict, reduced: dict, resolved: dict
                  speed_resolved=rs["speed"],
                  ratio=rd["U_mean"] / rs["U"] if rs["U"] != 0 else float("nan"),
                  U_resolved_extrapolated=st["extrapolated"], rel_change=st["rel_change"],
-                 error_estimate=st["error_estimate"], order=st["order"],
-                 converged=st["converged"])
+                 error_estimate=st["error_estimate"], uncertainty=st["uncertainty"],
+                 order=st["order"], criterion=st["criterion"], converged=st["converged"])
         rows.append(r)
     for col, key in (("rank_alpha", FRAME_COLS[rank_frame]), ("rank_reduced", "U_reduced"),
                      ("rank_resolved", "U_resolved")):
@@ -110,10 +114,12 @@ def relative_studies(conv_rows: list[dict], tolerance: float) -> dict[str, dict]
     """Grid convergence of each gait's resolved speed *relative to a reference gait*.
 
     The reference is G0 when present, else the first gait.  At each resolution run
-    by both, ``U_gait / U_ref``; the first-order error estimate of the finest common
-    grid from the (up to) three finest common grids
+    by both, ``U_gait / U_ref``; as in :func:`comparison.convergence.study`, the
+    least-squares uncertainty of the finest common grid
+    (:func:`comparison.convergence.grid_uncertainty`, four or more common grids) or
+    else the first-order error estimate from the (up to) three finest common grids
     (:func:`comparison.convergence.finest_error`) is tested against ``tolerance``
-    (``relative_converged``).  Ratios can
+    (``relative_criterion``, ``relative_converged``).  Ratios can
     converge much faster than the speeds themselves when the error is common.
     """
     by = _speeds_by_gait(conv_rows)
@@ -126,9 +132,12 @@ def relative_studies(conv_rows: list[dict], tolerance: float) -> dict[str, dict]
         rel = [us[k] / by[ref][k] if by[ref][k] else float("nan") for k in common]
         ch = abs(rel[-1] - rel[-2]) / abs(rel[-1]) if len(rel) >= 2 and rel[-1] else float("nan")
         err = convergence.finest_error(common, rel) if len(rel) >= 2 else float("nan")
+        unc = convergence.grid_uncertainty(common, rel)["uncertainty"]
+        test = convergence.criterion_test(err, unc, tolerance)
         out[g] = {"relative_to": ref, "relative_values": rel, "relative_rel_change": float(ch),
-                  "relative_error_estimate": err,
-                  "relative_converged": bool(np.isfinite(err) and err <= tolerance)}
+                  "relative_error_estimate": err, "relative_uncertainty": unc,
+                  "relative_criterion": test["criterion"],
+                  "relative_converged": test["converged"]}
     return out
 
 

@@ -79,7 +79,7 @@ comparison:
     t_end: 10.0                  # s (10 periods: steady swimming within ~2%)
     snapshot_time: 5.0           # the paper's t = 5/f
     field_interval: 1.0          # s between field frames (divides snapshot_time)
-    tolerance: 0.05              # on the finest grid's relative error of U estimated from the last two changes (comparison.convergence)
+    tolerance: 0.05              # on the finest grid's relative error of U: from the last two changes (< 4 grids) or the least-squares uncertainty (>= 4 grids) (comparison.convergence)
     overrides: {}
     # lab: the eel2d cases (periodic 8L x 4L, the paper's domain); frame: eel2d-frame
     # (periodic 5L x 2L that follows the eel: 1/4 of the cells, 1-2 % slower than lab for

@@ -50,12 +50,18 @@ def test_oscillatory_sequence_is_flagged_and_order_uses_three_finest():
     # the last change alone would pass (|0.55 - 0.5| / 0.55 = 0.09 <= 0.2), the one before
     # does not: grid 64 was 0.5 off at first order, so grid 128 is 0.25 / 0.55 off
     assert st["error_estimate"] == pytest.approx(0.25 / 0.55)
+    # with four grids the test is the least-squares uncertainty of the fit to all of them
+    assert st["criterion"] == "least-squares uncertainty"
+    assert st["converged"] == (st["uncertainty"] <= 0.2)
     assert not st["converged"]
     # a smaller earlier change: the last one governs, at the observed order log2(0.08 / 0.05)
     st = convergence.study([16, 32, 64, 128], [9.0, 0.58, 0.5, 0.55], tolerance=0.2)
     q = np.log2(0.08 / 0.05)
     assert st["order"] == pytest.approx(q)
-    assert st["error_estimate"] == pytest.approx(0.05 / (2**q - 1) / 0.55) and st["converged"]
+    assert st["error_estimate"] == pytest.approx(0.05 / (2**q - 1) / 0.55)
+    assert st["error_estimate"] < 0.2
+    # ... which the fit to all four grids (9 -> 0.58 -> 0.5 -> 0.55 is no power law) does not trust
+    assert st["uncertainty"] > 0.2 and not st["converged"]
 
 
 def test_a_spuriously_small_last_change_is_caught_by_the_one_before():
@@ -156,3 +162,85 @@ def test_power_law_fit_is_still_moved_by_irregular_grids():
     f = 0.79 - 13.8 / N + np.array([0.0015, -0.0010, -0.0015, 0.0012])
     assert convergence.power_law_fit(N, f)["order"] == pytest.approx(0.71, abs=0.01)
     assert convergence.observed_order(1.0 / N, f) == pytest.approx(0.51, abs=0.01)
+
+
+# --------------------------------------------------------------- least-squares uncertainty
+@pytest.mark.parametrize("res", [(32, 48, 64, 96), (128, 192, 256, 384, 512), (256, 64, 128, 96)])
+def test_uncertainty_of_an_exact_first_order_sequence_is_the_error_times_1_25(res):
+    N = np.array(res, float)
+    f = 0.79 - 13.8 / N
+    true_error = 13.8 / N.max() / (0.79 - 13.8 / N.max())    # relative to the finest value
+    u = convergence.grid_uncertainty(N, f)
+    assert u["order"] == pytest.approx(1.0, rel=1e-6) and u["fit_order"] == u["order"]
+    assert u["limit"] == pytest.approx(0.79, rel=1e-7)
+    assert u["sigma"] < 1e-8 and u["safety_factor"] == 1.25
+    assert u["error"] == pytest.approx(true_error, rel=1e-6)
+    assert u["uncertainty"] == pytest.approx(1.25 * true_error, rel=1e-6)
+    st = convergence.study(N, f, tolerance=0.05)
+    assert st["criterion"] == "least-squares uncertainty"
+    assert st["uncertainty"] == pytest.approx(u["uncertainty"])
+    assert st["uncertainty_safety_factor"] == 1.25
+    assert st["converged"] == (u["uncertainty"] <= 0.05)
+
+
+def test_an_order_faster_than_the_method_is_not_trusted():
+    """A second-order sequence: the free fit finds p = 2, which a first-order method does not
+    trust, so the first-order fit gives the error, with a safety factor of 3 -- an upper bound
+    of the true error.  With ``expected_order = 2`` (Eça & Hoekstra's band 0.5 <= p < 2.1) the
+    free fit is used: 1.25 times the true error."""
+    N = np.array([32, 48, 64, 96, 128], float)
+    f = 0.4 - 300.0 / N**2
+    true_error = 300.0 / 128.0**2 / f[-1]
+    u = convergence.grid_uncertainty(N, f)
+    assert u["order"] == pytest.approx(2.0, rel=1e-6)
+    assert u["fit_order"] == 1.0 and u["safety_factor"] == 3.0
+    assert u["uncertainty"] > true_error
+    u2 = convergence.grid_uncertainty(N, f, expected_order=2.0)
+    assert u2["fit_order"] == pytest.approx(2.0, rel=1e-6) and u2["safety_factor"] == 1.25
+    assert u2["uncertainty"] == pytest.approx(1.25 * true_error, rel=1e-5)
+
+
+def test_a_very_slow_order_gets_the_first_order_fit_and_a_factor_3():
+    N = np.array([32, 48, 64, 96, 128], float)
+    f = 1.0 - 0.5 * N**-0.3
+    u = convergence.grid_uncertainty(N, f)
+    assert u["order"] == pytest.approx(0.3, rel=1e-5)
+    assert u["fit_order"] == 1.0 and u["safety_factor"] == 3.0
+
+
+def test_scatter_larger_than_the_data_range_inflates_the_uncertainty():
+    """No trend, only scatter: sigma >= Delta, so U = 3 sigma / Delta (eps + sigma + ...)."""
+    N = np.array([64, 96, 128, 192, 256], float)
+    f = np.array([1.0, 1.01, 0.99, 1.012, 0.991])
+    u = convergence.grid_uncertainty(N, f)
+    assert u["sigma"] >= u["data_range"] == pytest.approx(0.022 / 4 / 0.991)
+    assert u["safety_factor"] == 3.0
+    assert u["uncertainty"] >= 3.0 * u["sigma"] / u["data_range"] * (u["error"] + u["sigma"])
+
+
+def test_uncertainty_needs_four_grids_and_then_study_uses_the_two_finest_changes():
+    u = convergence.grid_uncertainty([32, 64, 128], [0.3, 0.35, 0.375])
+    assert all(np.isnan(u[k]) for k in ("uncertainty", "error", "order", "sigma"))
+    st = convergence.study([32, 64, 128], [0.3, 0.35, 0.375], tolerance=0.2)
+    assert st["criterion"] == "two finest changes" and np.isnan(st["uncertainty"])
+    assert st["converged"] == (st["error_estimate"] <= 0.2)
+    assert convergence.grid_uncertainty([32, 48, 64, 96], [0.5] * 4)["uncertainty"] == 0.0
+    with pytest.raises(convergence.ParameterError, match="expected_order"):
+        convergence.grid_uncertainty([32, 48, 64, 96], [0.1, 0.2, 0.3, 0.4], expected_order=0)
+
+
+def test_uncertainty_is_stable_where_the_three_grid_estimate_is_not():
+    """G0's measured speeds at 128-512 cells per L (VALIDATION.md): a 0.3 % change of the
+    finest value moves the three-grid estimate by a factor of hundreds (its observed order
+    collapses), the least-squares uncertainty by less than two points."""
+    N = [128, 192, 256, 384, 512]
+    f = np.array([0.5024, 0.5414, 0.5579, 0.5759, 0.5869])
+    unc, est = [], []
+    for d in (-0.003, 0.0, 0.003):
+        g = f.copy()
+        g[-1] *= 1.0 + d
+        st = convergence.study(N, g, tolerance=0.05)
+        unc.append(st["uncertainty"])
+        est.append(st["error_estimate"])
+    assert max(est) / min(est) > 100
+    assert max(unc) - min(unc) < 0.02 and max(unc) / min(unc) < 1.5

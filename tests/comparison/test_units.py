@@ -67,7 +67,8 @@ def test_gait_rows_ratio_and_ranks():
                "kappa_error": 0.01} for g, u in (("G0", 0.1), ("G1", 0.3))}
     res = {g: {"U": u, "V": 0.0, "speed": u, "resolution": 64} for g, u in (("G0", 0.4),
                                                                             ("G1", 0.2))}
-    st = {g: {"extrapolated": math.nan, "rel_change": 0.01, "error_estimate": 0.02, "order": 2.0,
+    st = {g: {"extrapolated": math.nan, "rel_change": 0.01, "error_estimate": 0.02,
+              "uncertainty": math.nan, "order": 2.0, "criterion": "two finest changes",
               "converged": True}
           for g in gaits}
     rows = tables.gait_rows(gaits, alpha, red, res, st, "com")

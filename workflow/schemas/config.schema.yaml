@@ -333,7 +333,7 @@ properties:
           t_end: {type: number, exclusiveMinimum: 0, description: simulated time (s)}
           snapshot_time: {type: number, minimum: 0, description: vorticity snapshot time (s)}
           field_interval: {type: number, exclusiveMinimum: 0, description: s between field frames}
-          tolerance: {type: number, exclusiveMinimum: 0, description: "grid-convergence tolerance on the finest grid's relative error of U, max over the last two changes of change / (r^min(p,1) - 1) carried to the finest grid (comparison.convergence.finest_error)"}
+          tolerance: {type: number, exclusiveMinimum: 0, description: "grid-convergence tolerance on the finest grid's relative error of U: with < 4 grids the max over the last two changes of change / (r^min(p,1) - 1) carried to the finest grid (comparison.convergence.finest_error), with >= 4 grids the least-squares uncertainty (comparison.convergence.grid_uncertainty)"}
           overrides: {type: object, description: extra ib_solver overrides}
           box: {enum: [lab, frame], description: "lab: the eel2d cases (periodic 8L x 4L); frame: eel2d-frame (periodic 5L x 2L following the eel)"}
       resolved_3d:
