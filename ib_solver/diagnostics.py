@@ -34,7 +34,12 @@ exceeds 1e-2 (unsteady); the recirculation length
 zero crossing of ``u_x`` downstream of the rear stagnation point, linear
 interpolation), reported when the flow is steady.  For a swimmer
 ``U_over_Uw``: the mean swimming speed ``|mean V|`` over the last full period
-``[t_end - 1/f, t_end]`` divided by ``L f``.
+``[t_end - 1/f, t_end]`` divided by ``L f``; ``U_axial_over_Uw``: its component
+``-mean V_x`` along the initial swimming direction (the eel starts along +x and
+swims head first, toward -x), the comparison's ``U``.  The two differ when the
+eel drifts off its initial heading (in the frame box, which follows x only, by
+0.4 % for G2 at 256 cells per L).  Both are also given per period
+(``*_periods``).
 """
 
 from __future__ import annotations
@@ -152,12 +157,17 @@ def recirculation_length(x: np.ndarray, ux: np.ndarray, x_rear: float, D: float)
     return float((xz - x_rear) / D)
 
 
-def swimming_speed(t: np.ndarray, V: np.ndarray, period: float) -> float:
-    """Mean speed ``|mean V|`` (m/s) over the last full period ``[t_end - period, t_end]``."""
+def mean_velocity(t: np.ndarray, V: np.ndarray, period: float) -> np.ndarray:
+    """Mean velocity ``mean V`` (m/s, (dim,)) over the last full period ``[t_end - period,
+    t_end]``; NaN if the run is shorter than a period."""
     m = t >= t[-1] - period * (1.0 + 1e-9)
     if t[-1] - t[0] < period * (1 - 1e-9) or m.sum() < 2:
-        return float("nan")
+        return np.full(V.shape[1], np.nan)
     tt, VV = t[m], V[m]
     w = np.gradient(tt)
-    mean = (VV * w[:, None]).sum(axis=0) / w.sum()
-    return float(np.linalg.norm(mean))
+    return (VV * w[:, None]).sum(axis=0) / w.sum()
+
+
+def swimming_speed(t: np.ndarray, V: np.ndarray, period: float) -> float:
+    """Mean speed ``|mean V|`` (m/s) over the last full period ``[t_end - period, t_end]``."""
+    return float(np.linalg.norm(mean_velocity(t, V, period)))

@@ -32,10 +32,10 @@ from ib_solver.config import validate
 from ib_solver.diagnostics import (
     History,
     force_coefficients,
+    mean_velocity,
     oscillation_amplitude,
     recirculation_length,
     strouhal,
-    swimming_speed,
 )
 from ib_solver.grid import Grid
 from ib_solver.integrator import FollowingFrame, Fringe, IBIntegrator
@@ -344,10 +344,13 @@ class Simulation:
         if b.kind == "eel":
             f = float(cfg["body"]["tail_beat_frequency"])
             L = float(cfg["body"]["length"])
-            spd = swimming_speed(t, H["b0_V"], 1.0 / f)
-            s["U_over_Uw"] = spd / (L * f)
+            d = np.zeros(self.dim)
+            d[0] = -1.0                          # the eel starts along +x, head toward -x
+            Vm = mean_velocity(t, H["b0_V"], 1.0 / f)
+            s["U_over_Uw"] = float(np.linalg.norm(Vm)) / (L * f)
+            s["U_axial_over_Uw"] = float(Vm @ d) / (L * f)
             # per-period means: steady periodic swimming when they stop changing
-            per = []
+            per, per_axial = [], []
             k0 = math.ceil(t[0] * f - 1e-9)      # > 0 for a run started from another's state
             for k in range(k0, int(math.floor(t[-1] * f + 1e-9))):
                 mk = (t >= k / f) & (t <= (k + 1) / f)
@@ -355,7 +358,9 @@ class Simulation:
                     w = np.gradient(t[mk])
                     Vk = (H["b0_V"][mk] * w[:, None]).sum(0) / w.sum()
                     per.append(float(np.linalg.norm(Vk)) / (L * f))
+                    per_axial.append(float(Vk @ d) / (L * f))
             s["U_over_Uw_periods"] = per
+            s["U_axial_over_Uw_periods"] = per_axial
             if self.init_from is not None:
                 s["init_from"] = self.init_from
                 s["first_period"] = k0 + 1     # the period U_over_Uw_periods[0] is (1-based)
