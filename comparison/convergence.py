@@ -140,9 +140,9 @@ def first_order_fit(resolutions, values) -> dict:
     res, val = _fit_data("first_order_fit", resolutions, values)
     if res.size < 3:
         return dict.fromkeys(keys, float("nan"))
-    A = np.column_stack([np.ones_like(res), -1.0 / res])
-    (limit, C), *_ = np.linalg.lstsq(A, val, rcond=None)
-    return _fit_summary(keys, res, val, limit, A @ [limit, C], C=float(C))
+    _, limit, fitted = _power_law(res, val, np.ones_like(res), order=1.0)
+    C = (limit - fitted[0]) * res[0]          # fitted = limit - C / N
+    return _fit_summary(keys, res, val, limit, fitted, C=float(C))
 
 
 ORDER_RANGE = (0.05, 8.0)

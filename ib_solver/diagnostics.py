@@ -157,15 +157,19 @@ def recirculation_length(x: np.ndarray, ux: np.ndarray, x_rear: float, D: float)
     return float((xz - x_rear) / D)
 
 
+def time_mean(t: np.ndarray, V: np.ndarray) -> np.ndarray:
+    """Mean of samples ``V (n, dim)`` at times ``t (n,)``, weighted by ``np.gradient(t)``."""
+    w = np.gradient(t)
+    return (V * w[:, None]).sum(axis=0) / w.sum()
+
+
 def mean_velocity(t: np.ndarray, V: np.ndarray, period: float) -> np.ndarray:
     """Mean velocity ``mean V`` (m/s, (dim,)) over the last full period ``[t_end - period,
     t_end]``; NaN if the run is shorter than a period."""
     m = t >= t[-1] - period * (1.0 + 1e-9)
     if t[-1] - t[0] < period * (1 - 1e-9) or m.sum() < 2:
         return np.full(V.shape[1], np.nan)
-    tt, VV = t[m], V[m]
-    w = np.gradient(tt)
-    return (VV * w[:, None]).sum(axis=0) / w.sum()
+    return time_mean(t[m], V[m])
 
 
 def swimming_speed(t: np.ndarray, V: np.ndarray, period: float) -> float:

@@ -36,6 +36,7 @@ from ib_solver.diagnostics import (
     oscillation_amplitude,
     recirculation_length,
     strouhal,
+    time_mean,
 )
 from ib_solver.grid import Grid
 from ib_solver.integrator import FollowingFrame, Fringe, IBIntegrator
@@ -355,8 +356,7 @@ class Simulation:
             for k in range(k0, int(math.floor(t[-1] * f + 1e-9))):
                 mk = (t >= k / f) & (t <= (k + 1) / f)
                 if mk.sum() > 1:
-                    w = np.gradient(t[mk])
-                    Vk = (H["b0_V"][mk] * w[:, None]).sum(0) / w.sum()
+                    Vk = time_mean(t[mk], H["b0_V"][mk])
                     per.append(float(np.linalg.norm(Vk)) / (L * f))
                     per_axial.append(float(Vk @ d) / (L * f))
             s["U_over_Uw_periods"] = per
