@@ -148,6 +148,20 @@ def test_relative_speed_study_converges_when_the_error_is_common():
     assert tables.relative_studies(conv, 0.01)["G2"]["relative_converged"] is False
 
 
+def test_relative_study_of_four_grids_uses_the_least_squares_uncertainty():
+    """Speeds whose ratio to G0 is exactly 1.3 - 2/N: the uncertainty is 1.25 times the
+    finest ratio's true error (2/128 of 1.3 - 2/128)."""
+    N = (32, 48, 64, 128)
+    u0 = {n: 0.6 - 5.0 / n for n in N}
+    conv = _conv({"G0": u0, "G2": {n: u0[n] * (1.3 - 2.0 / n) for n in N}})
+    rel = tables.relative_studies(conv, 0.05)["G2"]
+    assert rel["relative_criterion"] == "least-squares uncertainty"
+    true_error = (2.0 / 128) / (1.3 - 2.0 / 128)
+    assert rel["relative_uncertainty"] == pytest.approx(1.25 * true_error, rel=1e-6)
+    assert rel["relative_converged"] is True
+    assert tables.relative_studies(conv, 0.01)["G2"]["relative_converged"] is False
+
+
 def test_claim_on_every_grid():
     conv = _conv({"G2": {32: 0.5, 64: 0.6}, "G1": {32: 0.4, 64: 0.65}})
     rows = [{"gait": g, "alpha_head": a, "alpha_com": a, "alpha_momentum_free": a,
