@@ -170,8 +170,3 @@ def mean_velocity(t: np.ndarray, V: np.ndarray, period: float) -> np.ndarray:
     if t[-1] - t[0] < period * (1 - 1e-9) or m.sum() < 2:
         return np.full(V.shape[1], np.nan)
     return time_mean(t[m], V[m])
-
-
-def swimming_speed(t: np.ndarray, V: np.ndarray, period: float) -> float:
-    """Mean speed ``|mean V|`` (m/s) over the last full period ``[t_end - period, t_end]``."""
-    return float(np.linalg.norm(mean_velocity(t, V, period)))

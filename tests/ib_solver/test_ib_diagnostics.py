@@ -5,10 +5,10 @@ import pytest
 
 from ib_solver.diagnostics import (
     force_coefficients,
+    mean_velocity,
     oscillation_amplitude,
     recirculation_length,
     strouhal,
-    swimming_speed,
 )
 from ib_solver.simulation import morison_fit
 
@@ -28,11 +28,15 @@ def test_recirculation_length_of_a_linear_profile():
     assert recirculation_length(x, np.abs(ux) + 0.1, x_rear=3.0, D=1.0) == 0.0
 
 
-def test_swimming_speed_over_the_last_period():
+def test_mean_velocity_over_the_last_period():
     t = np.linspace(0, 5, 5001)
     V = np.stack([-0.3 + 0.1 * np.sin(2 * np.pi * t), 0.2 * np.cos(2 * np.pi * t)], 1)
-    assert swimming_speed(t, V, 1.0) == pytest.approx(0.3, rel=1e-6)
-    assert np.isnan(swimming_speed(t[:500], V[:500], 1.0))
+    m = mean_velocity(t, V, 1.0)
+    assert m[0] == pytest.approx(-0.3, rel=1e-6)
+    # the end samples carry a whole step's weight (np.gradient), an O(dt) error: here
+    # 0.2 cos(0) dt = 2e-4 in the lateral mean, where the cosine peaks at both ends
+    assert abs(m[1]) < 0.2 * 1e-3 * 1.01
+    assert np.all(np.isnan(mean_velocity(t[:500], V[:500], 1.0)))
 
 
 def test_force_coefficients():
