@@ -24,8 +24,8 @@ import logging
 import math
 
 import numpy as np
-from scipy.integrate import trapezoid
 
+from ib_solver.diagnostics import interval_mean
 from kinematics.curvature_law import Gait
 
 from .config import Resolved3DSettings, ResolvedSettings
@@ -92,36 +92,27 @@ def velocity_series(series: dict, L: float, f: float) -> dict:
 
 
 def period_mean(t: np.ndarray, a: np.ndarray, period: float) -> float:
-    """Trapezoidal mean of samples ``a(t)`` over the last period.
+    """Mean of samples ``a(t)`` over the last period, by
+    :func:`ib_solver.diagnostics.interval_mean` (trapezoidal, the period's start
+    interpolated).
 
     A run shorter than one period (the smoke study) is averaged over its whole
     length (our choice); NaN with fewer than two samples.
     """
     t = np.asarray(t, float)
-    a = np.asarray(a, float)
     if t.size < 2:
         return float("nan")
     period = min(period, t[-1] - t[0])
-    t0 = t[-1] - period
-    m = t >= t0 - 1e-12
-    tt, aa = t[m], a[m]
-    if tt[0] > t0 + 1e-12:  # include the interpolated start of the period
-        j = np.searchsorted(t, t0)
-        w = (t0 - t[j - 1]) / (t[j] - t[j - 1])
-        tt = np.concatenate([[t0], tt])
-        aa = np.concatenate([[(1 - w) * a[j - 1] + w * a[j]], aa])
-    return float(trapezoid(aa, tt) / (tt[-1] - tt[0]))
+    return float(interval_mean(t, a, t[-1] - period, t[-1]))
 
 
 def per_period_means(t: np.ndarray, a: np.ndarray, period: float) -> list[float]:
-    """Trapezoidal means of ``a`` over each full period ``[k T, (k+1) T]``."""
+    """Means of ``a`` over each full period ``[k T, (k+1) T]`` inside the run (as
+    :func:`period_mean`)."""
     t = np.asarray(t, float)
-    out = []
-    for k in range(int(math.floor(t[-1] / period + 1e-9))):
-        m = (t >= k * period - 1e-12) & (t <= (k + 1) * period + 1e-12)
-        if m.sum() > 1:
-            out.append(float(trapezoid(a[m], t[m]) / (t[m][-1] - t[m][0])))
-    return out
+    k0 = math.ceil(t[0] / period - 1e-9)
+    return [float(interval_mean(t, a, k * period, (k + 1) * period))
+            for k in range(k0, int(math.floor(t[-1] / period + 1e-9)))]
 
 
 def estimate_resources(resolution: int, t_end: float, cfl: float = 0.3, dim: int = 2,

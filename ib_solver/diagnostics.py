@@ -157,16 +157,36 @@ def recirculation_length(x: np.ndarray, ux: np.ndarray, x_rear: float, D: float)
     return float((xz - x_rear) / D)
 
 
-def time_mean(t: np.ndarray, V: np.ndarray) -> np.ndarray:
-    """Mean of samples ``V (n, dim)`` at times ``t (n,)``, weighted by ``np.gradient(t)``."""
-    w = np.gradient(t)
-    return (V * w[:, None]).sum(axis=0) / w.sum()
+def interval_mean(t: np.ndarray, a: np.ndarray, t0: float, t1: float) -> np.ndarray | float:
+    """Mean of the samples ``a (n,)`` or ``a (n, dim)`` at sorted times ``t (n,)`` over
+    ``[t0, t1]``: the trapezoidal rule on the piecewise-linear interpolant, ends that fall
+    between samples interpolated, so a linear signal is averaged exactly.
+
+    Raises ``ValueError`` unless ``t[0] <= t0 < t1 <= t[-1]`` (to 1e-9 of the span).
+    """
+    t = np.asarray(t, dtype=float)
+    a = np.asarray(a, dtype=float)
+    tol = 1e-9 * max(abs(t1 - t0), 1.0)
+    if t.size < 2 or not (t0 < t1 and t0 >= t[0] - tol and t1 <= t[-1] + tol):
+        raise ValueError(f"interval [{t0}, {t1}] must lie inside the samples' span "
+                         f"[{t[0] if t.size else np.nan}, {t[-1] if t.size else np.nan}]")
+    t0, t1 = max(t0, t[0]), min(t1, t[-1])
+    inner = (t > t0) & (t < t1)
+    ends = np.array([t0, t1])
+    if a.ndim == 1:
+        a_end = np.interp(ends, t, a)
+    else:
+        a_end = np.stack([np.interp(ends, t, a[:, k]) for k in range(a.shape[1])], axis=1)
+    tt = np.concatenate([ends[:1], t[inner], ends[1:]])
+    aa = np.concatenate([a_end[:1], a[inner], a_end[1:]])
+    dt = np.diff(tt)
+    mid = 0.5 * (aa[1:] + aa[:-1])
+    return (mid * (dt if a.ndim == 1 else dt[:, None])).sum(axis=0) / (t1 - t0)
 
 
 def mean_velocity(t: np.ndarray, V: np.ndarray, period: float) -> np.ndarray:
     """Mean velocity ``mean V`` (m/s, (dim,)) over the last full period ``[t_end - period,
     t_end]``; NaN if the run is shorter than a period."""
-    m = t >= t[-1] - period * (1.0 + 1e-9)
-    if t[-1] - t[0] < period * (1 - 1e-9) or m.sum() < 2:
+    if t.size < 2 or t[-1] - t[0] < period * (1 - 1e-9):
         return np.full(V.shape[1], np.nan)
-    return time_mean(t[m], V[m])
+    return interval_mean(t, V, t[-1] - period, t[-1])

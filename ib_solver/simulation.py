@@ -32,11 +32,11 @@ from ib_solver.config import validate
 from ib_solver.diagnostics import (
     History,
     force_coefficients,
+    interval_mean,
     mean_velocity,
     oscillation_amplitude,
     recirculation_length,
     strouhal,
-    time_mean,
 )
 from ib_solver.grid import Grid
 from ib_solver.integrator import FollowingFrame, Fringe, IBIntegrator
@@ -354,18 +354,15 @@ class Simulation:
             per, per_axial = [], []
             k0 = math.ceil(t[0] * f - 1e-9)      # > 0 for a run started from another's state
             for k in range(k0, int(math.floor(t[-1] * f + 1e-9))):
-                mk = (t >= k / f) & (t <= (k + 1) / f)
-                if mk.sum() > 1:
-                    Vk = time_mean(t[mk], H["b0_V"][mk])
-                    per.append(float(np.linalg.norm(Vk)) / (L * f))
-                    per_axial.append(float(Vk @ d) / (L * f))
+                Vk = interval_mean(t, H["b0_V"], k / f, (k + 1) / f)
+                per.append(float(np.linalg.norm(Vk)) / (L * f))
+                per_axial.append(float(Vk @ d) / (L * f))
             s["U_over_Uw_periods"] = per
             s["U_axial_over_Uw_periods"] = per_axial
             if self.init_from is not None:
                 s["init_from"] = self.init_from
                 s["first_period"] = k0 + 1     # the period U_over_Uw_periods[0] is (1-based)
-            m = t >= t[-1] - 1.0 / f
-            s["V_mean_last_period"] = H["b0_V"][m].mean(axis=0)
+            s["V_mean_last_period"] = Vm
             s["angle_final"] = float(H["b0_angle"][-1])
             return s
         m = t >= float(cfg["analysis"]["t_avg"])

@@ -47,6 +47,10 @@ def test_period_mean_of_sampled_periodic_signals():
     t2 = np.linspace(0.0, 3.05, 62)
     assert resolved.period_mean(t2, t2, 1.0) == pytest.approx(2.55, rel=1e-12)
     assert resolved.per_period_means(t, 2 * t, 1.0) == pytest.approx([1.0, 3.0, 5.0])
+    # period ends between samples are interpolated; a run started mid-way (from another
+    # run's state) begins with its first whole period
+    t3 = np.linspace(0.55, 3.07, 37)
+    assert resolved.per_period_means(t3, t3, 1.0) == pytest.approx([1.5, 2.5], rel=1e-12)
     # shorter than a period: the whole run
     assert resolved.period_mean(t[:11], t[:11], 1.0) == pytest.approx(0.005)
 

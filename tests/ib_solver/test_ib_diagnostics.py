@@ -5,6 +5,7 @@ import pytest
 
 from ib_solver.diagnostics import (
     force_coefficients,
+    interval_mean,
     mean_velocity,
     oscillation_amplitude,
     recirculation_length,
@@ -32,11 +33,34 @@ def test_mean_velocity_over_the_last_period():
     t = np.linspace(0, 5, 5001)
     V = np.stack([-0.3 + 0.1 * np.sin(2 * np.pi * t), 0.2 * np.cos(2 * np.pi * t)], 1)
     m = mean_velocity(t, V, 1.0)
-    assert m[0] == pytest.approx(-0.3, rel=1e-6)
-    # the end samples carry a whole step's weight (np.gradient), an O(dt) error: here
-    # 0.2 cos(0) dt = 2e-4 in the lateral mean, where the cosine peaks at both ends
-    assert abs(m[1]) < 0.2 * 1e-3 * 1.01
+    # trapezoidal rule on a whole period of a sampled sinusoid: exact to round-off
+    assert m[0] == pytest.approx(-0.3, rel=1e-12)
+    assert abs(m[1]) < 1e-12
     assert np.all(np.isnan(mean_velocity(t[:500], V[:500], 1.0)))
+
+
+def test_interval_mean_is_exact_for_piecewise_linear_data_and_second_order():
+    rng = np.random.default_rng(1)
+    t = np.sort(np.concatenate([[0.0, 3.0], rng.uniform(0, 3, 40)]))
+    a = 2.0 - 0.5 * t
+    # interval ends between samples are interpolated: a linear signal's mean is exact
+    assert interval_mean(t, a, 0.37, 2.71) == pytest.approx(2.0 - 0.25 * (0.37 + 2.71),
+                                                              rel=1e-13)
+    two = interval_mean(t, np.stack([a, 3 * a], 1), 0.37, 2.71)
+    np.testing.assert_allclose(two, np.array([1.0, 3.0]) * (2.0 - 0.25 * (0.37 + 2.71)), rtol=1e-13)
+    # mean of exp over [0.3, 1.7] on non-uniform samples: error falls as dt^2
+    exact = (np.exp(1.7) - np.exp(0.3)) / 1.4
+    errs = []
+    for n in (50, 100, 200, 400):
+        u = np.linspace(0, 1, n + 1)
+        tt = 2.0 * (u + 0.2 * u * (1 - u))     # smooth stretching, t in [0, 2]
+        errs.append(abs(interval_mean(tt, np.exp(tt), 0.3, 1.7) - exact))
+    order = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    assert np.all(np.abs(order - 2.0) < 0.15), order
+    with pytest.raises(ValueError, match="interval"):
+        interval_mean(t, a, -0.1, 1.0)
+    with pytest.raises(ValueError, match="interval"):
+        interval_mean(t, a, 1.0, 1.0)
 
 
 def test_force_coefficients():

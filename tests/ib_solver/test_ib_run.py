@@ -174,17 +174,16 @@ def test_cli_json_summary_swimmer_and_refusal(tmp_path):
     assert p.returncode == 0, p.stderr
     s = json.loads(p.stdout)
     assert np.isfinite(s["U_over_Uw"]) and s["U_over_Uw"] > 0
-    # the axial speed -mean V_x (the comparison's U), here from the diagnostics series by
-    # the trapezoidal rule; the two quadratures of samples <= 0.01 apart differ by a small
-    # fraction of the velocity's oscillation
+    # the axial speed -mean V_x is the comparison's U: the same quadrature of the
+    # diagnostics series written to disk
     from comparison.resolved import period_mean
     from ib_solver.io import read_diagnostics
     series, _ = read_diagnostics(tmp_path / "run" / "diagnostics.h5")
     t, V = series["t"], series["b0_V"]
     axial = period_mean(t, -V[:, 0], 1.0)   # f = 1, L = 1
-    swing = np.ptp(V[t >= t[-1] - 1.0, 0])
-    assert abs(s["U_axial_over_Uw"] - axial) < 0.01 * swing
-    assert abs(s["U_axial_over_Uw"] - axial) < 0.1 * abs(axial)
+    assert s["U_axial_over_Uw"] == pytest.approx(axial, rel=1e-12)
+    lateral = period_mean(t, V[:, 1], 1.0)
+    np.testing.assert_allclose(s["V_mean_last_period"], [-axial, lateral], rtol=1e-12)
     assert 0 < s["U_axial_over_Uw"] <= s["U_over_Uw"]
     assert len(s["U_axial_over_Uw_periods"]) == len(s["U_over_Uw_periods"]) == 1
     bad = _cli("run", "--config", str(cfg), "--set", "fluid.mu=-0.1", "--json")
