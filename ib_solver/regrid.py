@@ -21,8 +21,12 @@ the body's kinematics.  The diagnostics history starts again at ``t0``, so the
 run's per-period speeds are those of the new grid only.
 
 Only fully periodic domains are supported, and the two configurations must be
-the same apart from the resolution, the output and run-control settings
-(:data:`FREE_KEYS`).  How long the state takes to forget the coarse grid is
+the same apart from the resolution, the output and run-control settings and the
+discretisation's time step (``fluid.cfl``, ``time.dt_max``) and advection scheme
+(:data:`FREE_KEYS`), so a state can be continued with another time step or scheme
+to measure those errors at a fixed grid.  After a change of scheme the first
+step's Adams-Bashforth extrapolation uses the source scheme's ``N^n`` (a one-step
+inconsistency, like the interpolated ``N^n`` of a change of grid).  How long the state takes to forget the coarse grid is
 measured, not assumed: see ``VALIDATION.md``.
 """
 
@@ -36,7 +40,8 @@ from ib_solver import io
 from kinematics.validation import ParameterError
 
 # configuration keys that may differ between the source run and the new one
-FREE_KEYS = ("resolution", "output", "fluid.workers", "time.dt_max", "time.cfl_hard")
+FREE_KEYS = ("resolution", "output", "fluid.workers", "fluid.cfl", "fluid.advection",
+             "time.dt_max", "time.cfl_hard")
 
 
 def _drop(cfg: dict, dotted: str) -> None:
