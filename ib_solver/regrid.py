@@ -26,8 +26,9 @@ discretisation's time step (``fluid.cfl``, ``time.dt_max``) and advection scheme
 (:data:`FREE_KEYS`), so a state can be continued with another time step or scheme
 to measure those errors at a fixed grid.  After a change of scheme the first
 step's Adams-Bashforth extrapolation uses the source scheme's ``N^n`` (a one-step
-inconsistency, like the interpolated ``N^n`` of a change of grid).  How long the state takes to forget the coarse grid is
-measured, not assumed: see ``VALIDATION.md``.
+inconsistency, like the interpolated ``N^n`` of a change of grid).  How long the
+state takes to forget the coarse grid is measured, not assumed: see
+``VALIDATION.md``.
 """
 
 from __future__ import annotations
