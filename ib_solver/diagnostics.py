@@ -47,6 +47,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy.integrate import trapezoid
 
 
 class History:
@@ -171,17 +172,16 @@ def interval_mean(t: np.ndarray, a: np.ndarray, t0: float, t1: float) -> np.ndar
         raise ValueError(f"interval [{t0}, {t1}] must lie inside the samples' span "
                          f"[{t[0] if t.size else np.nan}, {t[-1] if t.size else np.nan}]")
     t0, t1 = max(t0, t[0]), min(t1, t[-1])
-    inner = (t > t0) & (t < t1)
+    a2 = a.reshape(t.size, -1)
     ends = np.array([t0, t1])
-    if a.ndim == 1:
-        a_end = np.interp(ends, t, a)
-    else:
-        a_end = np.stack([np.interp(ends, t, a[:, k]) for k in range(a.shape[1])], axis=1)
+    j = np.clip(np.searchsorted(t, ends, side="right") - 1, 0, t.size - 2)
+    w = ((ends - t[j]) / (t[j + 1] - t[j]))[:, None]
+    a_end = (1.0 - w) * a2[j] + w * a2[j + 1]            # linear interpolation at t0, t1
+    inner = (t > t0) & (t < t1)
     tt = np.concatenate([ends[:1], t[inner], ends[1:]])
-    aa = np.concatenate([a_end[:1], a[inner], a_end[1:]])
-    dt = np.diff(tt)
-    mid = 0.5 * (aa[1:] + aa[:-1])
-    return (mid * (dt if a.ndim == 1 else dt[:, None])).sum(axis=0) / (t1 - t0)
+    aa = np.concatenate([a_end[:1], a2[inner], a_end[1:]])
+    mean = trapezoid(aa, tt, axis=0) / (t1 - t0)
+    return mean.reshape(a.shape[1:]) if a.ndim > 1 else float(mean[0])
 
 
 def mean_velocity(t: np.ndarray, V: np.ndarray, period: float) -> np.ndarray:
