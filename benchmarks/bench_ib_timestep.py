@@ -9,9 +9,10 @@ Runs the shipped case ``CASE`` (see ``python -m ib_solver cases``) once for each
 numbers (Morison coefficients, drag, swimming speed, ...), the mean step each
 run took (the CFL step where it is shorter than ``dt_max``), and between
 successive runs the change of each number and of the final velocity field (rms
-and max over the faces, lab frame), with the observed order
-``log(d_{k-1} / d_k) / log(dt_{k-1} / dt_k)``.  List the steps from the largest
-down; a step above the CFL step gives the same run as the default.  With
+and max over the faces, lab frame), with the observed order: the ``p`` of an
+error ``C dt^p`` that fits two successive changes (:func:`observed_order`).
+List the steps from the largest down; a step above the CFL step gives the same
+run as the default.  With
 ``--json`` it prints one JSON object ``{"case", "rows", "differences"}``.
 
 This measures what a step at a fixed grid does to the results, which a grid
@@ -30,6 +31,7 @@ import math
 import time
 
 import numpy as np
+from scipy.optimize import brentq
 
 from ib_solver.cases import CASES, get_case
 from ib_solver.config import DEFAULTS, apply_set, merge
@@ -40,10 +42,26 @@ from kinematics.validation import ParameterError
 KEYS = ("slip_rms", "Cd", "Cl_amplitude", "St", "Cd_morison", "Ci_morison", "U_over_Uw", "Cl_mean")
 
 
-def _order(d_prev: float, d: float, dt_prev: float, dt: float) -> float | None:
-    if not (d_prev > 0 and d > 0 and dt_prev > dt):
+def observed_order(d_prev: float, d: float, a: float, b: float, c: float) -> float | None:
+    """Order ``p`` for which an error ``C dt^p`` changes by ``d_prev`` from step ``a`` to ``b`` and
+    by ``d`` from ``b`` to ``c`` (``a > b > c``), or None when no ``p`` in [-10, 20] fits.
+
+    ``(a^p - b^p) / (b^p - c^p) = d_prev / d``; for equal ratios ``a/b = b/c = r`` this is
+    ``p = log(d_prev / d) / log r``.
+    """
+    if not (d_prev > 0 and d > 0 and a > b > c > 0):
         return None
-    return math.log(d_prev / d) / math.log(dt_prev / dt)
+    r1, r2, target = a / b, b / c, math.log(d_prev / d)
+
+    def g(p):
+        if abs(p) < 1e-12:
+            return math.log(math.log(r1) / math.log(r2)) - target
+        return p * math.log(r2) + math.log((r1**p - 1.0) / (r2**p - 1.0)) - target
+
+    lo, hi = -10.0, 20.0
+    if g(lo) * g(hi) > 0:
+        return None
+    return float(brentq(g, lo, hi, xtol=1e-12))
 
 
 def run_measuring_slip(sim: Simulation) -> float:
@@ -81,10 +99,9 @@ def differences(rows: list[dict], fields: list[list[np.ndarray]]) -> list[dict]:
                                    / sum(x.size for x in fa)))
         d["u_max"] = float(max(np.abs(x - y).max() for x, y in zip(fa, fb, strict=True)))
         if out:
-            # change k-1 is over (dt_{k-2}, dt_{k-1}), change k over (dt_{k-1}, dt_k): for an
-            # error C dt^p and a constant step ratio r, their ratio is r^p
+            # change k-1 is over (dt_{k-2}, dt_{k-1}), change k over (dt_{k-1}, dt_k)
             p = out[-1]
-            d["order"] = {q: _order(p[q], d[q], p["from_dt"], p["to_dt"])
+            d["order"] = {q: observed_order(p[q], d[q], p["from_dt"], p["to_dt"], d["to_dt"])
                           for q in d if q not in ("from_dt", "to_dt") and q in p}
         out.append(d)
     return out

@@ -34,6 +34,22 @@ def test_observed_order_of_a_power_law(p):
         assert d["order"]["u_rms"] == pytest.approx(p, abs=1e-9)
 
 
+@pytest.mark.parametrize("p", [-0.5, 0.3, 1.0, 2.5])
+def test_observed_order_with_unequal_step_ratios(p):
+    """The default step is rarely a power of two of the capped ones: the order still comes back."""
+    dts = [0.0123, 0.0095, 0.00475, 0.0011]
+    rows = [{"dt_mean": dt, "Cd": 2.0 - 0.8 * dt**p} for dt in dts]
+    f = [np.zeros((2, 2))]
+    diffs = bench.differences(rows, [f] * len(dts))
+    for d in diffs[1:]:
+        assert d["order"]["Cd"] == pytest.approx(p, abs=1e-8)
+
+
+def test_no_order_when_none_fits():
+    assert bench.observed_order(1.0, 0.0, 0.04, 0.02, 0.01) is None
+    assert bench.observed_order(1.0, 1.0, 0.04, 0.04, 0.01) is None
+
+
 def test_numbers_zero_by_symmetry_are_skipped():
     rows = [{"dt_mean": 0.02, "Cl_mean": 1e-16}, {"dt_mean": 0.01, "Cl_mean": -3e-16}]
     f = [np.zeros((2, 2))]
