@@ -28,6 +28,17 @@ IBAMR's ``ConstraintIBMethod`` (Bhalla, Bale, Griffith & Patankar 2013, JCP
    the body keeps its prescribed shape exactly and its points move with the
    velocity given to the fluid.
 
+The step is part of the discretisation, not only a truncation error (measured,
+``VALIDATION.md``, "The time step at a fixed grid"): step 5 imposes ``U_b`` in
+one explicit correction, and ``J S`` is not the identity, so part of ``dU``
+stays unimposed (``(I - J S) dU``) and is corrected again in the next step,
+together with what the next fluid solve's projection removes from ``S dU``.
+The constraint is thus relaxed toward ``U_b`` by a fixed number of corrections
+per step, i.e. at a rate that grows as ``1/dt``; at a fixed grid a smaller step
+leaves less slip at the body (rms ``|J u^{n+1} - U_b|`` falls about as
+``dt^0.6`` for the oscillating cylinder) and changes the forces without a
+definite order.  IBAMR's ``ConstraintIBMethod`` has the same single correction.
+
 Hydrodynamic force and torque on a body (our sign convention: force exerted
 by the fluid on the body).  The constraint force density applied to the
 fluid-body continuum is ``f_c = rho dU / dt`` per unit volume; the body's
