@@ -18,7 +18,9 @@ import json
 import numpy as np
 
 from ib_solver import io
+from ib_solver.config import recorded
 from ib_solver.diagnostics import History
+from kinematics.validation import ParameterError
 
 
 def to_tree(sim) -> dict:
@@ -65,7 +67,12 @@ def restore(sim, path) -> int:
     ValueError if the checkpoint was written with a different configuration.
     """
     tree = io.read_checkpoint(path)
-    if tree["config_json"] != json.dumps(sim.config_for_record(), sort_keys=True):
+    try:
+        stored = recorded(tree["config_json"])
+    except ParameterError as e:
+        raise ValueError(f"checkpoint {path} was written by a different configuration "
+                         f"({e})") from e
+    if stored != sim.config_for_record():
         raise ValueError(f"checkpoint {path} was written by a different configuration")
     sim.ib.load_state_dict(flat_integrator_state(tree))
     sim.init_from = json.loads(tree.get("init_json", "null"))

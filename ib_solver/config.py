@@ -22,7 +22,11 @@ Units are SI throughout.
     that breaks the mirror symmetry so that vortex shedding starts early), ``workers``
     (threads for the FFT transforms, 1-64; set 1 when runs share the cores).
 ``ib``
-    ``kernel`` (``IB_4``, ``IB_3``), ``projection`` (bool: the optional projection).
+    ``kernel`` (``IB_4``, ``IB_3``), ``projection`` (bool: the optional projection),
+    ``deformation_velocity_time`` (``midpoint``: the eel's deformation velocity imposed on
+    ``u^{n+1}`` is taken at ``t^{n+1/2}``, where its points are placed, the default; ``end``: at
+    ``t^{n+1}``, as IBAMR's ``ConstraintIBMethod``, with the same half-step points; see
+    :class:`ib_solver.integrator.IBIntegrator`).
 ``fringe``
     ``enabled``, ``x0``, ``x1`` (m), ``sigma_max`` (1/s).
 ``frame``
@@ -52,6 +56,7 @@ Units are SI throughout.
 from __future__ import annotations
 
 import copy
+import json
 from typing import Any
 
 from ib_solver.kernels import KERNEL_WIDTH
@@ -67,6 +72,10 @@ from kinematics.validation import (
     require_range,
 )
 
+DEFORMATION_VELOCITY_TIMES = ("midpoint", "end")
+# run-control keys: not part of the configuration a checkpoint records (a run may change them)
+RUN_CONTROL_KEYS = (("time", "t_end"), ("output", "final_state"))
+
 BODY_TYPES = ("cylinder", "sphere", "oscillating_cylinder", "free_cylinder", "eel", "none")
 
 DEFAULTS: dict[str, Any] = {
@@ -77,7 +86,7 @@ DEFAULTS: dict[str, Any] = {
     "resolution": 8.0,
     "fluid": {"rho": 1.0, "mu": 0.025, "advection": "koren", "cfl": 0.3, "U_inf": [1.0, 0.0],
               "perturbation": 0.0, "workers": 2},
-    "ib": {"kernel": "IB_4", "projection": False},
+    "ib": {"kernel": "IB_4", "projection": False, "deformation_velocity_time": "midpoint"},
     "fringe": {"enabled": True, "x0": 20.0, "x1": 24.0, "sigma_max": 5.0},
     "frame": {"enabled": False, "tau": 1.0},
     "body": {"type": "cylinder", "centre": [6.0, 6.0], "diameter": 1.0, "amplitude": 0.0,
@@ -103,6 +112,25 @@ def merge(base: dict, over: dict, where: str = "") -> dict:
         else:
             out[k] = copy.deepcopy(v)
     return out
+
+
+def record(cfg: dict) -> dict:
+    """The configuration as checkpoints and diagnostics record it: a JSON-clean copy of the
+    validated ``cfg`` without the run-control keys (:data:`RUN_CONTROL_KEYS`)."""
+    c = json.loads(json.dumps({k: v for k, v in cfg.items() if k != "_n"}))
+    for section, key in RUN_CONTROL_KEYS:
+        c[section].pop(key, None)
+    return c
+
+
+def recorded(config_json: str) -> dict:
+    """A recorded configuration (``config_json`` of a checkpoint) brought to the current keys.
+
+    Keys added to :data:`DEFAULTS` after the checkpoint was written take their defaults, which
+    reproduce the behaviour of the code that wrote it, so such a checkpoint still resumes.  Raises
+    :class:`ParameterError` for keys this version does not know.
+    """
+    return record(merge(DEFAULTS, json.loads(config_json)))
 
 
 def apply_set(cfg: dict, assignment: str) -> dict:
@@ -167,6 +195,8 @@ def validate(cfg: dict) -> dict:
     require_choice("ib.kernel", ib["kernel"], KERNEL_WIDTH)
     if not isinstance(ib["projection"], bool):
         raise ParameterError(f"ib.projection must be true or false, got {ib['projection']!r}")
+    require_choice("ib.deformation_velocity_time", ib["deformation_velocity_time"],
+                   DEFORMATION_VELOCITY_TIMES)
     w = KERNEL_WIDTH[ib["kernel"]]
     for a in range(dim):
         if n[a] < 2 * w:

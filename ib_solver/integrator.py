@@ -96,7 +96,7 @@ from ib_solver.lagrangian import (
 )
 from ib_solver.operators import max_abs, where_max_abs
 from ib_solver.transfer import Transfer
-from kinematics.validation import ParameterError
+from kinematics.validation import ParameterError, require_choice
 
 
 class SimulationBlowUp(RuntimeError):
@@ -181,11 +181,20 @@ class IBIntegrator:
     fringe : optional :class:`Fringe`.
     frame : optional :class:`FollowingFrame` (body 0 must be free to translate along x).
     cfl_hard : hard CFL limit; above it (or on a NaN) the step raises :class:`SimulationBlowUp`.
+    deformation_velocity_time : ``"midpoint"`` (default): the deformation velocity imposed in
+        step 4 is ``R q_t(t^{n+1/2})``, at the time of the points ``X^{n+1/2}``; ``"end"``:
+        ``R q_t(t^{n+1})`` at the same points, the time level of ``u^{n+1}``, as IBAMR's
+        ``ConstraintIBMethod::calculateKinematicsVelocity`` (which evaluates the kinematics at
+        the new time).  The two differ by O(dt); measured in ``VALIDATION.md``.  The position
+        update (step 7) is the same for both.
     """
 
     def __init__(self, fluid, grid, bodies: list[Body], rho: float, kernel: str = "IB_4",
                  projection: bool = False, fringe: Fringe | None = None, cfl_hard: float = 1.0,
-                 frame: FollowingFrame | None = None):
+                 frame: FollowingFrame | None = None,
+                 deformation_velocity_time: str = "midpoint"):
+        self.deformation_velocity_time = require_choice(
+            "deformation_velocity_time", deformation_velocity_time, ("midpoint", "end"))
         self.fluid = fluid
         self.grid = grid
         self.bodies = list(bodies)
@@ -359,10 +368,13 @@ class IBIntegrator:
         t_half = self.t + 0.5 * dt
         t_new = self.t + dt
         mids = []
+        at_end = self.deformation_velocity_time == "end"
         for b, st in zip(self.bodies, self.states, strict=True):
             spin = self.deformation_spin(b, st.R, self.t)
             c, ang, R = self._placement(b, st, t_half, st.V, st.omega - spin, 0.5 * dt)
             q, q_t = b.shape(t_half)
+            if at_end:
+                q_t = b.shape(t_new)[1]
             mids.append((c + q @ R.T, q_t @ R.T, R))
         force = self.external_force(self.u)
         if self._lazy_p:  # the periodic solve does not read p

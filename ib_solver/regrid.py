@@ -22,9 +22,9 @@ run's per-period speeds are those of the new grid only.
 
 Only fully periodic domains are supported, and the two configurations must be
 the same apart from the resolution, the output and run-control settings and the
-discretisation's time step (``fluid.cfl``, ``time.dt_max``) and advection scheme
-(:data:`FREE_KEYS`), so a state can be continued with another time step or scheme
-to measure those errors at a fixed grid.  After a change of scheme the first
+discretisation's time step (``fluid.cfl``, ``time.dt_max``), advection scheme and time
+level of the deformation velocity (:data:`FREE_KEYS`), so a state can be continued with
+another step or scheme to measure those errors at a fixed grid.  After a change of scheme the first
 step's Adams-Bashforth extrapolation uses the source scheme's ``N^n`` (a one-step
 inconsistency, like the interpolated ``N^n`` of a change of grid).  How long the
 state takes to forget the coarse grid is measured, not assumed: see
@@ -42,7 +42,7 @@ from kinematics.validation import ParameterError
 
 # configuration keys that may differ between the source run and the new one
 FREE_KEYS = ("resolution", "output", "fluid.workers", "fluid.cfl", "fluid.advection",
-             "time.dt_max", "time.cfl_hard")
+             "ib.deformation_velocity_time", "time.dt_max", "time.cfl_hard")
 
 
 def _drop(cfg: dict, dotted: str) -> None:
@@ -93,7 +93,7 @@ def load_into(sim, path) -> dict:
     in more than :data:`FREE_KEYS`, or the source is not before ``time.t_end``.
     """
     from ib_solver.checkpoint import flat_integrator_state
-    from ib_solver.config import DEFAULTS, merge, validate
+    from ib_solver.config import DEFAULTS, merge, recorded, validate
     from ib_solver.simulation import build_grid
 
     grid = sim.grid
@@ -101,7 +101,11 @@ def load_into(sim, path) -> dict:
         raise ParameterError(f"init_from needs a periodic domain (domain.bc all 'periodic'), "
                              f"got {list(grid.bc)!r}")
     tree = io.read_checkpoint(path)
-    a, b = json.loads(tree["config_json"]), sim.config_for_record()
+    try:
+        a = recorded(tree["config_json"])
+    except ParameterError as e:
+        raise ParameterError(f"init_from {path}: the source run's configuration has {e}") from e
+    b = sim.config_for_record()
     for k in FREE_KEYS:
         _drop(a, k)
         _drop(b, k)

@@ -28,7 +28,7 @@ import numpy as np
 from ib_solver import checkpoint, io
 from ib_solver.bodies import EelBody, OscillatingCylinder, check_inside, cylinder, free_cylinder
 from ib_solver.bodies import sphere as make_sphere
-from ib_solver.config import validate
+from ib_solver.config import record, validate
 from ib_solver.diagnostics import (
     History,
     force_coefficients,
@@ -110,7 +110,8 @@ class Simulation:
                  if fm["enabled"] else None)
         self.ib = IBIntegrator(self.fluid, self.grid, self.bodies, fl["rho"],
                                kernel=cfg["ib"]["kernel"], projection=cfg["ib"]["projection"],
-                               fringe=fringe, cfl_hard=cfg["time"]["cfl_hard"], frame=frame)
+                               fringe=fringe, cfl_hard=cfg["time"]["cfl_hard"], frame=frame,
+                               deformation_velocity_time=cfg["ib"]["deformation_velocity_time"])
         U = fl["U_inf"]
         u0 = [np.full(self.grid.face_shape(d), float(U[d])) for d in range(self.dim)]
         A = float(fl["perturbation"])
@@ -167,12 +168,8 @@ class Simulation:
 
     def config_for_record(self) -> dict:
         """The validated configuration minus run-control keys (``time.t_end``,
-        ``output.final_state``), compared on restart."""
-        c = {k: v for k, v in self.cfg.items() if k != "_n"}
-        c = json.loads(json.dumps(c))
-        c["time"].pop("t_end", None)
-        c["output"].pop("final_state", None)    # may change on a restart
-        return c
+        ``output.final_state``), compared on restart (:func:`ib_solver.config.record`)."""
+        return record(self.cfg)
 
     # ------------------------------------------------------------------ stepping
     def choose_dt(self) -> float:

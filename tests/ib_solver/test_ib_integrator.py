@@ -242,3 +242,32 @@ def test_stable_dt_reuses_the_checks_speeds_only_for_the_velocity_they_belong_to
     assert ib.stable_dt() < 0.5 * sim.fluid.stable_dt([c / 3.0 for c in ib.u])
     with pytest.raises(ParameterError, match="speeds must have 2 entries"):
         sim.fluid.stable_dt(ib.u, speeds=(1.0,))
+
+
+@pytest.mark.parametrize("when", ["midpoint", "end"])
+def test_deformation_velocity_time_level(when):
+    """The deformation velocity imposed at the half-step points is q_t at t^{n+1/2} ("midpoint",
+    the default) or at t^{n+1} ("end", IBAMR's new-time kinematics), rotated by the half-step
+    frame and made momentum-free; the two differ."""
+    sim = Simulation(_eel_cfg(time={"t_end": 0.6}, ib={"deformation_velocity_time": when}))
+    sim.run(progress=False, max_steps=20)
+    ib, b = sim.ib, sim.bodies[0]
+    st = ib.states[0]
+    dt = sim.choose_dt()
+    t_half, t_new = ib.t + 0.5 * dt, ib.t + dt
+    spin = ib.deformation_spin(b, st.R, ib.t)
+    _, _, R_half = ib._placement(b, st, t_half, st.V, st.omega - spin, 0.5 * dt)
+    ib.step(dt)
+    X, res = ib.last_constraint[0]
+    zero = np.zeros_like(X)
+    expect = {k: solve_constraint(X, b.dV, zero, b.shape(tk)[1] @ R_half.T).U_def
+              for k, tk in (("midpoint", t_half), ("end", t_new))}
+    scale = np.abs(expect[when]).max()
+    assert np.abs(res.U_def - expect[when]).max() < 1e-12 * scale
+    other = "end" if when == "midpoint" else "midpoint"
+    assert np.abs(res.U_def - expect[other]).max() > 1e-4 * scale
+
+
+def test_deformation_velocity_time_is_checked():
+    with pytest.raises(ParameterError, match="ib.deformation_velocity_time"):
+        Simulation(_eel_cfg(ib={"deformation_velocity_time": "start"}))

@@ -70,6 +70,33 @@ def test_restart_refuses_a_checkpoint_of_another_configuration(tmp_path):
     assert 0 < longer.ib.step_index < 27
 
 
+def test_restart_resumes_a_checkpoint_from_before_a_key_was_added(tmp_path):
+    """A checkpoint whose recorded configuration lacks a key added since (here
+    ``ib.deformation_velocity_time``) was written by code that behaved as the key's default: it
+    resumes a run at the default and is refused by a run at another value."""
+    from ib_solver import io
+
+    killed = Simulation(_eel_cfg(), outdir=tmp_path / "cut")
+    assert killed.run(progress=False, max_steps=27) is None
+    ck = tmp_path / "cut" / "checkpoint.h5"
+    tree = io.read_checkpoint(ck)
+    old = json.loads(tree["config_json"])
+    del old["ib"]["deformation_velocity_time"]
+    tree["config_json"] = json.dumps(old, sort_keys=True)
+    io.write_checkpoint(ck, tree)
+    with pytest.raises(ValueError, match="different configuration"):
+        Simulation(_eel_cfg(ib={"deformation_velocity_time": "end"}), outdir=tmp_path / "cut",
+                   restart=True)
+    resumed = Simulation(_eel_cfg(), outdir=tmp_path / "cut", restart=True)
+    assert 0 < resumed.ib.step_index < 27
+    # a key this version does not know is refused, naming it
+    old["ib"]["no_such_key"] = 1
+    tree["config_json"] = json.dumps(old, sort_keys=True)
+    io.write_checkpoint(ck, tree)
+    with pytest.raises(ValueError, match="no_such_key"):
+        Simulation(_eel_cfg(), outdir=tmp_path / "cut", restart=True)
+
+
 def _read_image(path):
     import vtk
     from vtk.util.numpy_support import vtk_to_numpy

@@ -131,7 +131,8 @@ def test_init_from_refuses_another_configuration_naming_it(cut_run, over, key):
 def test_init_from_may_change_the_time_step_and_the_advection_scheme(cut_run, tmp_path):
     """Numerical settings may differ from the source run's (a time-step or scheme study
     at a fixed grid); the state is continued and the step is the smaller one."""
-    cfg = _eel_cfg(fluid={"advection": "upwind3", "cfl": 0.1})
+    cfg = _eel_cfg(fluid={"advection": "upwind3", "cfl": 0.1},
+                   ib={"deformation_velocity_time": "end"})
     sim = Simulation(cfg, outdir=tmp_path / "dt", init_from=cut_run)
     assert sim.init_from["resolution"] == 24.0
     dt_src = Simulation(_eel_cfg(), init_from=cut_run).choose_dt()

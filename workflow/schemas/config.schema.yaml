@@ -258,6 +258,7 @@ properties:
             properties:
               kernel: {enum: [IB_4, IB_3]}
               projection: {type: boolean}
+              deformation_velocity_time: {enum: [midpoint, end]}
           fringe:
             type: object
             additionalProperties: false
