@@ -85,6 +85,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ib_solver.bodies import Body
+from ib_solver.config import DEFORMATION_VELOCITY_TIMES
 from ib_solver.constraint import solve_constraint
 from ib_solver.lagrangian import (
     angular_velocity,
@@ -185,8 +186,8 @@ class IBIntegrator:
         step 4 is ``R q_t(t^{n+1/2})``, at the time of the points ``X^{n+1/2}``; ``"end"``:
         ``R q_t(t^{n+1})`` at the same points, the time level of ``u^{n+1}``, as IBAMR's
         ``ConstraintIBMethod::calculateKinematicsVelocity`` (which evaluates the kinematics at
-        the new time).  The two differ by O(dt); measured in ``VALIDATION.md``.  The position
-        update (step 7) is the same for both.
+        the new time).  The two differ by O(dt): by at most 0.1 % in G2's speed at 64 cells
+        per L (``VALIDATION.md``).  The position update (step 7) is the same for both.
     """
 
     def __init__(self, fluid, grid, bodies: list[Body], rho: float, kernel: str = "IB_4",
@@ -194,7 +195,7 @@ class IBIntegrator:
                  frame: FollowingFrame | None = None,
                  deformation_velocity_time: str = "midpoint"):
         self.deformation_velocity_time = require_choice(
-            "deformation_velocity_time", deformation_velocity_time, ("midpoint", "end"))
+            "deformation_velocity_time", deformation_velocity_time, DEFORMATION_VELOCITY_TIMES)
         self.fluid = fluid
         self.grid = grid
         self.bodies = list(bodies)

@@ -24,11 +24,10 @@ Only fully periodic domains are supported, and the two configurations must be
 the same apart from the resolution, the output and run-control settings and the
 discretisation's time step (``fluid.cfl``, ``time.dt_max``), advection scheme and time
 level of the deformation velocity (:data:`FREE_KEYS`), so a state can be continued with
-another step or scheme to measure those errors at a fixed grid.  After a change of scheme the first
-step's Adams-Bashforth extrapolation uses the source scheme's ``N^n`` (a one-step
-inconsistency, like the interpolated ``N^n`` of a change of grid).  How long the
-state takes to forget the coarse grid is measured, not assumed: see
-``VALIDATION.md``.
+another step or scheme to measure those errors at a fixed grid.  After a change of
+scheme the first step's Adams-Bashforth extrapolation uses the source scheme's ``N^n``
+(a one-step inconsistency, like the interpolated ``N^n`` of a change of grid).  How long
+the state takes to forget the coarse grid is measured, not assumed: see ``VALIDATION.md``.
 """
 
 from __future__ import annotations
