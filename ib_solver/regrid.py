@@ -32,7 +32,7 @@ the state takes to forget the coarse grid is measured, not assumed: see ``VALIDA
 
 from __future__ import annotations
 
-import json
+import copy
 
 import numpy as np
 
@@ -101,10 +101,10 @@ def load_into(sim, path) -> dict:
                              f"got {list(grid.bc)!r}")
     tree = io.read_checkpoint(path)
     try:
-        a = recorded(tree["config_json"])
+        stored = recorded(tree["config_json"])
     except ParameterError as e:
         raise ParameterError(f"init_from {path}: the source run's configuration has {e}") from e
-    b = sim.config_for_record()
+    a, b = copy.deepcopy(stored), sim.config_for_record()
     for k in FREE_KEYS:
         _drop(a, k)
         _drop(b, k)
@@ -112,7 +112,7 @@ def load_into(sim, path) -> dict:
     if diff:
         raise ParameterError(f"init_from {path}: the source run's configuration differs in "
                              f"{', '.join(diff)} (only {', '.join(FREE_KEYS)} may differ)")
-    src_cfg = merge(DEFAULTS, json.loads(tree["config_json"]))
+    src_cfg = merge(DEFAULTS, stored)      # the run-control keys back, at their defaults
     src_cfg["time"]["t_end"] = float(sim.cfg["time"]["t_end"])
     src = build_grid(validate(src_cfg))
     flat = flat_integrator_state(tree)
