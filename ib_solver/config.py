@@ -48,7 +48,10 @@ Units are SI throughout.
 ``output``
     ``field_interval``, ``points_interval``, ``checkpoint_interval`` (s; 0 = none),
     ``field_diag_every`` (steps), ``final_state`` (bool: keep the state at ``t_end`` as
-    ``final_state.h5``, a checkpoint another run can start from with ``--init-from``).
+    ``final_state.h5``, a checkpoint another run can start from with ``--init-from``),
+    ``state_times`` (s, ascending, inside ``(0, t_end)``: keep the state at the first step at
+    or after each as ``state_t<time>.h5``, named by :func:`state_file`; the steps are not
+    changed to land on them).
 ``analysis``
     ``U_ref`` (m/s), ``t_avg`` (s; averages over ``t >= t_avg``).
 """
@@ -74,7 +77,7 @@ from kinematics.validation import (
 
 DEFORMATION_VELOCITY_TIMES = ("midpoint", "end")
 # run-control keys: not part of the configuration a checkpoint records (a run may change them)
-RUN_CONTROL_KEYS = (("time", "t_end"), ("output", "final_state"))
+RUN_CONTROL_KEYS = (("time", "t_end"), ("output", "final_state"), ("output", "state_times"))
 
 BODY_TYPES = ("cylinder", "sphere", "oscillating_cylinder", "free_cylinder", "eel", "none")
 
@@ -94,7 +97,8 @@ DEFAULTS: dict[str, Any] = {
              "tail_beat_frequency": 1.0, "ramp": True, "profile": "ibamr"},
     "time": {"t_end": 10.0, "dt_max": 0.05, "cfl_hard": 1.0},
     "output": {"field_interval": 0.0, "points_interval": 0.0, "checkpoint_interval": 0.0,
-               "field_diag_every": 10, "final_state": False},
+               "field_diag_every": 10, "final_state": False,
+               "state_times": []},
     "analysis": {"U_ref": 1.0, "t_avg": 5.0},
 }
 
@@ -112,6 +116,12 @@ def merge(base: dict, over: dict, where: str = "") -> dict:
         else:
             out[k] = copy.deepcopy(v)
     return out
+
+
+def state_file(time: float) -> str:
+    """File name of the state kept at ``time`` (``output.state_times``): ``state_t7.h5``,
+    ``state_t7.25.h5``."""
+    return f"state_t{float(time):g}.h5"
 
 
 def record(cfg: dict) -> dict:
@@ -251,6 +261,14 @@ def validate(cfg: dict) -> dict:
     require_int("output.field_diag_every", out["field_diag_every"], 1, None)
     if not isinstance(out["final_state"], bool):
         raise ParameterError(f"output.final_state must be true or false, got {out['final_state']!r}")
+    st = out["state_times"]
+    if not isinstance(st, list | tuple):
+        raise ParameterError(f"output.state_times must be a list of times (s), got {st!r}")
+    st = [require_range(f"output.state_times[{i}]", x, 0.0, float(tm["t_end"]), lo_open=True,
+                        hi_open=True) for i, x in enumerate(st)]
+    if st != sorted(set(st)):
+        raise ParameterError(f"output.state_times must be strictly ascending, got {st}")
+    out["state_times"] = st
     an = cfg["analysis"]
     require_positive("analysis.U_ref", an["U_ref"])
     require_nonnegative("analysis.t_avg", an["t_avg"])

@@ -28,7 +28,7 @@ import numpy as np
 from ib_solver import checkpoint, io
 from ib_solver.bodies import EelBody, OscillatingCylinder, check_inside, cylinder, free_cylinder
 from ib_solver.bodies import sphere as make_sphere
-from ib_solver.config import record, validate
+from ib_solver.config import record, state_file, validate
 from ib_solver.diagnostics import (
     History,
     force_coefficients,
@@ -141,6 +141,9 @@ class Simulation:
                 init_from = None
         if init_from is not None:
             self._init_from(init_from)
+        # states still to keep: those after the start (a state due at or before a resumed
+        # checkpoint's time was written before that checkpoint, in the same step)
+        self.pending_states = [float(x) for x in out["state_times"] if x > self.ib.t + 1e-12]
         if self.outdir is not None:
             if out["field_interval"] > 0:
                 h = self.grid.dx
@@ -281,6 +284,7 @@ class Simulation:
                 self.record()
                 self._outputs()
                 bar.update(self.ib.t - t0)
+                self._keep_states()
                 if self.outdir is not None and self.ib.t >= self.next_ckpt - 1e-12:
                     while self.next_ckpt <= self.ib.t + 1e-12:
                         self.next_ckpt += self.cfg["output"]["checkpoint_interval"]
@@ -297,6 +301,14 @@ class Simulation:
         summary = self.summary()
         self._finish(summary)
         return summary
+
+    def _keep_states(self) -> None:
+        """Write ``state_t<time>.h5`` for each ``output.state_times`` entry now reached."""
+        if self.outdir is None:
+            self.pending_states.clear()
+            return
+        while self.pending_states and self.ib.t >= self.pending_states[0] - 1e-12:
+            checkpoint.save(self, self.outdir / state_file(self.pending_states.pop(0)))
 
     def _finish(self, summary: dict) -> None:
         if self.outdir is None:

@@ -187,3 +187,51 @@ def test_a_sequenced_run_restarts_bit_for_bit_and_remembers_its_source(cut_run, 
     for d in range(2):
         assert np.array_equal(resumed.ib.u[d], full.ib.u[d])
     assert s["init_from"] == s_full["init_from"]
+
+
+def test_state_times_keep_states_without_changing_the_run(tmp_path):
+    """``output.state_times`` keeps the state at the first step at or after each time, as a
+    file another run starts from; the steps are those of a run that keeps none."""
+    from ib_solver import checkpoint, io
+
+    plain = Simulation(_eel_cfg(), outdir=tmp_path / "plain")
+    plain.run(progress=False)
+    kept = Simulation(_eel_cfg(output={"state_times": [0.05, 0.17]}), outdir=tmp_path / "kept")
+    kept.run(progress=False)
+    for d in range(2):
+        assert np.array_equal(kept.ib.u[d], plain.ib.u[d])
+    t = plain.history.arrays()["t"]
+    for want, name in ((0.05, "state_t0.05.h5"), (0.17, "state_t0.17.h5")):
+        tree = io.read_checkpoint(tmp_path / "kept" / name)
+        got = float(checkpoint.flat_integrator_state(tree)["t"])
+        assert got == t[np.searchsorted(t, want - 1e-12)]           # the first step at or after
+        assert want - 1e-12 <= got < want + 0.011
+    # a state is a start for a run at another resolution
+    fine = Simulation(_eel_cfg(resolution=30.0), init_from=tmp_path / "kept" / "state_t0.17.h5")
+    assert fine.init_from["t"] == pytest.approx(got) and fine.init_from["resolution"] == 24.0
+
+
+def test_state_times_survive_a_restart(tmp_path):
+    """A run killed after its first checkpoint (t = 0.1) writes the later state on resuming,
+    and does not rewrite the earlier one."""
+    cfg = _eel_cfg(output={"state_times": [0.05, 0.2]})
+    out = tmp_path / "r"
+    assert Simulation(cfg, outdir=out).run(progress=False, max_steps=15) is None
+    early, late = out / "state_t0.05.h5", out / "state_t0.2.h5"
+    assert early.exists() and not late.exists()
+    stamp = early.stat().st_mtime_ns
+    resumed = Simulation(cfg, outdir=out, restart=True)
+    assert resumed.pending_states == [0.2]
+    resumed.run(progress=False)
+    assert late.exists() and early.stat().st_mtime_ns == stamp
+
+
+@pytest.mark.parametrize("times,match", [
+    (0.5, r"output\.state_times must be a list"),
+    ([0.1, 0.3], r"output\.state_times\[1\] must be in \(0, 0\.3\)"),
+    ([0.0], r"output\.state_times\[0\] must be in \(0, 0\.3\)"),
+    ([0.2, 0.1], r"output\.state_times must be strictly ascending"),
+])
+def test_state_times_are_checked(times, match):
+    with pytest.raises(ParameterError, match=match):
+        Simulation(_eel_cfg(output={"state_times": times}))
