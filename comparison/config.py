@@ -42,6 +42,18 @@ class ResolvedSettings:
     box : ``lab`` -- the shipped ``eel2d[-<gait>]`` cases (periodic 8L x 4L, lab
         frame, the paper's domain); ``frame`` -- ``eel2d-frame`` (periodic 5L x 2L
         that follows the eel, a quarter of the cells; see ``VALIDATION.md``).
+    sequence_from : grid sequencing -- ``None`` (every run starts from rest at t = 0),
+        or one of ``resolutions`` below the finest: every finer run starts from that
+        run's state at ``sequence_time`` (:mod:`ib_solver.regrid`) and pays only for
+        the time after it. Its speeds are those of its own grid after the switch;
+        ``VALIDATION.md`` measured that the third period after a 2 : 1 switch is within
+        0.3 % of an uninterrupted run, so leave three periods or more.
+    sequence_time : the time of that state (s), in ``(0, t_end)``; the source run keeps
+        its state at the first step at or after it (``output.state_times``).
+
+    The figures and the wake snapshot (at ``snapshot_time``) come from
+    :attr:`figure_resolution`, the finest run that starts from rest; the speeds
+    compared and the convergence study use every resolution.
     """
 
     resolutions: tuple = (64, 96, 128)
@@ -51,6 +63,8 @@ class ResolvedSettings:
     tolerance: float = 0.05
     overrides: dict = field(default_factory=dict)
     box: str = "lab"
+    sequence_from: int | None = None
+    sequence_time: float = 7.0
 
     def __post_init__(self):
         require_choice("comparison.resolved.box", self.box, ("lab", "frame"))
@@ -70,10 +84,31 @@ class ResolvedSettings:
         require_positive("comparison.resolved.tolerance", self.tolerance)
         if not isinstance(self.overrides, dict):
             raise ParameterError("comparison.resolved.overrides must be a mapping")
+        if self.sequence_from is not None:
+            src = require_int("comparison.resolved.sequence_from", self.sequence_from, 4, None)
+            if src not in res[:-1]:
+                raise ParameterError("comparison.resolved.sequence_from must be one of the "
+                                     f"resolutions below the finest, {list(res[:-1])}, got {src}")
+            object.__setattr__(self, "sequence_from", src)
+            object.__setattr__(self, "sequence_time", require_range(
+                "comparison.resolved.sequence_time", self.sequence_time, 0.0, t_end,
+                lo_open=True, hi_open=True))
 
     @property
     def finest(self) -> int:
         return self.resolutions[-1]
+
+    @property
+    def sequenced(self) -> tuple:
+        """The resolutions that start from the ``sequence_from`` run's state."""
+        if self.sequence_from is None:
+            return ()
+        return tuple(r for r in self.resolutions if r > self.sequence_from)
+
+    @property
+    def figure_resolution(self) -> int:
+        """The finest resolution run from rest (the figures' and the snapshot's)."""
+        return self.finest if self.sequence_from is None else self.sequence_from
 
 
 @dataclass(frozen=True)

@@ -20,7 +20,14 @@ from kinematics.config import KinematicsConfig
 from . import io, tables, wake
 from .config import ComparisonConfig
 from .reduced import run_reduced
-from .resolved import per_period_means, period_mean, run_resolved, run_resolved_3d, velocity_series
+from .resolved import (
+    per_period_means,
+    period_mean,
+    run_resolved,
+    run_resolved_3d,
+    start_state,
+    velocity_series,
+)
 
 log = logging.getLogger("comparison")
 
@@ -46,15 +53,26 @@ def reduced_target(cmp_cfg: dict, kin_cfg: dict, gait: str, results_json, out_h5
 
 
 def resolved_target(cmp_cfg: dict, kin_cfg: dict, ib_cfg: dict, gait: str, resolution: int,
-                    results_json, outdir) -> dict:
-    """Resolved 2D run of one gait at one resolution (ib_solver outputs in ``outdir``)."""
+                    results_json, outdir, source_dir=None) -> dict:
+    """Resolved 2D run of one gait at one resolution (ib_solver outputs in ``outdir``).
+
+    ``source_dir`` : the ``comparison.resolved.sequence_from`` run's folder; a
+    sequenced resolution starts from its state (:func:`comparison.resolved.start_state`).
+    """
     cc = ComparisonConfig.from_dict(cmp_cfg)
+    init_from = None
+    if int(resolution) in cc.resolved.sequenced:
+        if source_dir is None:
+            raise ValueError(f"resolution {resolution} starts from the comparison.resolved."
+                             f"sequence_from={cc.resolved.sequence_from} run: give its folder")
+        init_from = start_state(cc.resolved, resolution, source_dir)
+        log.info("%s n=%d starts from %s", gait, resolution, init_from)
     g = _gait(kin_cfg, gait, results_json)
     _, L, f = _kin(kin_cfg)
     if abs(L - 1.0) > 1e-12 or abs(f - 1.0) > 1e-12:
         log.warning("kinematics L=%g f=%g differ from the eel case's L = 1, f = 1", L, f)
     summary = run_resolved(gait, g, int(resolution), cc.resolved, ib_cfg, outdir,
-                           gait_results=results_json)
+                           gait_results=results_json, init_from=init_from)
     log.info("%s n=%d: U_over_Uw %s", gait, resolution, summary.get("U_over_Uw"))
     return summary
 
@@ -72,9 +90,12 @@ def resolved_scalars(run_dir, L: float, f: float) -> dict:
     T = 1.0 / f
     U = period_mean(vs["t"], vs["U"], T)
     V = period_mean(vs["t"], vs["V"], T)
+    start = summary.get("init_from") or {}
     return {"resolution": int(round(summary["resolution"])), "h": float(summary["h"]),
             "U": U, "V": V, "speed": float(math.hypot(U, V)) if np.isfinite(U) else float("nan"),
             "U_periods": per_period_means(vs["t"], vs["U"], T), "steps": int(summary["steps"]),
+            "started_from": (int(round(start["resolution"])) if start else None),
+            "start_time": float(start["t"]) if start else 0.0,
             "series": vs}
 
 
@@ -119,15 +140,15 @@ def compare_target(cfg: dict, alpha_csv, results_json, reduced_h5: dict, resolve
         conv_rows += rows
         study_rows.append(st)
         studies[n] = st
-        fin = max(runs, key=lambda r: r["resolution"])
-        finest[n] = fin
-        snap = snapshot(resolved_dirs[n][fin["resolution"]], cc.resolved.snapshot_time,
+        finest[n] = max(runs, key=lambda r: r["resolution"])
+        res_fig = cc.resolved.figure_resolution
+        snap = snapshot(resolved_dirs[n][res_fig], cc.resolved.snapshot_time,
                         0.1 * cc.resolved.field_interval)
         h = snap["spacing"]
         excl = wake.body_mask(snap["data"].shape, snap["origin"], h, snap["points"],
                               ws.exclusion * L)
         wm = wake.wake_measures(snap["data"], h, ws.threshold * f, ws.min_cells, ~excl)
-        wake_rows.append({"gait": n, "resolution": fin["resolution"], "time": snap["time"], **wm})
+        wake_rows.append({"gait": n, "resolution": res_fig, "time": snap["time"], **wm})
     for st in study_rows:
         st.update(tables.relative_studies(conv_rows, cc.resolved.tolerance).get(st["gait"], {}))
     rows = tables.gait_rows(gaits, alpha, reduced, finest, studies, cc.rank_frame)
@@ -166,11 +187,12 @@ def compare_target(cfg: dict, alpha_csv, results_json, reduced_h5: dict, resolve
 
 
 def fig10_target(cfg: dict, reduced_h5: dict, resolved_dirs: dict, png, pdf, h5) -> None:
-    """The paper's Fig. 10 (2D resolved vs chain-link) and its data (HDF5)."""
+    """The paper's Fig. 10 (2D resolved vs chain-link) and its data (HDF5), from the runs at
+    :attr:`~comparison.config.ResolvedSettings.figure_resolution` (``resolved_dirs``)."""
     cc = ComparisonConfig.from_dict(cfg.get("comparison"))
     _, L, f = _kin(cfg["kinematics"])
     names = cc.gait_names(cfg["kinematics"])
-    res = cc.resolved.finest
+    res = cc.resolved.figure_resolution
     rs, rd = {}, {}
     for n in names:
         series, _ = io.read_diagnostics(Path(resolved_dirs[n]) / "diagnostics.h5")

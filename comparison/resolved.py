@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import logging
 import math
+from pathlib import Path
 
 import numpy as np
 
@@ -48,13 +49,30 @@ def overrides(ib_cfg: dict | None, settings: ResolvedSettings, resolution: int) 
     case = {"resolution": int(resolution), "time.t_end": float(settings.t_end),
             "output.field_interval": float(settings.field_interval),
             "output.points_interval": float(settings.field_interval)}
+    if settings.sequence_from is not None and int(resolution) == settings.sequence_from:
+        case["output.state_times"] = [float(settings.sequence_time)]
     case.update(settings.overrides)
     return {"common": common, "case": case}
 
 
+def start_state(settings: ResolvedSettings, resolution: int, source_dir) -> Path | None:
+    """The state a run at ``resolution`` starts from: ``source_dir`` (the
+    ``sequence_from`` run's folder) ``/state_t<sequence_time>.h5`` for a sequenced
+    resolution, else None (from rest)."""
+    from ib_solver.config import state_file
+
+    if int(resolution) not in settings.sequenced:
+        return None
+    return Path(source_dir) / state_file(settings.sequence_time)
+
+
 def run_resolved(gait_name: str, gait: Gait, resolution: int, settings: ResolvedSettings,
-                 ib_cfg: dict | None, outdir, gait_results=None, progress: bool = True) -> dict:
-    """Run the 2D eel with ``gait`` at ``resolution``; returns the ib_solver summary."""
+                 ib_cfg: dict | None, outdir, gait_results=None, progress: bool = True,
+                 init_from=None) -> dict:
+    """Run the 2D eel with ``gait`` at ``resolution``; returns the ib_solver summary.
+
+    ``init_from`` : the state to start from (:func:`start_state`), or None for rest.
+    """
     from ib_solver.simulation import run_case
 
     over = overrides(ib_cfg, settings, resolution)
@@ -63,13 +81,13 @@ def run_resolved(gait_name: str, gait: Gait, resolution: int, settings: Resolved
         over["case"]["body.gait"] = (gait_name if gait_name in NAMED
                                      else [float(x) for x in gait.params])
         return run_case("eel2d-frame", over, outdir, gait_results=gait_results,
-                        progress=progress)
+                        progress=progress, init_from=init_from)
     if gait_name in NAMED:
         return run_case(case_name(gait_name), over, outdir, gait_results=gait_results,
-                        progress=progress)
+                        progress=progress, init_from=init_from)
     over["case"]["case"] = f"eel2d-{gait_name}"
     over["case"]["body.gait"] = [float(x) for x in gait.params]
-    return run_case("eel2d", over, outdir, progress=progress)
+    return run_case("eel2d", over, outdir, progress=progress, init_from=init_from)
 
 
 def run_resolved_3d(settings: Resolved3DSettings, ib_cfg: dict | None, outdir,
@@ -116,16 +134,20 @@ def per_period_means(t: np.ndarray, a: np.ndarray, period: float) -> list[float]
 
 
 def estimate_resources(resolution: int, t_end: float, cfl: float = 0.3, dim: int = 2,
-                       margin: float = 3.0) -> dict:
+                       margin: float = 3.0, area: float = 32.0) -> dict:
     """Rough cluster request of one eel run: ``{"runtime": min, "mem_mb": MB}``.
 
     From the measured cost on this project's 2-core machine (about 1.4e-7 s per
     cell and step for the 2D eel at 1024 x 512 cells, ~0.07 s per step) with
-    ``steps ~ 1.3 t_end resolution 0.3 / cfl`` (the body's CFL limit at
-    speeds ~1 m/s); the domain is 8L x 4L (x L in 3D).
+    ``steps ~ 11.5 t_end resolution 0.3 / cfl``: the body's CFL limit, set by the
+    tail's deformation speed, measured as 5.2 (G0), 6.4 (G1), 8.6 (G2) and 11.3
+    (Gglobal) steps per second and cell per L at CFL 0.3 and 512 cells per L.
+    ``t_end`` is the simulated time (less the start time of a sequenced run) and
+    ``area`` the box in units of L^2 (8L x 4L = 32; the following frame's
+    5L x 2L = 10), times L in 3D.
     """
-    cells = 32.0 * resolution**2 * (resolution if dim == 3 else 1)
-    steps = 1.3 * t_end * resolution * 0.3 / cfl
+    cells = area * resolution**2 * (resolution if dim == 3 else 1)
+    steps = 11.5 * t_end * resolution * 0.3 / cfl
     runtime_min = margin * 1.4e-7 * cells * steps / 60.0
     mem_mb = 1000.0 + margin * cells * 8 * 40 / 1e6  # ~40 arrays of doubles per cell
     return {"runtime": int(max(10, math.ceil(runtime_min))), "mem_mb": int(math.ceil(mem_mb))}

@@ -25,7 +25,7 @@ GAIT_COLUMNS = [
     "rank_alpha", "rank_reduced", "rank_resolved",
 ]
 CONV_COLUMNS = ["gait", "resolution", "h", "U_resolved", "V_resolved", "speed_resolved",
-                "U_periods", "steps", "rel_change_to_finer"]
+                "U_periods", "steps", "started_from", "start_time", "rel_change_to_finer"]
 STUDY_COLUMNS = ["gait", "resolutions", "values", "finest", "rel_change", "order",
                  "oscillatory", "extrapolated", "gci", "error_estimate", "uncertainty",
                  "uncertainty_order", "uncertainty_safety_factor", "tolerance", "criterion",
@@ -87,7 +87,9 @@ def convergence_rows(name: str, runs: list[dict], tolerance: float) -> tuple[lis
     """Per-resolution rows and the :func:`convergence.study` of ``U_resolved`` for one gait.
 
     ``runs`` : dicts with ``resolution``, ``h``, ``U``, ``V``, ``speed``,
-    ``U_periods``, ``steps``, in any order.
+    ``U_periods``, ``steps``, in any order, and optionally ``started_from`` (the
+    resolution whose state a sequenced run started from; None or absent: from rest)
+    and ``start_time`` (s).
     """
     runs = sorted(runs, key=lambda r: r["resolution"])
     rows = []
@@ -96,6 +98,8 @@ def convergence_rows(name: str, runs: list[dict], tolerance: float) -> tuple[lis
         rows.append({"gait": name, "resolution": int(r["resolution"]), "h": float(r["h"]),
                      "U_resolved": r["U"], "V_resolved": r["V"], "speed_resolved": r["speed"],
                      "U_periods": r["U_periods"], "steps": int(r["steps"]),
+                     "started_from": r.get("started_from"),
+                     "start_time": float(r.get("start_time", 0.0)),
                      "rel_change_to_finer": abs(nxt - r["U"]) / abs(nxt) if nxt else float("nan")})
     st = convergence.study([r["resolution"] for r in runs], [r["U"] for r in runs], tolerance)
     st_row = {"gait": name, **st}

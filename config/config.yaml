@@ -85,6 +85,10 @@ comparison:
     # (periodic 5L x 2L that follows the eel: 1/4 of the cells, 1-2 % slower than lab for
     # G0-G2; not for Gglobal, 7 % apart at 192 cells per L -- see VALIDATION.md)
     box: lab
+    # grid sequencing (config/paper.yaml): null, or a resolution below the finest whose
+    # state at sequence_time (s) every finer run starts from; Figs. 10-11 then use it
+    sequence_from: null
+    sequence_time: 7.0
   resolved_3d: {enabled: true, resolution: 16, t_end: 0.5}
   # The chain (Taylor drag) takes tens of periods to reach its speed: it runs on
   # past `periods`, 4 at a time, until the per-period speed changes < tol (relative).

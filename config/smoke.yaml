@@ -34,8 +34,9 @@ ib_solver:
     sphere-re100: {resolution: 2, time: {t_end: 0.3}}
 comparison:
   gaits: [G2, Gglobal, Gtest]   # few jobs: the smoke test runs in seconds
+  # n16 starts from n12's state at t = 0.05 (grid sequencing, as config/paper.yaml does)
   resolved: {resolutions: [8, 12, 16], t_end: 0.1, snapshot_time: 0.1, field_interval: 0.05,
-             tolerance: 0.5}
+             tolerance: 0.5, sequence_from: 12, sequence_time: 0.05}
   resolved_3d: {enabled: true, resolution: 8, t_end: 0.03}
   reduced: {N: 8, periods: 2, max_periods: 6, tol: 1.0e-3, samples_per_period: 16, rtol: 1.0e-4, max_kappa_error: 10.0}
   wake: {threshold: 0.5, min_cells: 1}

@@ -431,12 +431,14 @@ def _apply_overrides(cfg: dict, over: dict) -> dict:
     return cfg
 
 
-def run_case(case: str, overrides: dict, outdir, gait_results=None, progress=True) -> dict:
+def run_case(case: str, overrides: dict, outdir, gait_results=None, progress=True,
+             init_from=None) -> dict:
     """Run shipped case ``case`` with ``overrides`` (``{"common": {...}, "case": {...}}``).
 
     Overrides are nested mappings or dotted keys (``"time.t_end": 5``).  Field
     and point output default to 20 frames over the run; the run resumes from
-    ``outdir/checkpoint.h5`` if a previous attempt left one.
+    ``outdir/checkpoint.h5`` if a previous attempt left one, else starts from
+    ``init_from`` (a state of the same run at another resolution) if given.
     """
     from ib_solver.cases import get_case
     from ib_solver.config import DEFAULTS, merge
@@ -450,6 +452,6 @@ def run_case(case: str, overrides: dict, outdir, gait_results=None, progress=Tru
     for k in ("field_interval", "points_interval"):
         if not cfg["output"][k]:
             cfg["output"][k] = t_end / 20.0
-    sim = Simulation(cfg, outdir=outdir, restart=True)
+    sim = Simulation(cfg, outdir=outdir, restart=True, init_from=init_from)
     summary = sim.run(progress=progress)
     return summary

@@ -15,6 +15,7 @@ default-resources:
 # resolutions (config/paper.yaml): the resolved eels dominate.
 set-resources:
   cmp_resolved:        {runtime: 2880, mem_mb: 16000, cpus_per_task: 2}
+  cmp_resolved_source: {runtime: 2880, mem_mb: 16000, cpus_per_task: 2}
   cmp_eel3d:           {runtime: 2880, mem_mb: 32000, cpus_per_task: 4}
   ib_eel2d_G0:         {runtime: 720, mem_mb: 8000, cpus_per_task: 2}
   ib_eel2d_G1:         {runtime: 720, mem_mb: 8000, cpus_per_task: 2}

@@ -199,3 +199,52 @@ def test_reduced_run_continues_until_the_speed_settles():
         assert r["periods_run"] + 4 > 14
     with pytest.raises(ParameterError, match="comparison.reduced.max_periods"):
         ReducedSettings(periods=10, max_periods=5)
+
+
+@pytest.mark.parametrize("over,match", [
+    ({"sequence_from": 100}, r"sequence_from must be one of the resolutions below the finest, "
+                             r"\[64, 96\], got 100"),
+    ({"sequence_from": 128}, r"sequence_from must be one of"),
+    ({"sequence_from": 96, "sequence_time": 10.0}, r"sequence_time must be in \(0, 10\)"),
+    ({"sequence_from": 96, "sequence_time": 0.0}, r"sequence_time must be in \(0, 10\)"),
+])
+def test_grid_sequencing_settings_are_checked_by_name(over, match):
+    from comparison.config import ResolvedSettings
+
+    with pytest.raises(ParameterError, match=match):
+        ResolvedSettings(resolutions=(64, 96, 128), t_end=10.0, **over)
+
+
+def test_grid_sequencing_sets_the_source_state_and_the_starts():
+    """The source keeps its state at sequence_time; only the finer runs start from it; the
+    figures come from the source, the speeds from every grid."""
+    from comparison.config import ResolvedSettings
+    from ib_solver.config import state_file
+
+    plain = ResolvedSettings(resolutions=(64, 96, 128), t_end=10.0)
+    assert plain.sequenced == () and plain.figure_resolution == 128
+    st = ResolvedSettings(resolutions=(128, 256, 384, 512), t_end=10.0, sequence_from=256,
+                          sequence_time=7.0)
+    assert st.sequenced == (384, 512) and st.figure_resolution == 256 and st.finest == 512
+    for res in st.resolutions:
+        case = resolved.overrides(None, st, res)["case"]
+        assert case.get("output.state_times") == ([7.0] if res == 256 else None)
+        start = resolved.start_state(st, res, "runs/n256")
+        assert start == (None if res <= 256 else
+                         __import__("pathlib").Path("runs/n256") / state_file(7.0))
+    assert state_file(7.0) == "state_t7.h5" and state_file(7.25) == "state_t7.25.h5"
+    # a sequenced run pays for t_end - sequence_time only; the frame box for 10 L^2
+    full = resolved.estimate_resources(512, 10.0)
+    assert resolved.estimate_resources(512, 3.0)["runtime"] == pytest.approx(
+        0.3 * full["runtime"], rel=0.01)
+    assert resolved.estimate_resources(512, 10.0, area=10.0)["runtime"] == pytest.approx(
+        full["runtime"] * 10 / 32, rel=0.01)
+
+
+def test_a_sequenced_resolution_needs_its_source(tmp_path):
+    from comparison.pipeline import resolved_target
+
+    cmp = {"resolved": {"resolutions": [8, 12], "t_end": 0.1, "snapshot_time": 0.1,
+                        "field_interval": 0.05, "sequence_from": 8, "sequence_time": 0.05}}
+    with pytest.raises(ValueError, match="sequence_from=8 run: give its folder"):
+        resolved_target(cmp, {}, {}, "G0", 12, None, tmp_path)

@@ -112,3 +112,38 @@ def test_figures_exist_and_are_images(smoke):
         assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     with h5py.File(out / "comparison" / "fig10.h5", "r") as f:
         assert any(k.startswith("resolved_") for k in f) and any(k.startswith("reduced_") for k in f)
+
+
+def test_sequenced_runs_start_from_the_source_runs_state(smoke):
+    """The smoke study's finest grid (16) starts from the 12 run's state at t = 0.05
+    (``sequence_from``/``sequence_time``); the figures and the wake use the 12 run."""
+    from ib_solver.config import state_file
+
+    out, cfg = smoke
+    rs = cfg["comparison"]["resolved"]
+    src, t_seq = rs["sequence_from"], rs["sequence_time"]
+    names = _gaits(cfg)
+    conv = {(r["gait"], int(r["resolution"])): r for r in _rows(out / "comparison" /
+                                                                "convergence.csv")}
+    for g in names:
+        d = out / "comparison" / "eel" / g
+        assert (d / f"n{src}" / state_file(t_seq)).exists()
+        with h5py.File(d / f"n{src}" / "diagnostics.h5", "r") as f:
+            t_src, V_src = f["series/t"][()], f["series/b0_V"][()]
+        k = int(np.searchsorted(t_src, t_seq - 1e-12))            # the first step at or after
+        for res in rs["resolutions"]:
+            row = conv[(g, res)]
+            if res <= src:
+                assert row["started_from"] == "" and float(row["start_time"]) == 0.0
+                continue
+            assert int(row["started_from"]) == src
+            assert float(row["start_time"]) == t_src[k]
+            with h5py.File(d / f"n{res}" / "diagnostics.h5", "r") as f:
+                t, V = f["series/t"][()], f["series/b0_V"][()]
+            # the fine run begins with the source's time and body state, then steps on its own
+            assert t[0] == t_src[k] and np.array_equal(V[0], V_src[k])
+            assert t[-1] == pytest.approx(rs["t_end"]) and len(t) > 2
+    wake = _rows(out / "comparison" / "wake.csv")
+    assert {int(r["resolution"]) for r in wake} == {src}
+    with h5py.File(out / "comparison" / "fig10.h5", "r") as f:
+        assert int(f.attrs["resolution"]) == src

@@ -14,7 +14,8 @@ CMP = f"{RESULTS}/comparison"
 _CMP = _CmpConfig.from_dict(config.get("comparison"))
 CMP_GAITS = _CMP.gait_names(config["kinematics"])
 CMP_RES = list(_CMP.resolved.resolutions)
-CMP_FINE = _CMP.resolved.finest
+CMP_FIG = _CMP.resolved.figure_resolution   # the finest run from rest: Figs. 10-11, the wake
+CMP_SEQ_FROM = _CMP.resolved.sequence_from  # grid sequencing: finer runs start from its state
 CMP_3D = _CMP.resolved_3d.enabled
 
 wildcard_constraints:
@@ -24,12 +25,22 @@ wildcard_constraints:
 def _cmp_res_est(res):
     from comparison.resolved import estimate_resources
 
-    cfl = float(_CMP.resolved.overrides.get("fluid.cfl", 0.3))
-    return estimate_resources(res, _CMP.resolved.t_end, cfl)
+    rs = _CMP.resolved
+    cfl = float(rs.overrides.get("fluid.cfl", 0.3))
+    start = rs.sequence_time if res in rs.sequenced else 0.0
+    return estimate_resources(res, rs.t_end - start, cfl, area=10.0 if rs.box == "frame" else 32.0)
 
 
 def _cmp_dir(gait, res):
     return f"{CMP}/eel/{gait}/n{res}"
+
+
+def _cmp_start(wc):
+    """The state a sequenced resolution starts from (none for a run from rest)."""
+    from comparison.resolved import start_state
+
+    st = start_state(_CMP.resolved, int(wc.res), _cmp_dir(wc.gait, CMP_SEQ_FROM))
+    return [] if st is None else [str(st)]
 
 
 rule cmp_reduced:
@@ -51,6 +62,7 @@ rule cmp_reduced:
 rule cmp_resolved:
     input:
         results=rules.optimise.output.json,
+        start=_cmp_start,
     output:
         summary=f"{CMP}/eel/{{gait}}/n{{res}}/summary.json",
         diagnostics=f"{CMP}/eel/{{gait}}/n{{res}}/diagnostics.h5",
@@ -61,6 +73,7 @@ rule cmp_resolved:
         kin=lambda wc: config["kinematics"],
         ib=lambda wc: config.get("ib_solver") or {},
         outdir=lambda wc: _cmp_dir(wc.gait, wc.res),
+        source_dir=lambda wc: _cmp_dir(wc.gait, CMP_SEQ_FROM) if _cmp_start(wc) else None,
     resources:
         # cluster requests (profiles/slurm); ignored by local runs
         runtime=lambda wc: _cmp_res_est(int(wc.res))["runtime"],
@@ -71,6 +84,23 @@ rule cmp_resolved:
         bench_path("cmp_resolved_{gait}_n{res}")
     script:
         "../scripts/cmp_resolved.py"
+
+
+if CMP_SEQ_FROM is not None:
+    # the run the finer ones start from also keeps its state at sequence_time
+    from ib_solver.config import state_file as _state_file
+
+    use rule cmp_resolved as cmp_resolved_source with:
+        output:
+            summary=f"{CMP}/eel/{{gait}}/n{{res}}/summary.json",
+            diagnostics=f"{CMP}/eel/{{gait}}/n{{res}}/diagnostics.h5",
+            fields=f"{CMP}/eel/{{gait}}/n{{res}}/fields.vtkhdf",
+            points=f"{CMP}/eel/{{gait}}/n{{res}}/points.vtkhdf",
+            state=f"{CMP}/eel/{{gait}}/n{{res}}/{_state_file(_CMP.resolved.sequence_time)}",
+        wildcard_constraints:
+            res=str(CMP_SEQ_FROM),
+
+    ruleorder: cmp_resolved_source > cmp_resolved
 
 
 rule cmp_eel3d:
@@ -134,7 +164,7 @@ TARGETS["compare"] = rules.compare.output
 rule fig10:
     input:
         reduced=expand(f"{CMP}/reduced/{{gait}}.h5", gait=CMP_GAITS),
-        diagnostics=expand(f"{CMP}/eel/{{gait}}/n{CMP_FINE}/diagnostics.h5", gait=CMP_GAITS),
+        diagnostics=expand(f"{CMP}/eel/{{gait}}/n{CMP_FIG}/diagnostics.h5", gait=CMP_GAITS),
     output:
         png=report(f"{CMP}/fig10.png", caption="../report/fig10.rst", category="5 Comparison",
                    labels={"figure": "Fig. 10"}),
@@ -144,7 +174,7 @@ rule fig10:
         cfg=lambda wc: config,
         gaits=CMP_GAITS,
         cmp_dir=CMP,
-        res=CMP_FINE,
+        res=CMP_FIG,
     log:
         log_path("fig10"),
     benchmark:
@@ -158,8 +188,8 @@ TARGETS["fig10"] = rules.fig10.output
 
 rule fig11:
     input:
-        fields=expand(f"{CMP}/eel/{{gait}}/n{CMP_FINE}/fields.vtkhdf", gait=CMP_GAITS),
-        points=expand(f"{CMP}/eel/{{gait}}/n{CMP_FINE}/points.vtkhdf", gait=CMP_GAITS),
+        fields=expand(f"{CMP}/eel/{{gait}}/n{CMP_FIG}/fields.vtkhdf", gait=CMP_GAITS),
+        points=expand(f"{CMP}/eel/{{gait}}/n{CMP_FIG}/points.vtkhdf", gait=CMP_GAITS),
     output:
         png=report(f"{CMP}/fig11.png", caption="../report/fig11.rst", category="5 Comparison",
                    labels={"figure": "Fig. 11 (2D)"}),
@@ -168,7 +198,7 @@ rule fig11:
         cfg=lambda wc: config,
         gaits=CMP_GAITS,
         cmp_dir=CMP,
-        res=CMP_FINE,
+        res=CMP_FIG,
     log:
         log_path("fig11"),
     benchmark:

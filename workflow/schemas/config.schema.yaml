@@ -304,6 +304,10 @@ properties:
               checkpoint_interval: {type: number, minimum: 0}
               field_diag_every: {type: integer, minimum: 1}
               final_state: {type: boolean}
+              state_times:
+                type: array
+                items: {type: number, exclusiveMinimum: 0}
+                description: "times (s) at which to keep the state as state_t<time>.h5"
           analysis:
             type: object
             additionalProperties: false
@@ -337,6 +341,11 @@ properties:
           tolerance: {type: number, exclusiveMinimum: 0, description: "grid-convergence tolerance on the finest grid's relative error of U: with < 4 grids the max over the last two changes of change / (r^min(p,1) - 1) carried to the finest grid (comparison.convergence.finest_error), with >= 4 grids the least-squares uncertainty (comparison.convergence.grid_uncertainty)"}
           overrides: {type: object, description: extra ib_solver overrides}
           box: {enum: [lab, frame], description: "lab: the eel2d cases (periodic 8L x 4L); frame: eel2d-frame (periodic 5L x 2L following the eel)"}
+          sequence_from:
+            type: ["integer", "null"]
+            minimum: 4
+            description: "grid sequencing: null, or a resolution below the finest whose state at sequence_time every finer run starts from (ib_solver --init-from)"
+          sequence_time: {type: number, exclusiveMinimum: 0, description: "time (s) of that state, inside (0, t_end)"}
       resolved_3d:
         type: object
         additionalProperties: false
