@@ -50,8 +50,9 @@ Units are SI throughout.
     ``field_diag_every`` (steps), ``final_state`` (bool: keep the state at ``t_end`` as
     ``final_state.h5``, a checkpoint another run can start from with ``--init-from``),
     ``state_times`` (s, ascending, inside ``(0, t_end)``: keep the state at the first step at
-    or after each as ``state_t<time>.h5``, named by :func:`state_file`; the steps are not
-    changed to land on them).
+    or after each as ``state_t<time>.h5``, named by :func:`state_file`, there when the run
+    finishes; the steps are not changed to land on them; times before the run's start are
+    skipped).
 ``analysis``
     ``U_ref`` (m/s), ``t_avg`` (s; averages over ``t >= t_avg``).
 """

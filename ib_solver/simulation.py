@@ -144,6 +144,16 @@ class Simulation:
         # states still to keep: those after the start (a state due at or before a resumed
         # checkpoint's time was written before that checkpoint, in the same step)
         self.pending_states = [float(x) for x in out["state_times"] if x > self.ib.t + 1e-12]
+        # a resumed run cannot remake a state due between its start (0, or the --init-from
+        # state's time) and its checkpoint: refuse before stepping if that state is gone
+        start = float(self.init_from["t"]) if self.init_from else 0.0
+        for x in out["state_times"]:
+            if self.outdir is not None and start < x <= self.ib.t + 1e-12 and not (
+                    self._unfinished_state(x).exists()):
+                raise RuntimeError(f"the state at t = {x} ({self._unfinished_state(x).name}) "
+                                   f"is missing from {self.outdir}, and the checkpoint is past "
+                                   "it: it was removed while the run was stopped; remove "
+                                   "checkpoint.h5 to run again from the start")
         if self.outdir is not None:
             if out["field_interval"] > 0:
                 h = self.grid.dx
@@ -302,13 +312,21 @@ class Simulation:
         self._finish(summary)
         return summary
 
+    def _unfinished_state(self, time: float) -> Path:
+        return self.outdir / f"unfinished_{state_file(time)}"
+
     def _keep_states(self) -> None:
-        """Write ``state_t<time>.h5`` for each ``output.state_times`` entry now reached."""
+        """Save the state for each ``output.state_times`` entry now reached.
+
+        It is written as ``unfinished_state_t<time>.h5`` and renamed to
+        ``state_t<time>.h5`` when the run finishes, like the other outputs: a workflow
+        manager that removes a killed job's declared outputs then leaves it, and the
+        resumed run, which starts past that time, still delivers it."""
         if self.outdir is None:
             self.pending_states.clear()
             return
         while self.pending_states and self.ib.t >= self.pending_states[0] - 1e-12:
-            checkpoint.save(self, self.outdir / state_file(self.pending_states.pop(0)))
+            checkpoint.save(self, self._unfinished_state(self.pending_states.pop(0)))
 
     def _finish(self, summary: dict) -> None:
         if self.outdir is None:
@@ -326,6 +344,10 @@ class Simulation:
         io.write_json(self.outdir / "summary.json", summary)
         if self.cfg["output"]["final_state"]:
             checkpoint.save(self, self.outdir / "final_state.h5")
+        for time in self.cfg["output"]["state_times"]:
+            kept = self._unfinished_state(time)
+            if kept.exists():
+                kept.replace(self.outdir / state_file(time))
         ck = self.outdir / "checkpoint.h5"
         if ck.exists():
             ck.unlink()

@@ -5,6 +5,7 @@ import json
 import numpy as np
 import pytest
 
+from ib_solver import checkpoint, io
 from ib_solver.__main__ import main
 from ib_solver.config import DEFAULTS, merge
 from ib_solver.grid import Grid
@@ -192,8 +193,6 @@ def test_a_sequenced_run_restarts_bit_for_bit_and_remembers_its_source(cut_run, 
 def test_state_times_keep_states_without_changing_the_run(tmp_path):
     """``output.state_times`` keeps the state at the first step at or after each time, as a
     file another run starts from; the steps are those of a run that keeps none."""
-    from ib_solver import checkpoint, io
-
     plain = Simulation(_eel_cfg(), outdir=tmp_path / "plain")
     plain.run(progress=False)
     kept = Simulation(_eel_cfg(output={"state_times": [0.05, 0.17]}), outdir=tmp_path / "kept")
@@ -212,18 +211,40 @@ def test_state_times_keep_states_without_changing_the_run(tmp_path):
 
 
 def test_state_times_survive_a_restart(tmp_path):
-    """A run killed after its first checkpoint (t = 0.1) writes the later state on resuming,
-    and does not rewrite the earlier one."""
+    """A run killed after its first checkpoint (t = 0.1) has kept the early state under its
+    unfinished name only, which a workflow manager clearing a failed job's declared outputs
+    leaves alone; resumed, it writes the later state and delivers both when it finishes."""
     cfg = _eel_cfg(output={"state_times": [0.05, 0.2]})
     out = tmp_path / "r"
     assert Simulation(cfg, outdir=out).run(progress=False, max_steps=15) is None
     early, late = out / "state_t0.05.h5", out / "state_t0.2.h5"
-    assert early.exists() and not late.exists()
-    stamp = early.stat().st_mtime_ns
+    assert not early.exists() and not late.exists()
+    unfinished = out / "unfinished_state_t0.05.h5"
+    assert unfinished.exists()
+    stamp = unfinished.stat().st_mtime_ns
     resumed = Simulation(cfg, outdir=out, restart=True)
     assert resumed.pending_states == [0.2]
     resumed.run(progress=False)
-    assert late.exists() and early.stat().st_mtime_ns == stamp
+    assert late.exists() and early.stat().st_mtime_ns == stamp       # moved, not rewritten
+    assert not list(out.glob("unfinished_*"))
+    # the same run uninterrupted keeps the same states, bit for bit
+    ref = tmp_path / "ref"
+    Simulation(cfg, outdir=ref).run(progress=False)
+    for name in ("state_t0.05.h5", "state_t0.2.h5"):
+        a = checkpoint.flat_integrator_state(io.read_checkpoint(out / name))
+        b = checkpoint.flat_integrator_state(io.read_checkpoint(ref / name))
+        assert a.keys() == b.keys()
+        for k in a:
+            assert np.array_equal(np.asarray(a[k]), np.asarray(b[k])), k
+
+
+def test_a_state_removed_while_the_run_was_stopped_is_an_error(tmp_path):
+    cfg = _eel_cfg(output={"state_times": [0.05]})
+    out = tmp_path / "r"
+    assert Simulation(cfg, outdir=out).run(progress=False, max_steps=15) is None
+    (out / "unfinished_state_t0.05.h5").unlink()
+    with pytest.raises(RuntimeError, match=r"state at t = 0\.05 .* is missing"):
+        Simulation(cfg, outdir=out, restart=True)       # refused before any step
 
 
 @pytest.mark.parametrize("times,match", [
