@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ib_solver.diagnostics import interval_mean
+from ib_solver.diagnostics import full_periods, interval_mean
 from kinematics.curvature_law import Gait
 
 from .config import Resolved3DSettings, ResolvedSettings
@@ -127,10 +127,7 @@ def period_mean(t: np.ndarray, a: np.ndarray, period: float) -> float:
 def per_period_means(t: np.ndarray, a: np.ndarray, period: float) -> list[float]:
     """Means of ``a`` over each full period ``[k T, (k+1) T]`` inside the run (as
     :func:`period_mean`)."""
-    t = np.asarray(t, float)
-    k0 = math.ceil(t[0] / period - 1e-9)
-    return [float(interval_mean(t, a, k * period, (k + 1) * period))
-            for k in range(k0, int(math.floor(t[-1] / period + 1e-9)))]
+    return [float(interval_mean(t, a, t0, t1)) for t0, t1 in full_periods(t, period)]
 
 
 def estimate_resources(resolution: int, t_end: float, cfl: float = 0.3, dim: int = 2,

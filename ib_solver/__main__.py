@@ -3,8 +3,11 @@
 ``--init-from CKPT`` starts from another resolution's state (:mod:`ib_solver.regrid`).
 ``--json`` prints exactly one JSON object (the run summary, or ``{"error": ...}``)
 on stdout; the progress bar goes to stderr.  ``python -m ib_solver cases``
-lists the shipped cases.  Exit status 0 on success, 2 on a refused
-configuration, 3 when the run blew up.
+lists the shipped cases.  ``python -m ib_solver periods FILE`` prints body 0's
+mean velocity over each full tail-beat period recorded in a run file (a
+checkpoint, a kept state or final state, or ``diagnostics.h5``), to follow a
+long run or read a sequenced one.  Exit status 0 on success, 2 on a refused
+configuration or file, 3 when the run blew up.
 """
 
 from __future__ import annotations
@@ -34,7 +37,15 @@ def main(argv=None) -> int:
     r.add_argument("--json", action="store_true", help="one JSON object on stdout")
     c = sub.add_parser("cases", help="list shipped cases")
     c.add_argument("--json", action="store_true")
+    pr = sub.add_parser("periods", help="per-period mean velocity of body 0 in a run file")
+    pr.add_argument("file", help="checkpoint.h5, state_t<time>.h5, final_state.h5 or "
+                                 "diagnostics.h5")
+    pr.add_argument("--period", type=float, default=None, metavar="T",
+                    help="s (default: 1 / body.tail_beat_frequency of the run)")
+    pr.add_argument("--json", action="store_true", help="one JSON object on stdout")
     args = ap.parse_args(argv)
+    if args.command == "periods":
+        return _periods(args)
 
     from ib_solver import io
     from ib_solver.cases import CASES, get_case
@@ -59,6 +70,37 @@ def main(argv=None) -> int:
     except SimulationBlowUp as e:
         return fail(str(e), args.json, code=3)
     emit(summary, args.json)
+    return 0
+
+
+def _periods(args) -> int:
+    from ib_solver import io
+    from ib_solver.diagnostics import period_velocities
+    from kinematics.validation import require_positive
+
+    try:
+        series, cfg = io.read_history(args.file)
+        T = args.period
+        if T is None:
+            T = 1.0 / float(cfg.get("body", {}).get("tail_beat_frequency", 1.0))
+        T = require_positive("--period", T)
+        if "b0_V" not in series:
+            raise ValueError(f"{args.file} records no body")
+    except (OSError, ValueError, ParameterError) as e:
+        return fail(str(e), args.json)
+    t = series["t"]
+    rows = period_velocities(t, series["b0_V"], T)
+    out = {"file": str(args.file), "resolution": cfg.get("resolution"), "period": T,
+           "t_first": float(t[0]), "t_last": float(t[-1]), "steps": int(t.size - 1),
+           "periods": rows}
+    lines = [f"{args.file}: resolution {cfg.get('resolution')}, t = {t[0]:.4g} to {t[-1]:.4g} "
+             f"({t.size - 1} steps), period {T:g} s",
+             "period  t0      t1      |mean V| (m/s)  mean V"]
+    lines += [f"{r['period']:6d}  {r['t0']:<6.4g}  {r['t1']:<6.4g}  {r['speed']:<14.6f}  "
+              + " ".join(f"{v:+.6f}" for v in r["V"]) for r in rows]
+    if not rows:
+        lines.append("(no full period recorded yet)")
+    emit(out, args.json, text="\n".join(lines))
     return 0
 
 

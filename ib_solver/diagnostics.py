@@ -184,6 +184,30 @@ def interval_mean(t: np.ndarray, a: np.ndarray, t0: float, t1: float) -> np.ndar
     return mean.reshape(a.shape[1:]) if a.ndim > 1 else float(mean[0])
 
 
+def full_periods(t: np.ndarray, period: float) -> list[tuple[float, float]]:
+    """The full periods ``[k T, (k+1) T]`` (``k`` integer) inside the samples' span ``t``."""
+    t = np.asarray(t, dtype=float)
+    if t.size < 2:
+        return []
+    k0 = math.ceil(t[0] / period - 1e-9)
+    k1 = math.floor(t[-1] / period + 1e-9)
+    return [(k * period, (k + 1) * period) for k in range(k0, k1)]
+
+
+def period_velocities(t: np.ndarray, V: np.ndarray, period: float) -> list[dict]:
+    """Body velocity averaged over each of :func:`full_periods` (by :func:`interval_mean`).
+
+    Rows ``{"period": k + 1, "t0", "t1", "speed": |mean V|, "V": mean V}``, the
+    tail beat ``k + 1`` ending at ``t1``; m/s.
+    """
+    rows = []
+    for t0, t1 in full_periods(t, period):
+        m = np.atleast_1d(interval_mean(t, V, t0, t1))
+        rows.append({"period": int(round(t1 / period)), "t0": t0, "t1": t1,
+                     "speed": float(np.linalg.norm(m)), "V": [float(x) for x in m]})
+    return rows
+
+
 def mean_velocity(t: np.ndarray, V: np.ndarray, period: float) -> np.ndarray:
     """Mean velocity ``mean V`` (m/s, (dim,)) over the last full period ``[t_end - period,
     t_end]``; NaN if the run is shorter than a period."""

@@ -218,6 +218,23 @@ def read_diagnostics(path) -> tuple[dict, dict]:
     return series, summary
 
 
+def read_history(path) -> tuple[dict, dict]:
+    """The recorded time series and configuration of any run file: a checkpoint, a kept
+    state or final state (``history``, ``config_json``) or ``diagnostics.h5`` (``series``,
+    ``config``). Returns ``(series, config)``; reads none of a checkpoint's fields."""
+    with h5py.File(path, "r") as f:
+        if "history" in f:
+            series = {k: np.asarray(v) for k, v in _read_tree(f["history"]).items()}
+            cfg = f.attrs["config_json"]
+        elif "series" in f:
+            series = {k: f["series"][k][()] for k in f["series"]}
+            cfg = f.attrs.get("config", "{}")
+        else:
+            raise ValueError(f"{path} is neither a checkpoint nor a diagnostics file of "
+                             "ib_solver (no 'history' or 'series' group)")
+    return series, json.loads(cfg.decode() if isinstance(cfg, bytes) else cfg)
+
+
 def write_json(path, obj: dict) -> Path:
     """Write ``obj`` as JSON (atomically)."""
     from kinematics.cli_output import _jsonable
