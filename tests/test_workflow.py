@@ -1,6 +1,7 @@
 """The Snakemake workflow: config validation, dry runs, and the smoke study end to end."""
 
 import copy
+import re
 from pathlib import Path
 
 import pytest
@@ -22,9 +23,21 @@ def _validate(cfg):
     validate(copy.deepcopy(cfg), str(SCHEMA))
 
 
+def _merged(base: dict, over: dict) -> dict:
+    """Snakemake's deep update of a config by a further ``--configfile``."""
+    out = copy.deepcopy(base)
+    for k, v in over.items():
+        out[k] = _merged(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+    return out
+
+
 @pytest.mark.parametrize("name", ["config.yaml", "smoke.yaml"])
 def test_shipped_configs_are_valid(name):
     _validate(_config(name))
+
+
+def test_paper_config_is_valid_over_the_default():
+    _validate(_merged(_config(), _config("paper.yaml")))
 
 
 def test_schema_rejects_wrong_type_naming_the_key():
@@ -60,6 +73,31 @@ def test_slurm_profile_dry_run(tmp_path):
     res = _snakemake(["-n", "--profile", str(REPO / "profiles" / "slurm"), "all",
                       "--configfile", str(REPO / "config" / "smoke.yaml")], tmp_path)
     assert res.returncode == 0, res.stderr[-3000:]
+
+
+def test_paper_config_dry_run_sequences_the_fine_grids(tmp_path):
+    """config/paper.yaml: 384-768 start from the 256 run's state at t = 7 (one source job per
+    gait, which also keeps that state); Figs. 10-11 read the 256 runs."""
+    pytest.importorskip("snakemake_executor_plugin_slurm")
+    res = _snakemake(["-n", "--profile", str(REPO / "profiles" / "slurm"), "all",
+                      "--configfile", str(REPO / "config" / "paper.yaml")], tmp_path)
+    assert res.returncode == 0, res.stderr[-3000:]
+    out = res.stdout + res.stderr
+    gaits = ("G0", "G1", "G2", "Gglobal")
+    for g in gaits:
+        assert f"eel/{g}/n256/state_t7.h5" in out
+    blocks = re.split(r"\n(?=rule \w+:)", out)                      # one per job
+    jobs = [b for b in blocks if b.startswith("rule cmp_resolved")]
+    src = [b for b in jobs if "rule cmp_resolved_source:" in b]
+    assert len(src) == 4 and all("n256/summary.json" in b for b in src)
+    n_fine = 0
+    for b in jobs:
+        if "rule cmp_resolved:" in b and any(f"/n{r}/summary.json" in b for r in (384, 512, 768)):
+            assert "n256/state_t7.h5" in b.split("output:")[0]       # an input
+            n_fine += 1
+    assert n_fine == 12
+    fig = [b for b in blocks if b.startswith("rule fig10:")]
+    assert fig and "n256/diagnostics.h5" in fig[0] and "n768" not in fig[0]
 
 
 def test_smoke_study_end_to_end(smoke_study):
