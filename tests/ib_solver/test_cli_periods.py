@@ -7,9 +7,10 @@ import numpy as np
 import pytest
 
 from ib_solver.__main__ import main
-from ib_solver.config import DEFAULTS, merge
 from ib_solver.diagnostics import full_periods, interval_mean, period_velocities
 from ib_solver.simulation import Simulation
+
+from .helpers import small_eel_config
 
 
 def test_period_velocities_of_a_linear_signal_are_exact():
@@ -31,18 +32,7 @@ def test_period_velocities_of_a_linear_signal_are_exact():
 def eel_run(tmp_path_factory):
     """A short G1 eel run (24 cells per L) killed after its checkpoint at t = 0.1, and the
     same run finished, with its diagnostics."""
-    base = {
-        "domain": {"lower": [0.0, 0.0], "upper": [5.0, 2.0], "bc": ["periodic", "periodic"]},
-        "resolution": 24.0,
-        "fluid": {"rho": 1.0, "mu": 0.785 / 5609.0, "U_inf": [0.0, 0.0], "workers": 1},
-        "fringe": {"enabled": True, "x0": 4.0, "x1": 5.0, "sigma_max": 10.0},
-        "frame": {"enabled": True, "tau": 1.0},
-        "body": {"type": "eel", "centre": [1.5, 1.0], "gait": "G1", "ramp": True},
-        "time": {"t_end": 0.3, "dt_max": 0.01},
-        "output": {"checkpoint_interval": 0.1},
-        "analysis": {"t_avg": 0.0},
-    }
-    cfg = merge(DEFAULTS, base)
+    cfg = small_eel_config()
     d = tmp_path_factory.mktemp("periods")
     assert Simulation(cfg, outdir=d / "cut").run(progress=False, max_steps=15) is None
     Simulation(cfg, outdir=d / "full").run(progress=False)

@@ -7,11 +7,12 @@ import pytest
 
 from ib_solver import checkpoint, io
 from ib_solver.__main__ import main
-from ib_solver.config import DEFAULTS, merge
 from ib_solver.grid import Grid
 from ib_solver.regrid import periodic_linear
 from ib_solver.simulation import Simulation
 from kinematics.validation import ParameterError
+
+from .helpers import small_eel_config
 
 
 def _grid(n):
@@ -49,19 +50,7 @@ def test_periodic_linear_is_second_order_on_staggered_grids(ratio):
     assert np.all(orders[1:] > 1.9) and orders[-1] > 1.95, (errs, orders)   # tends to 2
 
 
-def _eel_cfg(**over):
-    base = {
-        "domain": {"lower": [0.0, 0.0], "upper": [5.0, 2.0], "bc": ["periodic", "periodic"]},
-        "resolution": 24.0,
-        "fluid": {"rho": 1.0, "mu": 0.785 / 5609.0, "U_inf": [0.0, 0.0], "workers": 1},
-        "fringe": {"enabled": True, "x0": 4.0, "x1": 5.0, "sigma_max": 10.0},
-        "frame": {"enabled": True, "tau": 1.0},
-        "body": {"type": "eel", "centre": [1.5, 1.0], "gait": "G1", "ramp": True},
-        "time": {"t_end": 0.3, "dt_max": 0.01},
-        "output": {"checkpoint_interval": 0.1},
-        "analysis": {"t_avg": 0.0},
-    }
-    return merge(merge(DEFAULTS, base), over)
+_eel_cfg = small_eel_config
 
 
 @pytest.fixture(scope="module")
