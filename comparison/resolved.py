@@ -90,6 +90,14 @@ def run_resolved(gait_name: str, gait: Gait, resolution: int, settings: Resolved
     return run_case("eel2d", over, outdir, progress=progress, init_from=init_from)
 
 
+def box_area(settings: ResolvedSettings) -> float:
+    """Area (L^2, L = 1 m) of the box the runs use: the shipped case's domain."""
+    from ib_solver.cases import get_case
+
+    d = get_case("eel2d-frame" if settings.box == "frame" else "eel2d")["domain"]
+    return float(np.prod(np.subtract(d["upper"], d["lower"])))
+
+
 def run_resolved_3d(settings: Resolved3DSettings, ib_cfg: dict | None, outdir,
                     progress: bool = True) -> dict:
     """The coarse uniform-grid 3D G0 run (``eel3d``), a smoke check of the 3D path."""

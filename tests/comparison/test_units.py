@@ -239,6 +239,8 @@ def test_grid_sequencing_sets_the_source_state_and_the_starts():
         0.3 * full["runtime"], rel=0.01)
     assert resolved.estimate_resources(512, 10.0, area=10.0)["runtime"] == pytest.approx(
         full["runtime"] * 10 / 32, rel=0.01)
+    assert resolved.box_area(ResolvedSettings()) == 32.0                  # 8 L x 4 L
+    assert resolved.box_area(ResolvedSettings(box="frame")) == 10.0       # 5 L x 2 L
 
 
 def test_a_sequenced_resolution_needs_its_source(tmp_path):

@@ -23,12 +23,12 @@ wildcard_constraints:
 
 
 def _cmp_res_est(res):
-    from comparison.resolved import estimate_resources
+    from comparison.resolved import box_area, estimate_resources
 
     rs = _CMP.resolved
     cfl = float(rs.overrides.get("fluid.cfl", 0.3))
     start = rs.sequence_time if res in rs.sequenced else 0.0
-    return estimate_resources(res, rs.t_end - start, cfl, area=10.0 if rs.box == "frame" else 32.0)
+    return estimate_resources(res, rs.t_end - start, cfl, area=box_area(rs))
 
 
 def _cmp_dir(gait, res):
