@@ -50,6 +50,9 @@ class ResolvedSettings:
         0.3 % of an uninterrupted run, so leave three periods or more.
     sequence_time : the time of that state (s), in ``(0, t_end)``; the source run keeps
         its state at the first step at or after it (``output.state_times``).
+    checkpoint_interval : simulated time (s) between checkpoints of each run (0 = none).
+        A job that is stopped resumes from its folder's ``checkpoint.h5`` when it is run
+        again, with the same steps as an uninterrupted run (``ib_solver``'s restart).
 
     The figures and the wake snapshot (at ``snapshot_time``) come from
     :attr:`figure_resolution`, the finest run that starts from rest; the speeds
@@ -65,6 +68,7 @@ class ResolvedSettings:
     box: str = "lab"
     sequence_from: int | None = None
     sequence_time: float = 7.0
+    checkpoint_interval: float = 0.5
 
     def __post_init__(self):
         require_choice("comparison.resolved.box", self.box, ("lab", "frame"))
@@ -82,6 +86,7 @@ class ResolvedSettings:
             raise ParameterError("comparison.resolved.field_interval must divide snapshot_time="
                                  f"{self.snapshot_time}, got {fi}")
         require_positive("comparison.resolved.tolerance", self.tolerance)
+        require_nonnegative("comparison.resolved.checkpoint_interval", self.checkpoint_interval)
         if not isinstance(self.overrides, dict):
             raise ParameterError("comparison.resolved.overrides must be a mapping")
         if self.sequence_from is not None:

@@ -48,7 +48,8 @@ def overrides(ib_cfg: dict | None, settings: ResolvedSettings, resolution: int) 
     common.update(ib_cfg.get("eel", {}) or {})
     case = {"resolution": int(resolution), "time.t_end": float(settings.t_end),
             "output.field_interval": float(settings.field_interval),
-            "output.points_interval": float(settings.field_interval)}
+            "output.points_interval": float(settings.field_interval),
+            "output.checkpoint_interval": float(settings.checkpoint_interval)}
     if settings.sequence_from is not None and int(resolution) == settings.sequence_from:
         case["output.state_times"] = [float(settings.sequence_time)]
     case.update(settings.overrides)

@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from comparison import io as comparison_io
 from comparison import reduced, resolved, tables
 from comparison.config import ComparisonConfig
 from kinematics.body import ibamr_eel_halfwidth
@@ -250,3 +251,43 @@ def test_a_sequenced_resolution_needs_its_source(tmp_path):
                         "field_interval": 0.05, "sequence_from": 8, "sequence_time": 0.05}}
     with pytest.raises(ValueError, match="sequence_from=8 run: give its folder"):
         resolved_target(cmp, {}, {}, "G0", 12, None, tmp_path)
+
+
+def test_a_stopped_resolved_run_resumes_from_its_checkpoint(tmp_path, monkeypatch):
+    """comparison.resolved.checkpoint_interval reaches the solver: a run stopped after its
+    checkpoint leaves checkpoint.h5 and no summary, and running the same job again resumes
+    from it and ends with the same speeds as an uninterrupted run, bit for bit."""
+    from comparison.config import ResolvedSettings
+    from ib_solver.simulation import Simulation
+
+    st = ResolvedSettings(resolutions=(8,), t_end=0.1, snapshot_time=0.1, field_interval=0.05,
+                          checkpoint_interval=0.03)
+    assert resolved.overrides(None, st, 8)["case"]["output.checkpoint_interval"] == 0.03
+    gait = GAITS["G0"]
+    full = resolved.run_resolved("G0", gait, 8, st, None, tmp_path / "full", progress=False)
+
+    run = Simulation.run
+    monkeypatch.setattr(Simulation, "run", lambda self, progress=True: run(self, progress,
+                                                                           max_steps=7))
+    assert resolved.run_resolved("G0", gait, 8, st, None, tmp_path / "cut",
+                                 progress=False) is None
+    assert (tmp_path / "cut" / "checkpoint.h5").exists()
+    assert not (tmp_path / "cut" / "summary.json").exists()
+    monkeypatch.setattr(Simulation, "run", run)
+    again = resolved.run_resolved("G0", gait, 8, st, None, tmp_path / "cut", progress=False)
+    assert not (tmp_path / "cut" / "checkpoint.h5").exists()
+    assert again["steps"] == full["steps"] > 7
+    a, _ = comparison_io.read_diagnostics(tmp_path / "full" / "diagnostics.h5")
+    b, _ = comparison_io.read_diagnostics(tmp_path / "cut" / "diagnostics.h5")
+    assert a.keys() == b.keys() and len(a["t"]) == full["steps"] + 1
+    for k in a:
+        assert np.array_equal(a[k], b[k]), k
+    assert np.any(a["b0_V"][:, 0] != 0.0)   # the eel has moved
+
+
+def test_checkpoint_interval_is_checked_by_name():
+    from comparison.config import ResolvedSettings
+
+    with pytest.raises(ParameterError, match=r"comparison.resolved.checkpoint_interval must be "
+                                             r"in \[0, inf\), got -0.5"):
+        ResolvedSettings(checkpoint_interval=-0.5)

@@ -346,6 +346,7 @@ properties:
             minimum: 4
             description: "grid sequencing: null, or a resolution below the finest whose state at sequence_time every finer run starts from (ib_solver --init-from)"
           sequence_time: {type: number, exclusiveMinimum: 0, description: "time (s) of that state, inside (0, t_end)"}
+          checkpoint_interval: {type: number, minimum: 0, description: "simulated time (s) between checkpoints of each run, from which a stopped job resumes (0 = none)"}
       resolved_3d:
         type: object
         additionalProperties: false
