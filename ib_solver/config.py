@@ -77,8 +77,11 @@ from kinematics.validation import (
 )
 
 DEFORMATION_VELOCITY_TIMES = ("midpoint", "end")
-# run-control keys: not part of the configuration a checkpoint records (a run may change them)
-RUN_CONTROL_KEYS = (("time", "t_end"), ("output", "final_state"), ("output", "state_times"))
+# run-control keys: not part of the configuration a checkpoint records (a run may change them
+# on resume). fluid.workers (FFT threads) does not change a bit of the result: scipy.fft splits
+# whole 1-D transforms among its threads (tested).
+RUN_CONTROL_KEYS = (("time", "t_end"), ("output", "final_state"), ("output", "state_times"),
+                    ("output", "checkpoint_interval"), ("fluid", "workers"))
 
 BODY_TYPES = ("cylinder", "sphere", "oscillating_cylinder", "free_cylinder", "eel", "none")
 

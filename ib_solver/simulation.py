@@ -139,6 +139,12 @@ class Simulation:
             if restart and ck.exists():
                 n_frames = checkpoint.restore(self, ck)
                 init_from = None
+                # output.checkpoint_interval is run control: a resumed run may change it
+                dt_ck, t = float(out["checkpoint_interval"]), self.ib.t
+                if dt_ck <= 0:
+                    self.next_ckpt = math.inf
+                elif not t < self.next_ckpt <= t + dt_ck + 1e-12:
+                    self.next_ckpt = (math.floor(t / dt_ck + 1e-9) + 1) * dt_ck
         if init_from is not None:
             self._init_from(init_from)
         # states still to keep: those after the start (a state due at or before a resumed
@@ -180,8 +186,9 @@ class Simulation:
                 setattr(self, name, k * dt)
 
     def config_for_record(self) -> dict:
-        """The validated configuration minus run-control keys (``time.t_end``,
-        ``output.final_state``), compared on restart (:func:`ib_solver.config.record`)."""
+        """The validated configuration minus the run-control keys
+        (:data:`ib_solver.config.RUN_CONTROL_KEYS`), compared on restart
+        (:func:`ib_solver.config.record`)."""
         return record(self.cfg)
 
     # ------------------------------------------------------------------ stepping

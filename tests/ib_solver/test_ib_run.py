@@ -1,6 +1,7 @@
 """Checkpoint/restart bit for bit, outputs read back with VTK, the CLI and refused configurations."""
 
 import json
+import math
 import os
 import subprocess
 import sys
@@ -68,6 +69,32 @@ def test_restart_refuses_a_checkpoint_of_another_configuration(tmp_path):
     # t_end is run control, not physics: a longer run may continue the same checkpoint
     longer = Simulation(_eel_cfg(time={"t_end": 0.5}), outdir=tmp_path / "cut", restart=True)
     assert 0 < longer.ib.step_index < 27
+
+
+@pytest.mark.parametrize("ckpt", [0.05, 0.0])
+def test_a_resumed_run_may_change_its_fft_threads_and_checkpoint_interval(tmp_path, ckpt):
+    """fluid.workers and output.checkpoint_interval are run control: a run killed with 2 FFT
+    threads resumes with 1 (and another checkpoint interval, or none) and ends bit for bit
+    where the uninterrupted 2-thread run does."""
+    full = Simulation(_eel_cfg(fluid={"workers": 2}), outdir=tmp_path / "full")
+    full.run(progress=False)
+    killed = Simulation(_eel_cfg(fluid={"workers": 2}), outdir=tmp_path / "cut")
+    assert killed.run(progress=False, max_steps=27) is None
+    resumed = Simulation(_eel_cfg(fluid={"workers": 1}, output={"checkpoint_interval": ckpt}),
+                         outdir=tmp_path / "cut", restart=True)
+    assert 0 < resumed.ib.step_index < 27 and resumed.fluid.workers == 1
+    t0 = resumed.ib.t
+    assert resumed.next_ckpt == (math.inf if ckpt == 0 else pytest.approx(
+        (math.floor(t0 / ckpt) + 1) * ckpt))
+    resumed.run(progress=False)
+    assert resumed.ib.step_index == full.ib.step_index
+    for d in range(2):
+        assert np.array_equal(resumed.ib.u[d], full.ib.u[d])
+    assert np.array_equal(resumed.ib.states[0].V, full.ib.states[0].V)
+    s_full, _ = read_diagnostics(tmp_path / "full" / "diagnostics.h5")
+    s_cut, _ = read_diagnostics(tmp_path / "cut" / "diagnostics.h5")
+    for k in s_full:
+        assert np.array_equal(s_full[k], s_cut[k]), k
 
 
 def test_restart_resumes_a_checkpoint_from_before_a_key_was_added(tmp_path):
