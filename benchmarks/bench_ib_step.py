@@ -13,6 +13,7 @@ printed, together with the split of the IB step into its fluid solve and its
 Lagrangian part (interpolation, constraint, spreading, body kinematics), the
 step that transforms the pressure back every step (the baseline of the
 on-demand pressure, :meth:`ib_solver.navier_stokes.INSSolver.last_pressure`), the
+step with one FFT thread (the baseline of ``--workers``), the
 step with the indexed, branching advection kernels kept in
 ``bench_advection_kernel.py`` (the baseline of the row-wise ones), the
 *run-loop step* -- the step plus what :meth:`ib_solver.simulation.Simulation.run`
@@ -107,7 +108,7 @@ def bench(dim, n, repeats, workers):
     # pressure) is the baseline of the lazy one.
     # The step with the indexed, branching advection kernels (bench_advection_kernel.py)
     # is the baseline of the row-wise ones.
-    tp, ts, tf, te, ta, tc, tu, td, tn = [], [], [], [], [], [], [], [], []
+    tp, ts, tf, te, ta, tc, tu, td, tn, t1 = [], [], [], [], [], [], [], [], [], []
     a, b = sim.field_diagnostics(), field_diagnostics_numpy(sim)
     for k in a:  # the kernels sum in another order: equal to round-off
         if not np.isclose(a[k], b[k], rtol=1e-12, atol=0.0):
@@ -126,10 +127,17 @@ def bench(dim, n, repeats, workers):
         finally:
             navier_stokes.advection_term = rowwise
 
+    def one_thread():  # the baseline of the FFT threads: the same step with 1
+        sim.fluid.workers = 1
+        try:
+            ib.step(dt)
+        finally:
+            sim.fluid.workers = workers
+
     indexed()  # compile the baseline kernels
     for k in range(repeats):
         tp.append(_time(lambda: fft.solve_poisson(f)))
-        pairs = [(ts, lambda: ib.step(dt)), (te, eager), (ta, indexed)]
+        pairs = [(ts, lambda: ib.step(dt)), (te, eager), (ta, indexed), (t1, one_thread)]
         for store, fn in (pairs if k % 2 else pairs[::-1]):  # alternate the order
             store.append(_time(fn))
         u = ib.u
@@ -143,8 +151,8 @@ def bench(dim, n, repeats, workers):
         diag = [(td, sim.field_diagnostics), (tn, lambda: field_diagnostics_numpy(sim))]
         for store, fn in (diag if k % 2 else diag[::-1]):
             store.append(_time(fn))
-    t_poisson, t_step, t_fluid, t_eager, t_indexed, t_dt, t_dt_unc, t_diag, t_diag_np = (
-        float(np.median(x)) for x in (tp, ts, tf, te, ta, tc, tu, td, tn))
+    t_poisson, t_step, t_fluid, t_eager, t_indexed, t_dt, t_dt_unc, t_diag, t_diag_np, t_one = (
+        float(np.median(x)) for x in (tp, ts, tf, te, ta, tc, tu, td, tn, t1))
     every = int(sim.cfg["output"]["field_diag_every"])
     t_run = t_step + t_dt + t_diag / every
     tracemalloc.start()
@@ -161,6 +169,7 @@ def bench(dim, n, repeats, workers):
         "t_step_indexed_advection_s": t_indexed, "indexed_over_rowwise": t_indexed / t_step,
         "indexed_step_over_poisson": t_indexed / t_poisson,
         "step_over_poisson": t_step / t_poisson, "fluid_over_poisson": t_fluid / t_poisson,
+        "t_step_one_fft_thread_s": t_one, "one_thread_over_workers": t_one / t_step,
         "t_choose_dt_s": t_dt, "t_choose_dt_recomputed_s": t_dt_unc,
         "recomputed_over_reused": t_dt_unc / t_dt,
         "t_field_diagnostics_s": t_diag, "field_diag_every": every,
@@ -210,6 +219,8 @@ def main(argv=None):
         f"step, indexed advection  : {r['t_step_indexed_advection_s'] * 1e3:8.2f} ms "
         f"(indexed / row-wise = {r['indexed_over_rowwise']:.2f}; "
         f"/ Poisson {r['indexed_step_over_poisson']:.2f})",
+        f"step, 1 FFT thread       : {r['t_step_one_fft_thread_s'] * 1e3:8.2f} ms "
+        f"(1 thread / {a.workers} = {r['one_thread_over_workers']:.2f})",
         f"ratio fluid / Poisson    : {r['fluid_over_poisson']:8.2f}",
         f"throughput               : {r['mcell_steps_per_s']:8.2f} Mcell-steps/s",
         f"memory                   : step peak (tracemalloc) {r['tracemalloc_peak_step_MiB']:.0f} MiB, "
