@@ -23,7 +23,8 @@
 #
 # Cost: comparison.resolved.estimate_resources (with Gglobal's step count, the
 # largest, and no margin) gives up to 6 h for each 768 run on one core and ~40 CPU-h
-# for the whole study. Measured here: 1.1 GB resident for a 768 run.
+# for the whole study. Measured here: 1.1-1.3 GB resident for a 768 run, and
+# 1 h 35 min for G0 at 768 alone on 2 cores with ib_solver.common.fluid.workers: 2.
 comparison:
   resolved:
     resolutions: [128, 192, 256, 384, 512, 768]
