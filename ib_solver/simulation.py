@@ -78,6 +78,15 @@ def build_body(cfg: dict, h: float):
     return EelBody(law, h, cfg["dim"], c, profile=b["profile"])
 
 
+def _next_multiple(t0: float, dt: float, after: bool) -> float:
+    """The first multiple of ``dt`` at or after ``t0`` (strictly after it if ``after``), to
+    round-off."""
+    k = math.ceil(t0 / dt - 1e-9)
+    if after and k * dt <= t0 + 1e-12:
+        k += 1
+    return k * dt
+
+
 class Simulation:
     """One configured run.
 
@@ -144,7 +153,7 @@ class Simulation:
                 if dt_ck <= 0:
                     self.next_ckpt = math.inf
                 elif not t < self.next_ckpt <= t + dt_ck + 1e-12:
-                    self.next_ckpt = (math.floor(t / dt_ck + 1e-9) + 1) * dt_ck
+                    self.next_ckpt = _next_multiple(t, dt_ck, after=True)
         if init_from is not None:
             self._init_from(init_from)
         # states still to keep: those after the start (a state due at or before a resumed
@@ -180,10 +189,7 @@ class Simulation:
                                  ("next_ckpt", "checkpoint_interval", True)):
             dt = float(out[key])
             if dt > 0:
-                k = math.ceil(t0 / dt - 1e-9)
-                if after and k * dt <= t0 + 1e-12:
-                    k += 1
-                setattr(self, name, k * dt)
+                setattr(self, name, _next_multiple(t0, dt, after))
 
     def config_for_record(self) -> dict:
         """The validated configuration minus the run-control keys
