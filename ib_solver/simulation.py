@@ -149,11 +149,9 @@ class Simulation:
                 n_frames = checkpoint.restore(self, ck)
                 init_from = None
                 # output.checkpoint_interval is run control: a resumed run may change it
-                dt_ck, t = float(out["checkpoint_interval"]), self.ib.t
-                if dt_ck <= 0:
-                    self.next_ckpt = math.inf
-                elif not t < self.next_ckpt <= t + dt_ck + 1e-12:
-                    self.next_ckpt = _next_multiple(t, dt_ck, after=True)
+                dt_ck = float(out["checkpoint_interval"])
+                self.next_ckpt = (_next_multiple(self.ib.t, dt_ck, after=True) if dt_ck > 0
+                                  else math.inf)
         if init_from is not None:
             self._init_from(init_from)
         # states still to keep: those after the start (a state due at or before a resumed
