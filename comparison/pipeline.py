@@ -21,6 +21,7 @@ from . import io, tables, wake
 from .config import ComparisonConfig
 from .reduced import run_reduced
 from .resolved import (
+    first_full_period,
     per_period_means,
     period_mean,
     run_resolved,
@@ -93,7 +94,8 @@ def resolved_scalars(run_dir, L: float, f: float) -> dict:
     start = summary.get("init_from") or {}
     return {"resolution": int(round(summary["resolution"])), "h": float(summary["h"]),
             "U": U, "V": V, "speed": float(math.hypot(U, V)) if np.isfinite(U) else float("nan"),
-            "U_periods": per_period_means(vs["t"], vs["U"], T), "steps": int(summary["steps"]),
+            "U_periods": per_period_means(vs["t"], vs["U"], T),
+            "first_period": first_full_period(vs["t"], T), "steps": int(summary["steps"]),
             "started_from": (int(round(start["resolution"])) if start else None),
             "start_time": float(start["t"]) if start else 0.0,
             "series": vs}

@@ -139,6 +139,18 @@ def per_period_means(t: np.ndarray, a: np.ndarray, period: float) -> list[float]
     return [float(interval_mean(t, a, t0, t1)) for t0, t1 in full_periods(t, period)]
 
 
+def first_full_period(t: np.ndarray, period: float) -> int | None:
+    """The number ``k + 1`` of the first full period ``[k T, (k+1) T]`` inside the run
+    (the one :func:`per_period_means` starts with); None if there is none.
+
+    A run from rest starts with period 1.  A run started from another run's state
+    at the first step at or after ``t_s`` starts just after ``t_s``, so the period
+    it starts in is not full and is skipped: from ``t_s = 7 T`` the first is 9.
+    """
+    p = full_periods(t, period)
+    return int(round(p[0][0] / period)) + 1 if p else None
+
+
 def estimate_resources(resolution: int, t_end: float, cfl: float = 0.3, dim: int = 2,
                        margin: float = 3.0, area: float = 32.0) -> dict:
     """Rough cluster request of one eel run: ``{"runtime": min, "mem_mb": MB}``.

@@ -25,7 +25,7 @@ GAIT_COLUMNS = [
     "rank_alpha", "rank_reduced", "rank_resolved",
 ]
 CONV_COLUMNS = ["gait", "resolution", "h", "U_resolved", "V_resolved", "speed_resolved",
-                "U_periods", "steps", "started_from", "start_time", "rel_change_to_finer"]
+                "U_periods", "first_period", "steps", "started_from", "start_time", "rel_change_to_finer"]
 STUDY_COLUMNS = ["gait", "resolutions", "values", "finest", "rel_change", "order",
                  "oscillatory", "extrapolated", "gci", "error_estimate", "uncertainty",
                  "uncertainty_order", "uncertainty_safety_factor", "tolerance", "criterion",
@@ -87,7 +87,8 @@ def convergence_rows(name: str, runs: list[dict], tolerance: float) -> tuple[lis
     """Per-resolution rows and the :func:`convergence.study` of ``U_resolved`` for one gait.
 
     ``runs`` : dicts with ``resolution``, ``h``, ``U``, ``V``, ``speed``,
-    ``U_periods``, ``steps``, in any order, and optionally ``started_from`` (the
+    ``U_periods``, ``steps``, in any order, and optionally ``first_period`` (the
+    number of the period ``U_periods`` starts with), ``started_from`` (the
     resolution whose state a sequenced run started from; None or absent: from rest)
     and ``start_time`` (s).
     """
@@ -97,7 +98,8 @@ def convergence_rows(name: str, runs: list[dict], tolerance: float) -> tuple[lis
         nxt = runs[i + 1]["U"] if i + 1 < len(runs) else float("nan")
         rows.append({"gait": name, "resolution": int(r["resolution"]), "h": float(r["h"]),
                      "U_resolved": r["U"], "V_resolved": r["V"], "speed_resolved": r["speed"],
-                     "U_periods": r["U_periods"], "steps": int(r["steps"]),
+                     "U_periods": r["U_periods"], "first_period": r.get("first_period"),
+                     "steps": int(r["steps"]),
                      "started_from": r.get("started_from"),
                      "start_time": float(r.get("start_time", 0.0)),
                      "rel_change_to_finer": abs(nxt - r["U"]) / abs(nxt) if nxt else float("nan")})

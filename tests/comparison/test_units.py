@@ -52,6 +52,12 @@ def test_period_mean_of_sampled_periodic_signals():
     # run's state) begins with its first whole period
     t3 = np.linspace(0.55, 3.07, 37)
     assert resolved.per_period_means(t3, t3, 1.0) == pytest.approx([1.5, 2.5], rel=1e-12)
+    assert resolved.first_full_period(t3, 1.0) == 2 and resolved.first_full_period(t, 1.0) == 1
+    # a sequenced run from the first step after t = 7 T (T = 0.5): periods 9 and 10
+    t4 = np.concatenate([[3.5 + 2e-4], np.linspace(3.6, 5.0, 15)])
+    assert resolved.first_full_period(t4, 0.5) == 9
+    assert len(resolved.per_period_means(t4, t4, 0.5)) == 2
+    assert resolved.first_full_period(t[:11], 1.0) is None
     # shorter than a period: the whole run
     assert resolved.period_mean(t[:11], t[:11], 1.0) == pytest.approx(0.005)
 

@@ -133,6 +133,8 @@ def test_sequenced_runs_start_from_the_source_runs_state(smoke):
         k = int(np.searchsorted(t_src, t_seq - 1e-12))            # the first step at or after
         for res in rs["resolutions"]:
             row = conv[(g, res)]
+            # shorter than a period: no full period, so no number for the first one
+            assert json.loads(row["U_periods"]) == [] and row["first_period"] == ""
             if res <= src:
                 assert row["started_from"] == "" and float(row["start_time"]) == 0.0
                 continue
