@@ -32,9 +32,9 @@ from ib_solver.config import record, state_file, validate
 from ib_solver.diagnostics import (
     History,
     force_coefficients,
-    interval_mean,
     mean_velocity,
     oscillation_amplitude,
+    period_velocities,
     recirculation_length,
     strouhal,
 )
@@ -393,17 +393,14 @@ class Simulation:
             s["U_over_Uw"] = float(np.linalg.norm(Vm)) / (L * f)
             s["U_axial_over_Uw"] = float(Vm @ d) / (L * f)
             # per-period means: steady periodic swimming when they stop changing
-            per, per_axial = [], []
-            k0 = math.ceil(t[0] * f - 1e-9)      # > 0 for a run started from another's state
-            for k in range(k0, int(math.floor(t[-1] * f + 1e-9))):
-                Vk = interval_mean(t, H["b0_V"], k / f, (k + 1) / f)
-                per.append(float(np.linalg.norm(Vk)) / (L * f))
-                per_axial.append(float(Vk @ d) / (L * f))
-            s["U_over_Uw_periods"] = per
-            s["U_axial_over_Uw_periods"] = per_axial
+            rows = period_velocities(t, H["b0_V"], 1.0 / f)
+            s["U_over_Uw_periods"] = [r["speed"] / (L * f) for r in rows]
+            s["U_axial_over_Uw_periods"] = [float(np.dot(r["V"], d)) / (L * f) for r in rows]
             if self.init_from is not None:
                 s["init_from"] = self.init_from
-                s["first_period"] = k0 + 1     # the period U_over_Uw_periods[0] is (1-based)
+                # the period U_over_Uw_periods[0] is (1-based); a run started from
+                # another's state skips the period it starts in
+                s["first_period"] = rows[0]["period"] if rows else None
             s["V_mean_last_period"] = Vm
             s["angle_final"] = float(H["b0_angle"][-1])
             return s

@@ -240,6 +240,10 @@ def test_cli_json_summary_swimmer_and_refusal(tmp_path):
     np.testing.assert_allclose(s["V_mean_last_period"], [-axial, lateral], rtol=1e-12)
     assert 0 < s["U_axial_over_Uw"] <= s["U_over_Uw"]
     assert len(s["U_axial_over_Uw_periods"]) == len(s["U_over_Uw_periods"]) == 1
+    from comparison.resolved import per_period_means
+    assert s["U_axial_over_Uw_periods"] == pytest.approx(per_period_means(t, -V[:, 0], 1.0),
+                                                         rel=1e-12)
+    assert "first_period" not in s               # a run from rest: periods from 1
     bad = _cli("run", "--config", str(cfg), "--set", "fluid.mu=-0.1", "--json")
     assert bad.returncode == 2
     assert "fluid.mu" in json.loads(bad.stdout)["error"]

@@ -81,6 +81,7 @@ def test_init_from_the_same_resolution_continues_like_a_restart(cut_run, tmp_pat
     assert s["init_from"]["t"] == pytest.approx(0.1, abs=0.02)
     assert s["init_from"]["resolution"] == 24.0
     assert seq.history.arrays()["t"][0] == s["init_from"]["t"]   # its own history only
+    assert s["U_over_Uw_periods"] == [] and s["first_period"] is None   # no full period
 
 
 def test_init_from_a_coarser_grid_interpolates_the_state(cut_run, tmp_path):
