@@ -144,8 +144,8 @@ def first_full_period(t: np.ndarray, period: float) -> int | None:
     (the one :func:`per_period_means` starts with); None if there is none.
 
     A run from rest starts with period 1.  A run started from another run's state
-    at the first step at or after ``t_s`` starts just after ``t_s``, so the period
-    it starts in is not full and is skipped: from ``t_s = 7 T`` the first is 9.
+    at the first step at or after ``t_s = 7 T`` starts with period 8 if that step
+    lands on 7 T, and otherwise with period 9 (period 8 is not full and is skipped).
     """
     p = full_periods(t, period)
     return int(round(p[0][0] / period)) + 1 if p else None

@@ -25,7 +25,8 @@ GAIT_COLUMNS = [
     "rank_alpha", "rank_reduced", "rank_resolved",
 ]
 CONV_COLUMNS = ["gait", "resolution", "h", "U_resolved", "V_resolved", "speed_resolved",
-                "U_periods", "first_period", "steps", "started_from", "start_time", "rel_change_to_finer"]
+                "U_periods", "first_period", "steps", "started_from", "start_time",
+                "rel_change_to_finer"]
 STUDY_COLUMNS = ["gait", "resolutions", "values", "finest", "rel_change", "order",
                  "oscillatory", "extrapolated", "gci", "error_estimate", "uncertainty",
                  "uncertainty_order", "uncertainty_safety_factor", "tolerance", "criterion",
