@@ -56,6 +56,7 @@ def test_period_mean_of_sampled_periodic_signals():
     # a sequenced run from the first step after t = 7 T (T = 0.5): periods 9 and 10
     t4 = np.concatenate([[3.5 + 2e-4], np.linspace(3.6, 5.0, 15)])
     assert resolved.first_full_period(t4, 0.5) == 9
+    assert resolved.first_full_period(np.concatenate([[3.5], t4[1:]]), 0.5) == 8   # at 7 T
     assert len(resolved.per_period_means(t4, t4, 0.5)) == 2
     assert resolved.first_full_period(t[:11], 1.0) is None
     # shorter than a period: the whole run
