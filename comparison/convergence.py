@@ -44,7 +44,7 @@ import math
 
 import numpy as np
 
-from kinematics.validation import ParameterError
+from kinematics.validation import ParameterError, require_range
 
 
 def observed_order(h, f) -> float:
@@ -339,3 +339,92 @@ def study(resolutions, values, tolerance: float) -> dict:
     lsq = power_law_fit(res, val)
     out.update(lsq_order=lsq["order"], lsq_limit=lsq["limit"], lsq_error=lsq["error"])
     return out
+
+
+def pair_constants(resolutions, values) -> list[float]:
+    """``C = (f_{k+1} - f_k) / (1/N_k - 1/N_{k+1})`` of each pair of neighbouring grids
+    (ascending ``N``): constant along a first-order sequence ``f = f* - C / N``."""
+    res, val = _fit_data("pair_constants", resolutions, values)
+    o = np.argsort(res)
+    res, val = res[o], val[o]
+    return [float((val[k + 1] - val[k]) / (1.0 / res[k] - 1.0 / res[k + 1]))
+            for k in range(res.size - 1)]
+
+
+def perturbed_uncertainty(resolutions, values, rel: float) -> list[dict]:
+    """:func:`grid_uncertainty` with one value at a time moved by ``-rel`` and ``+rel``
+    (relative): how far one value's own uncertainty (a per-period wander, a
+    sequencing offset) carries into the finest grid's uncertainty.
+
+    Rows ``{"resolution", "uncertainty_minus", "uncertainty_plus"}``, ascending ``N``.
+    """
+    rel = require_range("rel", rel, 0.0, 0.5, hi_open=True)
+    res, val = _fit_data("perturbed_uncertainty", resolutions, values)
+    o = np.argsort(res)
+    res, val = res[o], val[o]
+    rows = []
+    for k in range(res.size):
+        moved = []
+        for sign in (-1.0, 1.0):
+            v = val.copy()
+            v[k] *= 1.0 + sign * rel
+            moved.append(grid_uncertainty(res, v)["uncertainty"])
+        rows.append({"resolution": float(res[k]), "uncertainty_minus": moved[0],
+                     "uncertainty_plus": moved[1]})
+    return rows
+
+
+def pass_band(resolutions, values, next_resolution: float, tolerance: float,
+              scan=(-0.05, 0.10), step: float = 1e-3, xtol: float = 1e-5) -> list[tuple[float, float]]:
+    """Values of a run at ``next_resolution`` (finer than every grid) for which
+    :func:`study` of all grids would call the finest grid converged to ``tolerance``.
+
+    The candidate ``f_next = f_1 (1 + x)`` (``f_1`` the finest given value) is
+    scanned over ``x`` in ``scan`` at ``step``, and each edge found is refined by
+    bisection to ``xtol``.  Returns the intervals ``(x_lo, x_hi)`` that pass,
+    relative to ``f_1``; an interval narrower than ``step`` can be missed, and an
+    interval reaching an end of ``scan`` may extend beyond it.  Used to plan a
+    fine run: what it must give for the study to pass.
+    """
+    res, val = _fit_data("pass_band", resolutions, values)
+    if res.size < 1:
+        raise ParameterError("pass_band needs at least one (resolution, value) pair")
+    next_resolution = require_range("next_resolution", next_resolution, float(res.max()), None,
+                                    lo_open=True)
+    tolerance = require_range("tolerance", tolerance, 0.0, 1.0, lo_open=True, hi_open=True)
+    lo = require_range("scan[0]", scan[0], -0.5, 0.5, lo_open=True, hi_open=True)
+    hi = require_range("scan[1]", scan[1], lo, 0.5, lo_open=True, hi_open=True)
+    step = require_range("step", step, 0.0, hi - lo, lo_open=True)
+    xtol = require_range("xtol", xtol, 0.0, step, lo_open=True)
+    f1 = float(val[np.argmax(res)])
+    all_res = np.append(res, next_resolution)
+
+    def passes(x: float) -> bool:
+        return bool(study(all_res, np.append(val, f1 * (1.0 + x)), tolerance)["converged"])
+
+    def edge(a: float, b: float) -> float:
+        """The point between ``a`` and ``b`` where ``passes`` changes (to ``xtol``)."""
+        pa = passes(a)
+        while b - a > xtol:
+            m = 0.5 * (a + b)
+            if passes(m) == pa:
+                a = m
+            else:
+                b = m
+        return 0.5 * (a + b)
+
+    xs = np.linspace(lo, hi, int(round((hi - lo) / step)) + 1)
+    ok = [passes(float(x)) for x in xs]
+    bands, start = [], (float(xs[0]) if ok[0] else None)
+    for k in range(1, xs.size):
+        if ok[k] == ok[k - 1]:
+            continue
+        x = edge(float(xs[k - 1]), float(xs[k]))
+        if ok[k]:
+            start = x
+        else:
+            bands.append((start, x))
+            start = None
+    if start is not None:
+        bands.append((start, float(xs[-1])))
+    return bands

@@ -1,0 +1,115 @@
+"""Command line: ``python -m comparison convergence --resolutions N ... --values U ...``.
+
+The grid-convergence study of the comparison (:func:`comparison.convergence.study`)
+on values given by hand, e.g. per-period speeds read with ``python -m ib_solver
+periods``: the least-squares uncertainty, the fits, the first-order constant of
+each pair of grids, and optionally
+
+- ``--perturb REL``: the uncertainty with each value in turn moved by ``-REL`` and
+  ``+REL`` (relative), for values known only to ``REL``;
+- ``--next N``: which values of a run at the finer grid ``N`` would meet the
+  tolerance (:func:`comparison.convergence.pass_band`), to plan that run.
+
+``--json`` prints exactly one JSON object on stdout; exit status 0 on success, 2
+on bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from kinematics.cli_output import emit, fail
+from kinematics.validation import ParameterError, require_int, require_range
+
+from . import convergence
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m comparison", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="command", required=True)
+    c = sub.add_parser("convergence", help="grid-convergence study of values given by hand")
+    c.add_argument("--resolutions", type=float, nargs="+", required=True, metavar="N",
+                   help="cells per L of each grid")
+    c.add_argument("--values", type=float, nargs="+", required=True, metavar="U",
+                   help="the value on each grid, in the order of --resolutions")
+    c.add_argument("--tolerance", type=float, default=0.05,
+                   help="relative, in (0, 1); default 0.05")
+    c.add_argument("--perturb", type=float, default=None, metavar="REL",
+                   help="move each value by -REL and +REL in turn, REL in [0, 0.5)")
+    c.add_argument("--next", type=float, default=None, metavar="N",
+                   help="a finer grid: the values there that would meet the tolerance")
+    c.add_argument("--scan", type=float, nargs=2, default=(-0.05, 0.10), metavar=("LO", "HI"),
+                   help="range of the --next value relative to the finest given value, "
+                        "in (-0.5, 0.5); default -0.05 0.10")
+    c.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    args = ap.parse_args(argv)
+    try:
+        out = _convergence(args)
+    except ParameterError as e:
+        return fail(str(e), args.json)
+    emit(out, args.json, text=_text(out))
+    return 0
+
+
+def _convergence(args) -> dict:
+    res, val = args.resolutions, args.values
+    if len(res) != len(val):
+        raise ParameterError(f"--values needs one value per resolution: {len(res)} resolutions, "
+                             f"{len(val)} values")
+    for n in res:
+        require_int("--resolutions", n, lo=1)
+    if len(set(res)) != len(res):
+        raise ParameterError(f"--resolutions must be distinct, got {res}")
+    for v in val:
+        require_range("--values", v)
+    tol = require_range("--tolerance", args.tolerance, 0.0, 1.0, lo_open=True, hi_open=True)
+    if args.perturb is not None:
+        require_range("--perturb", args.perturb, 0.0, 0.5, hi_open=True)
+    if args.next is not None:
+        require_range("--next", args.next, max(res), None, lo_open=True)
+        require_int("--next", args.next)
+    out = {"study": convergence.study(res, val, tol),
+           "pair_constants": convergence.pair_constants(res, val) if len(res) >= 2 else []}
+    if args.perturb is not None:
+        out["perturb"] = args.perturb
+        out["perturbed"] = convergence.perturbed_uncertainty(res, val, args.perturb)
+    if args.next is not None:
+        f1 = out["study"]["finest"]
+        bands = convergence.pass_band(res, val, args.next, tol, scan=tuple(args.scan))
+        out["next"] = {"resolution": args.next, "scan": list(args.scan),
+                       "pass_relative": [list(b) for b in bands],
+                       "pass_values": [[f1 * (1 + lo), f1 * (1 + hi)] for lo, hi in bands]}
+    return out
+
+
+def _pct(x) -> str:
+    return "n/a" if x is None or x != x else f"{100 * x:.2f} %"
+
+
+def _text(out: dict) -> str:
+    s = out["study"]
+    lines = ["grids: " + ", ".join(f"{n:g}: {v:.6g}" for n, v in zip(s["resolutions"], s["values"], strict=True)),
+             "first-order constant per pair, dU/d(1/N): "
+             + ", ".join(f"{c:.3g}" for c in out["pair_constants"]),
+             f"least-squares uncertainty {_pct(s['uncertainty'])} (order {s['uncertainty_order']:.3g}, "
+             f"safety factor {s['uncertainty_safety_factor']:g}); free fit: p = {s['lsq_order']:.3g}, "
+             f"U* = {s['lsq_limit']:.5g}, finest low by {_pct(s['lsq_error'])}",
+             f"first-order fit: U* = {s['fit_limit']:.5g}, finest low by {_pct(s['fit_error'])}, "
+             f"largest misfit {_pct(s['fit_residual'])}",
+             f"criterion: {s['criterion']}, tolerance {_pct(s['tolerance'])}: "
+             + ("converged" if s["converged"] else "not converged")]
+    if "perturbed" in out:
+        lines.append(f"each value moved by -/+{_pct(out['perturb'])}: uncertainty")
+        lines += [f"  {r['resolution']:g}: {_pct(r['uncertainty_minus'])} / "
+                  f"{_pct(r['uncertainty_plus'])}" for r in out["perturbed"]]
+    if "next" in out:
+        nx = out["next"]
+        if nx["pass_values"]:
+            lines.append(f"a run at {nx['resolution']:g} meets the tolerance for: " + "; ".join(
+                f"{a:.5g} to {b:.5g} ({100 * p:+.2f} to {100 * q:+.2f} % over the finest)"
+                for (a, b), (p, q) in zip(nx["pass_values"], nx["pass_relative"], strict=True)))
+        else:
+            lines.append(f"no value of a run at {nx['resolution']:g} within "
+                         f"{100 * nx['scan'][0]:+.1f} to {100 * nx['scan'][1]:+.1f} % meets the tolerance")
+    return "\n".join(lines)
