@@ -17,6 +17,7 @@ on bad input.
 from __future__ import annotations
 
 import argparse
+import math
 
 from kinematics.cli_output import emit, fail
 from kinematics.validation import ParameterError, require_int, require_range
@@ -70,6 +71,7 @@ def _convergence(args) -> dict:
         require_range("--next", args.next, max(res), None, lo_open=True)
         require_int("--next", args.next)
     out = {"study": convergence.study(res, val, tol),
+           "uncertainty_fit": convergence.grid_uncertainty(res, val),
            "pair_constants": convergence.pair_constants(res, val) if len(res) >= 2 else []}
     if args.perturb is not None:
         out["perturb"] = args.perturb
@@ -88,14 +90,23 @@ def _pct(x) -> str:
 
 
 def _text(out: dict) -> str:
-    s = out["study"]
+    s, u = out["study"], out["uncertainty_fit"]
     lines = ["grids: " + ", ".join(f"{n:g}: {v:.6g}" for n, v in zip(s["resolutions"], s["values"], strict=True)),
              "first-order constant per pair, dU/d(1/N): "
              + ", ".join(f"{c:.3g}" for c in out["pair_constants"]),
-             f"least-squares uncertainty {_pct(s['uncertainty'])} (order {s['uncertainty_order']:.3g}, "
-             f"safety factor {s['uncertainty_safety_factor']:g}); free fit: p = {s['lsq_order']:.3g}, "
-             f"U* = {s['lsq_limit']:.5g}, finest low by {_pct(s['lsq_error'])}",
-             f"first-order fit: U* = {s['fit_limit']:.5g}, finest low by {_pct(s['fit_error'])}, "
+             (f"least-squares uncertainty {_pct(s['uncertainty'])}; its fit"
+              + ("" if u["fit_order"] == u["order"]
+                 else f" (free order {u['order']:.3g} outside the band)")
+              + f": p = {u['fit_order']:.3g}, U* = {u['limit']:.5g}, finest off by "
+              f"{_pct(u['error'])} of itself, sigma {_pct(u['sigma'])}, "
+              + ("weights ~ N" if u["weighted"] else "equal weights")
+              + f", safety factor {u['safety_factor']:g}\n"
+              f"free-order fit, equal weights: p = {s['lsq_order']:.3g}, U* = {s['lsq_limit']:.5g}, "
+              f"finest off by {_pct(s['lsq_error'])} of U*")
+             if math.isfinite(s["uncertainty"]) else
+             f"least-squares uncertainty: needs four grids; estimate from the two finest changes "
+             f"{_pct(s['error_estimate'])} (observed order {s['order']:.3g})",
+             f"first-order fit: U* = {s['fit_limit']:.5g}, finest off by {_pct(s['fit_error'])} of U*, "
              f"largest misfit {_pct(s['fit_residual'])}",
              f"criterion: {s['criterion']}, tolerance {_pct(s['tolerance'])}: "
              + ("converged" if s["converged"] else "not converged")]

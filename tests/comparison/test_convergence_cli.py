@@ -92,6 +92,8 @@ def test_cli_json_reports_the_study_the_constants_and_the_plan():
     st = convergence.study(RES, vals, 0.05)
     assert out["study"]["uncertainty"] == pytest.approx(st["uncertainty"], rel=1e-12)
     assert out["study"]["converged"] == st["converged"]
+    assert out["uncertainty_fit"]["uncertainty"] == pytest.approx(st["uncertainty"], rel=1e-12)
+    assert out["uncertainty_fit"]["limit"] == pytest.approx(0.8, rel=1e-3)
     assert out["pair_constants"] == pytest.approx([20.0] * 4, rel=1e-4)
     assert len(out["perturbed"]) == 5
     nx = out["next"]
@@ -123,3 +125,7 @@ def test_cli_text_says_what_a_finer_run_must_give(capsys):
                      "--next", "768"]) == 0
     text = capsys.readouterr().out
     assert "least-squares uncertainty" in text and "a run at 768 meets the tolerance" in text
+    # three grids: no least-squares uncertainty, the two finest changes decide
+    assert cli.main(["convergence", "--resolutions", *map(str, RES[:3]), "--values", *val[:3]]) == 0
+    text = capsys.readouterr().out
+    assert "needs four grids" in text and "criterion: two finest changes" in text
