@@ -70,6 +70,8 @@ def _convergence(args) -> dict:
     if args.next is not None:
         require_range("--next", args.next, max(res), None, lo_open=True)
         require_int("--next", args.next)
+        lo = require_range("--scan LO", args.scan[0], -0.5, 0.5, lo_open=True, hi_open=True)
+        require_range("--scan HI", args.scan[1], lo, 0.5, lo_open=True, hi_open=True)
     out = {"study": convergence.study(res, val, tol),
            "uncertainty_fit": convergence.grid_uncertainty(res, val),
            "pair_constants": convergence.pair_constants(res, val) if len(res) >= 2 else []}

@@ -402,9 +402,9 @@ def pass_band(resolutions, values, next_resolution: float, tolerance: float,
     def passes(x: float) -> bool:
         return bool(study(all_res, np.append(val, f1 * (1.0 + x)), tolerance)["converged"])
 
-    def edge(a: float, b: float) -> float:
-        """The point between ``a`` and ``b`` where ``passes`` changes (to ``xtol``)."""
-        pa = passes(a)
+    def edge(a: float, b: float, pa: bool) -> float:
+        """The point between ``a`` (where ``passes`` is ``pa``) and ``b`` where it
+        changes, to ``xtol``."""
         while b - a > xtol:
             m = 0.5 * (a + b)
             if passes(m) == pa:
@@ -419,7 +419,7 @@ def pass_band(resolutions, values, next_resolution: float, tolerance: float,
     for k in range(1, xs.size):
         if ok[k] == ok[k - 1]:
             continue
-        x = edge(float(xs[k - 1]), float(xs[k]))
+        x = edge(float(xs[k - 1]), float(xs[k]), ok[k - 1])
         if ok[k]:
             start = x
         else:

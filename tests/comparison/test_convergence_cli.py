@@ -112,6 +112,8 @@ def test_cli_json_reports_the_study_the_constants_and_the_plan():
     (["--resolutions", "128", "192", "--values", "1.0", "1.1", "--perturb", "-0.1"],
      "--perturb"),
     (["--resolutions", "128", "192", "--values", "1.0", "1.1", "--next", "100"], "--next"),
+    (["--resolutions", "128", "192", "--values", "1.0", "1.1", "--next", "256",
+      "--scan", "0.1", "0.05"], "--scan HI"),
 ])
 def test_cli_refuses_bad_input_naming_the_parameter(args, name, capsys):
     assert cli.main(["convergence", *args, "--json"]) == 2
