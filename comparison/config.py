@@ -50,6 +50,10 @@ class ResolvedSettings:
         0.3 % of an uninterrupted run, so leave three periods or more.
     sequence_time : the time of that state (s), in ``(0, t_end)``; the source run keeps
         its state at the first step at or after it (``output.state_times``).
+    settle_tol : a run swims periodically (``settled`` in ``convergence.csv``) when the
+        mean speed of its last full period differs from the one before by at most this,
+        relative (default 0.01); ``converged`` needs every run of the gait's study settled.
+        A run with fewer than two full periods is not settled.
     checkpoint_interval : simulated time (s) between checkpoints of each run (0 = none).
         A job that is stopped resumes from its folder's ``checkpoint.h5`` when it is run
         again, with the same steps as an uninterrupted run (``ib_solver``'s restart).
@@ -69,6 +73,7 @@ class ResolvedSettings:
     sequence_from: int | None = None
     sequence_time: float = 7.0
     checkpoint_interval: float = 0.5
+    settle_tol: float = 0.01
 
     def __post_init__(self):
         require_choice("comparison.resolved.box", self.box, ("lab", "frame"))
@@ -87,6 +92,8 @@ class ResolvedSettings:
                                  f"{self.snapshot_time}, got {fi}")
         require_positive("comparison.resolved.tolerance", self.tolerance)
         require_nonnegative("comparison.resolved.checkpoint_interval", self.checkpoint_interval)
+        require_range("comparison.resolved.settle_tol", self.settle_tol, 0.0, 1.0,
+                      lo_open=True, hi_open=True)
         if not isinstance(self.overrides, dict):
             raise ParameterError("comparison.resolved.overrides must be a mapping")
         if self.sequence_from is not None:

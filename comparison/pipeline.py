@@ -138,7 +138,12 @@ def compare_target(cfg: dict, alpha_csv, results_json, reduced_h5: dict, resolve
     ws = cc.wake
     for n in names:
         runs = [resolved_scalars(d, L, f) for _, d in sorted(resolved_dirs[n].items())]
-        rows, st = tables.convergence_rows(n, runs, cc.resolved.tolerance)
+        rows, st = tables.convergence_rows(n, runs, cc.resolved.tolerance,
+                                           cc.resolved.settle_tol)
+        if st["unsettled"]:
+            log.warning("%s: not periodic at %s cells per L (last two periods differ by more "
+                        "than settle_tol = %g, or fewer than two full periods): not converged",
+                        n, st["unsettled"], cc.resolved.settle_tol)
         conv_rows += rows
         study_rows.append(st)
         studies[n] = st

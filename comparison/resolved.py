@@ -56,6 +56,63 @@ def overrides(ib_cfg: dict | None, settings: ResolvedSettings, resolution: int) 
     return {"common": common, "case": case}
 
 
+# ib_solver keys that the comparison sets for every run (:func:`overrides`), and the
+# solver's run-control keys: neither is part of what makes one run differ from another
+_SET_BY_COMPARISON = ("resolution", "time.t_end", "output.field_interval",
+                      "output.points_interval", "output.checkpoint_interval",
+                      "output.state_times")
+_RUN_CONTROL = ("fluid.workers", "output.checkpoint_interval", "output.final_state")
+
+
+def _dotted(d: dict, prefix: str = "") -> dict:
+    """A nested mapping of overrides flattened to dotted keys (``{"fluid.cfl": 0.3}``)."""
+    out = {}
+    for k, v in (d or {}).items():
+        key = f"{prefix}{k}"
+        if isinstance(v, dict):
+            out.update(_dotted(v, key + "."))
+        else:
+            out[key] = v
+    return out
+
+
+def run_key(settings: ResolvedSettings, ib_cfg: dict | None, kin_cfg: dict | None, gait: str,
+            resolution: int) -> dict:
+    """Everything that determines the results of one resolved run, and nothing else.
+
+    The workflow gives this as the run's Snakemake ``params``, so that Snakemake reruns a
+    run when one of these changes and not when the rest of the study does. Left out:
+    the other resolutions and gaits of the study, ``tolerance``, ``settle_tol`` and
+    ``snapshot_time`` (read by ``compare``), the ``reduced`` and ``wake`` sections, the
+    solver's other cases, and run control (``fluid.workers``, ``checkpoint_interval``:
+    a resumed run with other values ends bit for bit where an uninterrupted one does).
+    G2's and Gglobal's parameters come from ``optimise.json``, an input of the rule; an
+    extra gait's five parameters are part of the key. ``sequence_time`` enters as the
+    start of a sequenced run and as the state a ``sequence_from`` run keeps.
+    """
+    res = int(resolution)
+    ib = ib_cfg or {}
+    solver = {}
+    for section in ("common", "eel"):
+        solver.update(_dotted(ib.get(section) or {}))
+    solver = {k: v for k, v in solver.items()
+              if k not in _SET_BY_COMPARISON and k not in _RUN_CONTROL}
+    key = {"gait": str(gait), "resolution": res, "box": settings.box,
+           "t_end": float(settings.t_end), "field_interval": float(settings.field_interval),
+           "overrides": {k: v for k, v in _dotted(settings.overrides).items()
+                         if k not in _RUN_CONTROL},
+           "ib_solver": dict(sorted(solver.items()))}
+    extra = ((kin_cfg or {}).get("extra_gaits") or {}).get(gait)
+    if extra is not None:
+        key["gait_params"] = extra
+    if res in settings.sequenced:
+        key["start"] = {"resolution": settings.sequence_from,
+                        "time": float(settings.sequence_time)}
+    if settings.sequence_from is not None and res == settings.sequence_from:
+        key["keeps_state_at"] = float(settings.sequence_time)
+    return key
+
+
 def start_state(settings: ResolvedSettings, resolution: int, source_dir) -> Path | None:
     """The state a run at ``resolution`` starts from: ``source_dir`` (the
     ``sequence_from`` run's folder) ``/state_t<sequence_time>.h5`` for a sequenced
@@ -97,6 +154,14 @@ def box_area(settings: ResolvedSettings) -> float:
 
     d = get_case("eel2d-frame" if settings.box == "frame" else "eel2d")["domain"]
     return float(np.prod(np.subtract(d["upper"], d["lower"])))
+
+
+def run_key_3d(settings: Resolved3DSettings, ib_cfg: dict | None) -> dict:
+    """What determines the 3D smoke run's results (as :func:`run_key`)."""
+    solver = {k: v for k, v in _dotted((ib_cfg or {}).get("common") or {}).items()
+              if k not in _SET_BY_COMPARISON and k not in _RUN_CONTROL}
+    return {"resolution": int(settings.resolution), "t_end": float(settings.t_end),
+            "ib_solver": dict(sorted(solver.items()))}
 
 
 def run_resolved_3d(settings: Resolved3DSettings, ib_cfg: dict | None, outdir,

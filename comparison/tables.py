@@ -21,16 +21,16 @@ GAIT_COLUMNS = [
     "alpha_chain_run", "U_eq24_reduced", "U_reduced", "V_reduced", "kappa_error",
     "resolution", "U_resolved", "V_resolved", "speed_resolved", "ratio",
     "U_resolved_extrapolated", "rel_change", "error_estimate", "uncertainty", "order",
-    "criterion", "converged",
+    "criterion", "grid_converged", "settled", "converged",
     "rank_alpha", "rank_reduced", "rank_resolved",
 ]
 CONV_COLUMNS = ["gait", "resolution", "h", "U_resolved", "V_resolved", "speed_resolved",
-                "U_periods", "first_period", "steps", "started_from", "start_time",
-                "rel_change_to_finer"]
+                "U_periods", "first_period", "settle_change", "settled", "steps",
+                "started_from", "start_time", "rel_change_to_finer"]
 STUDY_COLUMNS = ["gait", "resolutions", "values", "finest", "rel_change", "order",
                  "oscillatory", "extrapolated", "gci", "error_estimate", "uncertainty",
                  "uncertainty_order", "uncertainty_safety_factor", "tolerance", "criterion",
-                 "converged",
+                 "grid_converged", "settle_tol", "all_settled", "unsettled", "converged",
                  "fit_limit", "fit_error", "fit_residual", "lsq_order", "lsq_limit", "lsq_error",
                  "relative_to", "relative_values", "relative_rel_change",
                  "relative_error_estimate", "relative_uncertainty", "relative_criterion",
@@ -59,7 +59,8 @@ def gait_rows(gaits: dict[str, Gait], alpha: dict, reduced: dict, resolved: dict
     gaits : {name: Gait}. alpha : {name: {frame: alpha}} (kinematics).
     reduced : {name: reduced run dict (:func:`comparison.reduced.run_reduced`)}.
     resolved : {name: {"U", "V", "speed", "resolution"}} on the finest grid.
-    studies : {name: :func:`comparison.convergence.study` dict}.
+    studies : {name: study dict of :func:`convergence_rows` (or of
+        :func:`comparison.convergence.study`, whose ``converged`` then stands alone)}.
     rank_frame : the frame whose alpha is ranked.
     """
     rows = []
@@ -74,7 +75,9 @@ def gait_rows(gaits: dict[str, Gait], alpha: dict, reduced: dict, resolved: dict
                  ratio=rd["U_mean"] / rs["U"] if rs["U"] != 0 else float("nan"),
                  U_resolved_extrapolated=st["extrapolated"], rel_change=st["rel_change"],
                  error_estimate=st["error_estimate"], uncertainty=st["uncertainty"],
-                 order=st["order"], criterion=st["criterion"], converged=st["converged"])
+                 order=st["order"], criterion=st["criterion"],
+                 grid_converged=st.get("grid_converged", st["converged"]),
+                 settled=st.get("all_settled"), converged=st["converged"])
         rows.append(r)
     for col, key in (("rank_alpha", FRAME_COLS[rank_frame]), ("rank_reduced", "U_reduced"),
                      ("rank_resolved", "U_resolved")):
@@ -84,7 +87,17 @@ def gait_rows(gaits: dict[str, Gait], alpha: dict, reduced: dict, resolved: dict
     return rows
 
 
-def convergence_rows(name: str, runs: list[dict], tolerance: float) -> tuple[list[dict], dict]:
+def settle_change(U_periods) -> float:
+    """``|U_k - U_{k-1}| / |U_k|`` of the last two full periods' mean speeds; NaN with
+    fewer than two periods (or a last mean of zero)."""
+    u = [float(x) for x in U_periods]
+    if len(u) < 2 or u[-1] == 0 or not all(np.isfinite(u[-2:])):
+        return float("nan")
+    return abs(u[-1] - u[-2]) / abs(u[-1])
+
+
+def convergence_rows(name: str, runs: list[dict], tolerance: float,
+                     settle_tol: float = 0.01) -> tuple[list[dict], dict]:
     """Per-resolution rows and the :func:`convergence.study` of ``U_resolved`` for one gait.
 
     ``runs`` : dicts with ``resolution``, ``h``, ``U``, ``V``, ``speed``,
@@ -92,20 +105,32 @@ def convergence_rows(name: str, runs: list[dict], tolerance: float) -> tuple[lis
     number of the period ``U_periods`` starts with), ``started_from`` (the
     resolution whose state a sequenced run started from; None or absent: from rest)
     and ``start_time`` (s).
+
+    Each row says whether its run swims periodically: ``settle_change``
+    (:func:`settle_change`) and ``settled`` (at most ``settle_tol``; False with fewer
+    than two full periods). The study's ``grid_converged`` is the grid criterion of
+    :func:`convergence.study`; its ``converged`` also needs every run settled
+    (``all_settled``; ``unsettled`` lists the resolutions that are not): the speeds of
+    runs that have not reached periodic swimming are not the speeds being converged.
     """
     runs = sorted(runs, key=lambda r: r["resolution"])
     rows = []
     for i, r in enumerate(runs):
         nxt = runs[i + 1]["U"] if i + 1 < len(runs) else float("nan")
+        ch = settle_change(r["U_periods"])
         rows.append({"gait": name, "resolution": int(r["resolution"]), "h": float(r["h"]),
                      "U_resolved": r["U"], "V_resolved": r["V"], "speed_resolved": r["speed"],
                      "U_periods": r["U_periods"], "first_period": r.get("first_period"),
+                     "settle_change": ch, "settled": bool(ch <= settle_tol),
                      "steps": int(r["steps"]),
                      "started_from": r.get("started_from"),
                      "start_time": float(r.get("start_time", 0.0)),
                      "rel_change_to_finer": abs(nxt - r["U"]) / abs(nxt) if nxt else float("nan")})
     st = convergence.study([r["resolution"] for r in runs], [r["U"] for r in runs], tolerance)
-    st_row = {"gait": name, **st}
+    unsettled = [r["resolution"] for r in rows if not r["settled"]]
+    st_row = {"gait": name, **st, "grid_converged": st["converged"],
+              "settle_tol": float(settle_tol), "all_settled": not unsettled,
+              "unsettled": unsettled, "converged": bool(st["converged"] and not unsettled)}
     return rows, st_row
 
 

@@ -90,6 +90,7 @@ comparison:
     sequence_from: null
     sequence_time: 7.0
     checkpoint_interval: 0.5     # s between checkpoints; a stopped job resumes from its folder's checkpoint.h5 (0 = none)
+    settle_tol: 0.01             # periodic swimming: last two full periods' speeds within 1 %; converged needs every run settled
   resolved_3d: {enabled: true, resolution: 16, t_end: 0.5}
   # The chain (Taylor drag) takes tens of periods to reach its speed: it runs on
   # past `periods`, 4 at a time, until the per-period speed changes < tol (relative).

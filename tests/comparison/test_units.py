@@ -298,3 +298,91 @@ def test_checkpoint_interval_is_checked_by_name():
     with pytest.raises(ParameterError, match=r"comparison.resolved.checkpoint_interval must be "
                                              r"in \[0, inf\), got -0.5"):
         ResolvedSettings(checkpoint_interval=-0.5)
+
+
+def _run(res, U_periods, U=None):
+    U = U_periods[-1] if U is None else U
+    return {"resolution": res, "h": 1.0 / res, "U": U, "V": 0.0, "speed": U,
+            "U_periods": U_periods, "steps": 10}
+
+
+def test_settle_change_of_the_last_two_periods():
+    assert tables.settle_change([0.30, 0.40, 0.50]) == pytest.approx(0.2)
+    assert tables.settle_change([0.5, -0.5]) == pytest.approx(2.0)
+    for short in ([], [0.4], [0.4, 0.0], [0.4, float("nan")]):
+        assert math.isnan(tables.settle_change(short)), short
+
+
+def test_a_study_with_an_unsettled_run_is_not_converged():
+    # speeds exactly 0.6 - 2/N: the grid criterion passes at 5 %
+    N = (32, 64, 128)
+    good = [_run(n, [0.6 - 2.0 / n, 0.6 - 2.0 / n]) for n in N]
+    rows, st = tables.convergence_rows("G", good, 0.05, settle_tol=0.01)
+    assert st["grid_converged"] and st["all_settled"] and st["converged"]
+    assert [r["settled"] for r in rows] == [True] * 3 and st["unsettled"] == []
+    assert all(r["settle_change"] == 0.0 for r in rows)
+    # the finest run still gains 2 % in its last period: same speeds, not converged
+    u = 0.6 - 2.0 / 128
+    rising = good[:2] + [_run(128, [u / 1.02, u])]
+    rows, st = tables.convergence_rows("G", rising, 0.05, settle_tol=0.01)
+    assert rows[2]["settle_change"] == pytest.approx(1 - 1 / 1.02)
+    assert st["grid_converged"] and not st["all_settled"] and not st["converged"]
+    assert st["unsettled"] == [128] and st["settle_tol"] == 0.01
+    # a looser settling tolerance accepts it; one full period cannot show it
+    assert tables.convergence_rows("G", rising, 0.05, settle_tol=0.03)[1]["converged"]
+    one = good[:2] + [_run(128, [u])]
+    rows, st = tables.convergence_rows("G", one, 0.05)
+    assert not rows[2]["settled"] and st["unsettled"] == [128] and not st["converged"]
+
+
+def test_settle_tol_is_checked_by_name():
+    from comparison.config import ResolvedSettings
+
+    for bad in (0.0, 1.0, -0.1):
+        with pytest.raises(ParameterError, match=r"comparison.resolved.settle_tol must be in "
+                                                 r"\(0, 1\)"):
+            ResolvedSettings(settle_tol=bad)
+
+
+def test_run_key_holds_what_changes_a_run_and_nothing_else():
+    from comparison.config import ResolvedSettings
+
+    base = dict(resolutions=(128, 256, 512), t_end=10.0, field_interval=0.5, box="frame",
+                sequence_from=256, sequence_time=7.0)
+    ib = {"common": {"fluid": {"workers": 1, "cfl": 0.3}}, "eel": {"resolution": 64},
+          "cases": {"cylinder-re20": {"resolution": 16}}}
+    kin = {"extra_gaits": {"Gx": [1, 2, 3, 4, 1.5]}}
+
+    def key(g="G1", res=512, ib_cfg=ib, kin_cfg=kin, **over):
+        return resolved.run_key(ResolvedSettings(**{**base, **over}), ib_cfg, kin_cfg, g, res)
+
+    k = key()
+    # the rest of the study and run control leave a run alone
+    assert key(resolutions=(256, 512)) == k
+    assert key(resolutions=(128, 192, 256, 384, 512, 768)) == k
+    assert key(tolerance=0.01, settle_tol=0.001, snapshot_time=2.0, checkpoint_interval=0.1) == k
+    assert key(ib_cfg={"common": {"fluid": {"workers": 2, "cfl": 0.3}},
+                       "eel": {"resolution": 256, "time": {"t_end": 3.0}}}) == k
+    assert key(ib_cfg={"common": {"fluid.cfl": 0.3, "fluid.workers": 2}}) == k  # dotted keys
+    assert key(kin_cfg={}) == k                      # a named gait: the extra ones don't matter
+    assert key(overrides={"fluid.workers": 2}) == k
+    # what changes a run's results changes its key
+    assert key(t_end=12.0) != k
+    assert key(field_interval=0.25) != k
+    assert key(box="lab") != k
+    assert key(overrides={"fluid.cfl": 0.1}) != k
+    assert key(ib_cfg={"common": {"fluid": {"cfl": 0.2}}}) != k
+    assert key(sequence_time=6.0) != k and k["start"] == {"resolution": 256, "time": 7.0}
+    assert key(sequence_from=128) != k
+    assert key(res=768) != k and key(g="G2") != k
+    # the source run keeps its state at sequence_time; a run below it starts from rest
+    src = key(res=256)
+    assert src["keeps_state_at"] == 7.0 and "start" not in src
+    assert key(res=256, sequence_time=6.0) != src
+    low = key(res=128)
+    assert "start" not in low and "keeps_state_at" not in low
+    assert key(res=128, sequence_time=6.0) == low
+    # an extra gait's parameters are part of its key
+    kx = key(g="Gx")
+    assert kx["gait_params"] == [1, 2, 3, 4, 1.5]
+    assert key(g="Gx", kin_cfg={"extra_gaits": {"Gx": [1, 2, 3, 4, 1.6]}}) != kx

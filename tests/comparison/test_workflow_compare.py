@@ -149,3 +149,55 @@ def test_sequenced_runs_start_from_the_source_runs_state(smoke):
     assert {int(r["resolution"]) for r in wake} == {src}
     with h5py.File(out / "comparison" / "fig10.h5", "r") as f:
         assert int(f.attrs["resolution"]) == src
+
+
+def _dry_run_jobs(smoke_study, tmp_path, over):
+    """The rules a dry run of the built smoke study would run with ``over`` merged last."""
+    import yaml
+
+    from tests.snakemake_run import REPO, run_snakemake
+
+    extra = tmp_path / "over.yaml"
+    extra.write_text(yaml.safe_dump(over))
+    res = run_snakemake(["-n", "--cores", "2", "all", "--configfile",
+                         str(REPO / "config" / "smoke.yaml"), str(extra)], smoke_study.dir)
+    assert res.returncode == 0, res.stderr[-3000:]
+    out = res.stdout + res.stderr
+    return [b.split(":")[0] for b in out.split("\nrule ")[1:]]
+
+
+def test_resolved_runs_rerun_only_when_their_own_settings_change(smoke_study, tmp_path):
+    """A built study: changing the tolerance, the settling test, run control or another
+    section reruns no resolved run; changing their end time reruns every one."""
+    assert smoke_study.run.returncode == 0
+    cmp = smoke_study.cfg["comparison"]
+    resolved_rules = ("cmp_resolved", "cmp_resolved_source", "cmp_eel3d")
+    same = {"comparison": {"resolved": {**cmp["resolved"], "tolerance": 0.3, "settle_tol": 0.2,
+                                        "checkpoint_interval": 0.02},
+                           "wake": {"threshold": 0.7, "min_cells": 1}},
+            "ib_solver": {"common": {"fluid": {"workers": 2}}}}
+    jobs = _dry_run_jobs(smoke_study, tmp_path, same)
+    assert "compare" in jobs
+    assert not set(jobs) & set(resolved_rules), jobs
+    longer = {"comparison": {"resolved": {**cmp["resolved"], "t_end": 0.12}}}
+    jobs = _dry_run_jobs(smoke_study, tmp_path, longer)
+    n_runs = len(_gaits(smoke_study.cfg)) * len(cmp["resolved"]["resolutions"])
+    assert sum(j in ("cmp_resolved", "cmp_resolved_source") for j in jobs) == n_runs
+    assert "cmp_eel3d" not in jobs
+
+
+def test_runs_shorter_than_two_periods_are_not_settled_nor_converged(smoke):
+    """The smoke runs last 0.1 s, a tenth of a period: no run can show periodic swimming,
+    so no study is converged whatever its grid criterion says."""
+    out, cfg = smoke
+    res = cfg["comparison"]["resolved"]["resolutions"]
+    for r in _rows(out / "comparison" / "convergence.csv"):
+        assert r["settled"] == "False" and math.isnan(float(r["settle_change"]))
+    study = _rows(out / "comparison" / "convergence_study.csv")
+    assert [s["gait"] for s in study] == _gaits(cfg)
+    for s in study:
+        assert s["all_settled"] == "False" and s["converged"] == "False"
+        assert json.loads(s["unsettled"]) == res
+        assert s["grid_converged"] in ("True", "False")
+    for r in _rows(out / "comparison" / "comparison.csv"):
+        assert r["settled"] == "False" and r["converged"] == "False"

@@ -35,6 +35,18 @@ def _cmp_dir(gait, res):
     return f"{CMP}/eel/{gait}/n{res}"
 
 
+def _cmp_run_key(gait, res):
+    from comparison.resolved import run_key
+
+    return run_key(_CMP.resolved, config.get("ib_solver"), config["kinematics"], gait, res)
+
+
+def _cmp_run_key_3d():
+    from comparison.resolved import run_key_3d
+
+    return run_key_3d(_CMP.resolved_3d, config.get("ib_solver"))
+
+
 def _cmp_start(wc):
     """The state a sequenced resolution starts from (none for a run from rest)."""
     from comparison.resolved import start_state
@@ -69,9 +81,9 @@ rule cmp_resolved:
         fields=f"{CMP}/eel/{{gait}}/n{{res}}/fields.vtkhdf",
         points=f"{CMP}/eel/{{gait}}/n{{res}}/points.vtkhdf",
     params:
-        cmp=lambda wc: config.get("comparison") or {},
-        kin=lambda wc: config["kinematics"],
-        ib=lambda wc: config.get("ib_solver") or {},
+        # what makes this run's results (comparison.resolved.run_key): a change to the
+        # rest of the study (other grids or gaits, tolerance, run control) reruns nothing
+        run=lambda wc: _cmp_run_key(wc.gait, int(wc.res)),
         outdir=lambda wc: _cmp_dir(wc.gait, wc.res),
         source_dir=lambda wc: _cmp_dir(wc.gait, CMP_SEQ_FROM) if _cmp_start(wc) else None,
     resources:
@@ -108,8 +120,7 @@ rule cmp_eel3d:
         summary=f"{CMP}/eel3d/G0/summary.json",
         diagnostics=f"{CMP}/eel3d/G0/diagnostics.h5",
     params:
-        cmp=lambda wc: config.get("comparison") or {},
-        ib=lambda wc: config.get("ib_solver") or {},
+        run=lambda wc: _cmp_run_key_3d(),
         outdir=f"{CMP}/eel3d/G0",
     log:
         log_path("cmp_eel3d"),

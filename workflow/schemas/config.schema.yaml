@@ -347,6 +347,7 @@ properties:
             description: "grid sequencing: null, or a resolution below the finest whose state at sequence_time every finer run starts from (ib_solver --init-from)"
           sequence_time: {type: number, exclusiveMinimum: 0, description: "time (s) of that state, inside (0, t_end)"}
           checkpoint_interval: {type: number, minimum: 0, description: "simulated time (s) between checkpoints of each run, from which a stopped job resumes (0 = none)"}
+          settle_tol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "a run is settled (periodic) when its last two full periods' mean speeds differ by at most this, relative; converged needs every run of the study settled"}
       resolved_3d:
         type: object
         additionalProperties: false

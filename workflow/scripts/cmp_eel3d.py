@@ -6,4 +6,7 @@ from comparison.pipeline import resolved3d_target
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, force=True,
                     format="%(asctime)s %(levelname)s %(message)s")
-resolved3d_target(snakemake.params.cmp, snakemake.params.ib, snakemake.params.outdir)
+# the settings come from the config; params.run is only what Snakemake compares
+cfg = snakemake.config
+resolved3d_target(cfg.get("comparison") or {}, cfg.get("ib_solver") or {},
+                  snakemake.params.outdir)

@@ -6,6 +6,8 @@ from comparison.pipeline import resolved_target
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, force=True,
                     format="%(asctime)s %(levelname)s %(message)s")
-resolved_target(snakemake.params.cmp, snakemake.params.kin, snakemake.params.ib,
+# the settings come from the config; params.run is only what Snakemake compares
+cfg = snakemake.config
+resolved_target(cfg.get("comparison") or {}, cfg["kinematics"], cfg.get("ib_solver") or {},
                 snakemake.wildcards.gait, int(snakemake.wildcards.res), snakemake.input.results,
                 snakemake.params.outdir, snakemake.params.source_dir)
