@@ -15,7 +15,8 @@
 # Box: the following frame (5L x 2L), the box of VALIDATION.md's 384/512 runs, a
 # tenth of the cells of the paper's 8L x 4L at no cost to G0-G2 (frame vs lab:
 # -1.0 to -1.5 % at 128-256 cells per L); `box: lab` gives the paper's domain.
-# Gglobal's speed depends on the box and is not converged on any grid measured.
+# Gglobal's speed depends on the box and is not converged on any grid measured;
+# config/gglobal_long.yaml, merged after this file, runs it from rest to t = 40/f.
 #
 # Time step: CFL 0.3, as measured. The step is part of the discretisation at a
 # fixed grid (VALIDATION.md, "The time step at a fixed grid"); the paper's

@@ -124,3 +124,23 @@ def test_schema_knows_every_key_of_the_solver_configuration():
         assert k in props, k
         if isinstance(v, dict):
             assert set(v) <= set(props[k]["properties"]), (k, set(v) - set(props[k]["properties"]))
+
+
+def test_gglobal_long_config_runs_every_grid_from_rest(tmp_path):
+    """config/gglobal_long.yaml over paper.yaml: Gglobal only, every grid from rest to
+    t = 40/f (no grid sequencing), in its own results folder."""
+    pytest.importorskip("snakemake_executor_plugin_slurm")
+    over = _merged(_merged(_config(), _config("paper.yaml")), _config("gglobal_long.yaml"))
+    _validate(over)
+    res = _snakemake(["-n", "--profile", str(REPO / "profiles" / "slurm"), "compare",
+                      "--configfile", str(REPO / "config" / "paper.yaml"),
+                      str(REPO / "config" / "gglobal_long.yaml")], tmp_path)
+    assert res.returncode == 0, res.stderr[-3000:]
+    out = res.stdout + res.stderr
+    assert "state_t7" not in out and "rule cmp_resolved_source:" not in out
+    blocks = re.split(r"\n(?=rule \w+:)", out)
+    runs = sorted(int(m) for b in blocks if b.startswith("rule cmp_resolved:")
+                  for m in re.findall(r"gglobal_long/comparison/eel/Gglobal/n(\d+)/summary\.json",
+                                      b.split("output:")[1].split("\n")[0]))
+    assert runs == over["comparison"]["resolved"]["resolutions"] == [128, 192, 256, 384, 512, 768]
+    assert "eel/G0/" not in out and "eel/G2/" not in out
