@@ -25,3 +25,8 @@ comparison:
     sequence_from: null
     t_end: 40.0
     field_interval: 5.0   # Fig. 11's t = 5/f and every 5 periods: 8 field frames, not 80
+    # the default 1 % a period would pass the 384 run from rest at period 18 (+0.97 %),
+    # still rising after 18 periods; 0.5 % a period still passes the settled 128-256 runs
+    # (in their last period run, frame box: 128 +0.32 % and 192 +0.14 % in the 20th,
+    # 256 -0.09 % in the 10th)
+    settle_tol: 0.005
