@@ -43,9 +43,10 @@ def case_name(gait: str) -> str:
 
 def overrides(ib_cfg: dict | None, settings: ResolvedSettings, resolution: int) -> dict:
     """``run_case`` overrides: the ib_solver section's common+eel ones, then ours."""
+    from ib_solver.config import layer_overrides
+
     ib_cfg = ib_cfg or {}
-    common = dict(ib_cfg.get("common", {}) or {})
-    common.update(ib_cfg.get("eel", {}) or {})
+    common = layer_overrides(ib_cfg.get("common"), ib_cfg.get("eel"))
     case = {"resolution": int(resolution), "time.t_end": float(settings.t_end),
             "output.field_interval": float(settings.field_interval),
             "output.points_interval": float(settings.field_interval),
@@ -65,9 +66,12 @@ _RUN_CONTROL = ("fluid.workers", "output.checkpoint_interval", "output.final_sta
 
 
 def _dotted(d: dict, prefix: str = "") -> dict:
-    """A nested mapping of overrides flattened to dotted keys (``{"fluid.cfl": 0.3}``)."""
+    """A mapping of overrides flattened to dotted keys (``{"fluid.cfl": 0.3}``), each with
+    the value the solver ends with: nested keys first, then dotted ones on top, as
+    ``ib_solver.simulation`` applies them."""
+    d = d or {}
     out = {}
-    for k, v in (d or {}).items():
+    for k, v in sorted(d.items(), key=lambda kv: "." in kv[0]):
         key = f"{prefix}{k}"
         if isinstance(v, dict):
             out.update(_dotted(v, key + "."))
@@ -91,10 +95,10 @@ def run_key(settings: ResolvedSettings, ib_cfg: dict | None, kin_cfg: dict | Non
     start of a sequenced run and as the state a ``sequence_from`` run keeps.
     """
     res = int(resolution)
+    from ib_solver.config import layer_overrides
+
     ib = ib_cfg or {}
-    solver = {}
-    for section in ("common", "eel"):
-        solver.update(_dotted(ib.get(section) or {}))
+    solver = _dotted(layer_overrides(ib.get("common"), ib.get("eel")))
     solver = {k: v for k, v in solver.items()
               if k not in _SET_BY_COMPARISON and k not in _RUN_CONTROL}
     key = {"gait": str(gait), "resolution": res, "box": settings.box,

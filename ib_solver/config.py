@@ -107,6 +107,19 @@ DEFAULTS: dict[str, Any] = {
 }
 
 
+def layer_overrides(under: dict | None, over: dict | None) -> dict:
+    """Two layers of overrides as one: ``over`` on top of ``under``, nested mappings merged
+    key by key (``{"fluid": {"workers": 2}}`` under ``{"fluid": {"cfl": 0.2}}`` keeps both),
+    dotted keys kept as they are. Nothing is validated here; :func:`merge` does that."""
+    out = copy.deepcopy(dict(under or {}))
+    for k, v in (over or {}).items():
+        if isinstance(v, dict) and isinstance(out.get(k), dict):
+            out[k] = layer_overrides(out[k], v)
+        else:
+            out[k] = copy.deepcopy(v)
+    return out
+
+
 def merge(base: dict, over: dict, where: str = "") -> dict:
     """Deep-merge ``over`` into a copy of ``base``; unknown keys are refused (named)."""
     out = copy.deepcopy(base)

@@ -386,3 +386,32 @@ def test_run_key_holds_what_changes_a_run_and_nothing_else():
     kx = key(g="Gx")
     assert kx["gait_params"] == [1, 2, 3, 4, 1.5]
     assert key(g="Gx", kin_cfg={"extra_gaits": {"Gx": [1, 2, 3, 4, 1.6]}}) != kx
+
+
+def test_common_and_eel_solver_overrides_are_layered_key_by_key():
+    """``ib_solver.common`` under ``ib_solver.eel``: a nested section in both keeps the keys
+    of each (eel's win), in the run's overrides and in its run_key."""
+    from comparison.config import ResolvedSettings
+    from ib_solver.config import layer_overrides
+
+    ib = {"common": {"fluid": {"workers": 2, "cfl": 0.3}, "ib": {"kernel": "IB_4"}},
+          "eel": {"fluid": {"cfl": 0.2}}}
+    assert layer_overrides(ib["common"], ib["eel"]) == {
+        "fluid": {"workers": 2, "cfl": 0.2}, "ib": {"kernel": "IB_4"}}
+    assert ib["common"]["fluid"]["cfl"] == 0.3          # the layers are not changed
+    over = resolved.overrides(ib, ResolvedSettings(), 64)
+    assert over["common"]["fluid"] == {"workers": 2, "cfl": 0.2}
+    key = resolved.run_key(ResolvedSettings(), ib, {}, "G0", 64)
+    assert key["ib_solver"] == {"fluid.cfl": 0.2, "ib.kernel": "IB_4"}
+    # a dotted key is applied after the nested ones: it is the value the run gets
+    mixed = {"common": {"fluid.cfl": 0.25}, "eel": {"fluid": {"cfl": 0.2}}}
+    assert resolved.run_key(ResolvedSettings(), mixed, {}, "G0", 64)["ib_solver"] == {
+        "fluid.cfl": 0.25}
+    import ib_solver.simulation as sim
+    from ib_solver.cases import get_case
+    from ib_solver.config import DEFAULTS, merge
+
+    for cfg_in, cfl in ((ib, 0.2), (mixed, 0.25)):
+        run = sim._apply_overrides(merge(DEFAULTS, get_case("eel2d")),
+                                   resolved.overrides(cfg_in, ResolvedSettings(), 64)["common"])
+        assert run["fluid"]["cfl"] == cfl

@@ -22,10 +22,12 @@ IB_CASES = {
 
 
 def _ib_overrides(case):
+    from ib_solver.config import layer_overrides
+
     cfg = config.get("ib_solver", {}) or {}
     common = dict(cfg.get("common", {}) or {})
     if case.startswith("eel2d"):
-        common.update(cfg.get("eel", {}) or {})
+        common = layer_overrides(common, cfg.get("eel"))
     return {"common": common, "case": dict((cfg.get("cases", {}) or {}).get(case, {}) or {})}
 
 
