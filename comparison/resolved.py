@@ -94,17 +94,17 @@ def run_key(settings: ResolvedSettings, ib_cfg: dict | None, kin_cfg: dict | Non
     extra gait's five parameters are part of the key. ``sequence_time`` enters as the
     start of a sequenced run and as the state a ``sequence_from`` run keeps.
     """
-    res = int(resolution)
     from ib_solver.config import layer_overrides
 
+    res = int(resolution)
     ib = ib_cfg or {}
     solver = _dotted(layer_overrides(ib.get("common"), ib.get("eel")))
     solver = {k: v for k, v in solver.items()
               if k not in _SET_BY_COMPARISON and k not in _RUN_CONTROL}
     key = {"gait": str(gait), "resolution": res, "box": settings.box,
            "t_end": float(settings.t_end), "field_interval": float(settings.field_interval),
-           "overrides": {k: v for k, v in _dotted(settings.overrides).items()
-                         if k not in _RUN_CONTROL},
+           "overrides": dict(sorted((k, v) for k, v in _dotted(settings.overrides).items()
+                                    if k not in _RUN_CONTROL)),
            "ib_solver": dict(sorted(solver.items()))}
     extra = ((kin_cfg or {}).get("extra_gaits") or {}).get(gait)
     if extra is not None:

@@ -415,3 +415,15 @@ def test_common_and_eel_solver_overrides_are_layered_key_by_key():
         run = sim._apply_overrides(merge(DEFAULTS, get_case("eel2d")),
                                    resolved.overrides(cfg_in, ResolvedSettings(), 64)["common"])
         assert run["fluid"]["cfl"] == cfl
+
+
+def test_run_key_does_not_depend_on_the_order_of_keys():
+    from comparison.config import ResolvedSettings
+
+    a = resolved.run_key(ResolvedSettings(overrides={"fluid.cfl": 0.2, "time.dt_max": 1e-3}),
+                         {"common": {"ib": {"kernel": "IB_4"}, "fluid": {"cfl": 0.3}}}, {},
+                         "G0", 64)
+    b = resolved.run_key(ResolvedSettings(overrides={"time.dt_max": 1e-3, "fluid.cfl": 0.2}),
+                         {"common": {"fluid": {"cfl": 0.3}, "ib": {"kernel": "IB_4"}}}, {},
+                         "G0", 64)
+    assert repr(a) == repr(b)
