@@ -58,7 +58,9 @@ def overrides(ib_cfg: dict | None, settings: ResolvedSettings, resolution: int) 
 
 
 # ib_solver keys that the comparison sets for every run (:func:`overrides`), and the
-# solver's run-control keys: neither is part of what makes one run differ from another
+# run-control keys that leave a run's results as they are: neither is part of what makes
+# one run differ from another. Not ib_solver.config.RUN_CONTROL_KEYS: its time.t_end and
+# output.state_times do change a comparison run when given in comparison.resolved.overrides
 _SET_BY_COMPARISON = ("resolution", "time.t_end", "output.field_interval",
                       "output.points_interval", "output.checkpoint_interval",
                       "output.state_times")

@@ -427,3 +427,15 @@ def test_run_key_does_not_depend_on_the_order_of_keys():
                          {"common": {"fluid": {"cfl": 0.3}, "ib": {"kernel": "IB_4"}}}, {},
                          "G0", 64)
     assert repr(a) == repr(b)
+
+
+def test_run_key_keeps_an_end_time_given_in_the_overrides():
+    """``comparison.resolved.overrides`` are applied after the comparison's own keys, so a
+    ``time.t_end`` there is the run's end time and belongs in its key."""
+    from comparison.config import ResolvedSettings
+
+    a = resolved.run_key(ResolvedSettings(overrides={"time.t_end": 3.0}), None, {}, "G0", 64)
+    b = resolved.run_key(ResolvedSettings(overrides={"time.t_end": 4.0}), None, {}, "G0", 64)
+    assert a != b
+    assert resolved.overrides(None, ResolvedSettings(overrides={"time.t_end": 3.0}),
+                              64)["case"]["time.t_end"] == 3.0
