@@ -106,11 +106,13 @@ def finest_error(resolutions, values, order: float = float("nan")) -> float:
 
 
 def _fit_data(name: str, resolutions, values) -> tuple[np.ndarray, np.ndarray]:
+    """Checked ``(resolutions, values)`` as float arrays, in ascending resolution."""
     res = np.asarray(resolutions, float)
     val = np.asarray(values, float)
-    if res.shape != val.shape or np.any(res <= 0):
+    if res.shape != val.shape or res.ndim != 1 or np.any(res <= 0):
         raise ParameterError(f"{name} needs resolutions > 0 and one value per resolution")
-    return res, val
+    o = np.argsort(res, kind="stable")
+    return res[o], val[o]
 
 
 def _fit_summary(keys, res, val, limit, fitted, **extra) -> dict:
@@ -239,8 +241,6 @@ def grid_uncertainty(resolutions, values, expected_order: float = 1.0) -> dict:
     res, val = _fit_data("grid_uncertainty", resolutions, values)
     if not expected_order > 0:
         raise ParameterError(f"expected_order must be > 0, got {expected_order}")
-    o = np.argsort(res)
-    res, val = res[o], val[o]
     n = res.size
     f1 = val[-1]
     nan = {**dict.fromkeys(keys, float("nan")), "weighted": False}
@@ -307,10 +307,7 @@ def study(resolutions, values, tolerance: float) -> dict:
     the free-order fit to every grid, ``lsq_order``, ``lsq_limit``, ``lsq_error``
     (:func:`power_law_fit`, four or more grids), both reported only.
     """
-    res = np.asarray(resolutions, float)
-    val = np.asarray(values, float)
-    o = np.argsort(res)
-    res, val = res[o], val[o]
+    res, val = _fit_data("study", resolutions, values)
     out = {"resolutions": res.tolist(), "values": val.tolist(), "finest": float(val[-1]),
            "tolerance": float(tolerance)}
     if res.size >= 2:
@@ -345,8 +342,6 @@ def pair_constants(resolutions, values) -> list[float]:
     """``C = (f_{k+1} - f_k) / (1/N_k - 1/N_{k+1})`` of each pair of neighbouring grids
     (ascending ``N``): constant along a first-order sequence ``f = f* - C / N``."""
     res, val = _fit_data("pair_constants", resolutions, values)
-    o = np.argsort(res)
-    res, val = res[o], val[o]
     return [float((val[k + 1] - val[k]) / (1.0 / res[k] - 1.0 / res[k + 1]))
             for k in range(res.size - 1)]
 
@@ -360,8 +355,6 @@ def perturbed_uncertainty(resolutions, values, rel: float) -> list[dict]:
     """
     rel = require_range("rel", rel, 0.0, 0.5, hi_open=True)
     res, val = _fit_data("perturbed_uncertainty", resolutions, values)
-    o = np.argsort(res)
-    res, val = res[o], val[o]
     rows = []
     for k in range(res.size):
         moved = []

@@ -131,3 +131,17 @@ def test_cli_text_says_what_a_finer_run_must_give(capsys):
     assert cli.main(["convergence", "--resolutions", *map(str, RES[:3]), "--values", *val[:3]]) == 0
     text = capsys.readouterr().out
     assert "needs four grids" in text and "criterion: two finest changes" in text
+
+
+def test_every_function_reads_the_grids_in_any_order():
+    """The grids sorted once, in ``_fit_data``: a shuffled input gives the same results."""
+    val = list(np.array(_first_order(RES)) * (1 + 1e-3 * np.array([1, -2, 0, 3, -1])))
+    perm = [3, 0, 4, 1, 2]
+    res_s, val_s = [RES[i] for i in perm], [val[i] for i in perm]
+    a, b = convergence.study(RES, val, 0.05), convergence.study(res_s, val_s, 0.05)
+    assert a["resolutions"] == b["resolutions"] == sorted(RES)
+    for k in ("uncertainty", "fit_limit", "lsq_order", "error_estimate", "converged"):
+        assert a[k] == pytest.approx(b[k], rel=1e-12), k
+    assert (convergence.perturbed_uncertainty(RES, val, 0.003)
+            == convergence.perturbed_uncertainty(res_s, val_s, 0.003))
+    assert convergence.grid_uncertainty(RES, val) == convergence.grid_uncertainty(res_s, val_s)
