@@ -2,8 +2,9 @@
 
 Modules, in data-flow order:
 
-* :mod:`~kinematics.curvature_law` — Eq. 55, the gaits G0/G1 (and G2/Gglobal
-  from a saved optimisation);
+* :mod:`~kinematics.curvature_law` — Eq. 55 and the :class:`Gait` parameters;
+* :mod:`~kinematics.gaits` — the gait registry: the named gaits G0/G1 (and
+  G2/Gglobal from a saved optimisation) and the config's extra gaits;
 * :mod:`~kinematics.backbone` — the unit-speed backbone and its analytic
   velocities (cumulative Simpson, fourth order);
 * :mod:`~kinematics.frames` — head-anchored, centre-of-mass and

@@ -22,9 +22,8 @@ Conventions
   body straight at ``t = 0``; :meth:`CurvatureLaw.kappa_t` includes its
   derivative :math:`\\pi f\\,\\mathrm{sech}^2(\\pi f t)`.
 
-Named gaits (§3.3.2): ``G0`` is K&K's reference gait, ``G1`` K&K's optimum;
-``G2`` (our local optimum of α from ``G0``) and ``Gglobal`` (the best maximum of
-the global search) come from a saved optimisation (:func:`get_gait`).
+The named gaits (§3.3.2: ``G0``, ``G1`` and the optimised ``G2``, ``Gglobal``) and
+the config's extra gaits are in the registry :mod:`kinematics.gaits`.
 """
 
 from __future__ import annotations
@@ -89,41 +88,21 @@ class Gait:
         return cls(*vals)
 
 
-GAITS: dict[str, Gait] = {
-    "G0": Gait(1.29, 0.52, 5.43, 4.28, 1.52),
-    "G1": Gait(1.51, 0.48, 5.74, 2.73, 1.44),
-}
-#: Gaits that exist only after an optimisation (read from its results JSON).
-OPTIMISED_GAITS = ("G2", "Gglobal")
+# The named gaits (G0, G1 and the optimised G2, Gglobal) live in :mod:`kinematics.gaits`.
+# Their old names here are forwarded, for callers not yet switched over (ib_solver).
+_MOVED_TO_GAITS = ("GAITS", "OPTIMISED_GAITS", "get_gait")
 
 
-def get_gait(name: str, results=None) -> Gait:
-    """Return a named gait.
+def __getattr__(name: str):
+    if name in _MOVED_TO_GAITS:
+        import warnings
 
-    Parameters
-    ----------
-    name : ``"G0"``, ``"G1"``, or ``"G2"`` / ``"Gglobal"`` (needs ``results``).
-    results : path of an ``optimise.json`` written by :mod:`kinematics.io`, or
-        an already loaded results ``dict``.
-    """
-    if name in GAITS:
-        return GAITS[name]
-    if name in OPTIMISED_GAITS:
-        if results is None:
-            raise ParameterError(
-                f"gait {name!r} comes from an optimisation: pass results=<optimise.json>"
-            )
-        if not isinstance(results, dict):
-            from kinematics.io import read_optimise_results
+        from kinematics import gaits
 
-            results = read_optimise_results(results)
-        named = results.get("named_gaits", {})
-        if name not in named:
-            raise ParameterError(f"gait {name!r} not in the optimisation results")
-        return Gait.from_params(named[name]["params"])
-    raise ParameterError(
-        f"gait must be one of {', '.join(list(GAITS) + list(OPTIMISED_GAITS))}; got {name!r}"
-    )
+        warnings.warn(f"kinematics.curvature_law.{name} has moved to kinematics.gaits.{name}",
+                      DeprecationWarning, stacklevel=2)
+        return getattr(gaits, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def cubic_coefficients(K: np.ndarray | tuple, L: float) -> np.ndarray:
