@@ -53,8 +53,9 @@ def _parser() -> argparse.ArgumentParser:
 
 def _alpha(args) -> int:
     from kinematics.alpha import AlphaSettings, alpha_all_frames
-    from kinematics.curvature_law import CurvatureLaw, Gait, get_gait
+    from kinematics.curvature_law import CurvatureLaw, Gait
     from kinematics.frames import FRAMES
+    from kinematics.gaits import get_gait
     from kinematics.validation import require_choice
 
     require_choice("frame", args.frame, FRAMES)
@@ -81,6 +82,7 @@ def _optimise(args) -> int:
     import yaml
 
     from kinematics.config import KinematicsConfig
+    from kinematics.gaits import GLOBAL_OPTIMUM, LOCAL_OPTIMUM
 
     cfg = {}
     if args.config:
@@ -106,17 +108,19 @@ def _optimise(args) -> int:
         from kinematics.io import write_optimise_results
 
         write_optimise_results(res, Path(args.out) / "optimise.json", Path(args.out) / "optimise.h5")
-    best = res["named_gaits"]["Gglobal" if args.do_global else "G2"]
+    best = res["named_gaits"][GLOBAL_OPTIMUM if args.do_global else LOCAL_OPTIMUM]
+    loc = res["named_gaits"][LOCAL_OPTIMUM]
     out = {"params": best["params"], "alpha": best["alpha"], "frame": res["frame"],
-           "units": "L*f", "G2": res["named_gaits"]["G2"]}
-    lines = [f"G2 (local from G0, frame {res['frame']}): alpha = {out['G2']['alpha']:.6f} L f",
-             "   " + " ".join(f"{k}={v:.5g}" for k, v in out["G2"]["params"].items())]
+           "units": "L*f", LOCAL_OPTIMUM: loc}
+    lines = [f"{LOCAL_OPTIMUM} (local from G0, frame {res['frame']}): alpha = "
+             f"{loc['alpha']:.6f} L f",
+             "   " + " ".join(f"{k}={v:.5g}" for k, v in loc["params"].items())]
     if args.do_global:
         out["local_maxima"] = [{"params": m["params"], "alpha": m["alpha"], "n_hits": m["n_hits"],
                                 "alpha_by_frame": m["alpha_by_frame"],
                                 "min_distance": m["min_distance"]}
                                for m in res["global"]["local_maxima"]]
-        out["Gglobal"] = res["named_gaits"]["Gglobal"]
+        out[GLOBAL_OPTIMUM] = res["named_gaits"][GLOBAL_OPTIMUM]
         lines.append(f"local maxima ({len(out['local_maxima'])}):")
         lines += [f"  alpha = {m['alpha']:.6f}  " + " ".join(f"{k}={v:.5g}" for k, v in m["params"].items())
                   + f"  ({m['n_hits']} starts)" for m in out["local_maxima"]]

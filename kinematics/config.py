@@ -25,8 +25,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from kinematics import gaits as _gaits
 from kinematics.alpha import AlphaSettings
-from kinematics.curvature_law import GAITS, OPTIMISED_GAITS, Gait
+from kinematics.curvature_law import Gait
 from kinematics.frames import FRAMES
 from kinematics.optimise import OptimiseSettings
 from kinematics.validation import (
@@ -100,21 +101,13 @@ class KinematicsConfig:
         reject_unknown_keys("kinematics.alpha_table", tab, TableSettings.__dataclass_fields__)
         gs = dict(d.get("gaits") or {})
         reject_unknown_keys("kinematics.gaits", gs, GaitOutputSettings.__dataclass_fields__)
-        extra = {}
-        for name, p in (d.get("extra_gaits") or {}).items():
-            if name in GAITS or name in OPTIMISED_GAITS:
-                raise ParameterError(f"extra_gaits: {name!r} is a reserved gait name")
-            extra[str(name)] = Gait.from_params(p)
+        extra = _gaits.user_gaits(d.get("extra_gaits") or {})
         return cls(optimise, TableSettings(**tab), GaitOutputSettings(**gs), extra)
 
     def gait_names(self) -> list[str]:
-        """G0, G1, G2, Gglobal and the extra gaits, in that order."""
-        return [*GAITS, *OPTIMISED_GAITS, *self.extra_gaits]
+        """The named gaits and the extra gaits, in that order (:func:`kinematics.gaits.names`)."""
+        return _gaits.names(self.extra_gaits)
 
     def gaits_from(self, results) -> dict[str, Gait]:
-        """All named gaits, G2/Gglobal from an optimise results dict or path."""
-        from kinematics.curvature_law import get_gait
-
-        out = {n: get_gait(n, results) for n in (*GAITS, *OPTIMISED_GAITS)}
-        out.update(self.extra_gaits)
-        return out
+        """Every gait of :meth:`gait_names`, G2/Gglobal from an optimise results dict or path."""
+        return _gaits.resolve_all(results, self.extra_gaits)

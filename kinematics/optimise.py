@@ -34,8 +34,9 @@ from scipy.stats import qmc
 from tqdm import tqdm
 
 from kinematics.alpha import AlphaSettings, Evaluator, alpha_all_frames
-from kinematics.curvature_law import GAITS, K_BOUNDS, PARAM_NAMES, TAU_BOUNDS, CurvatureLaw, Gait
+from kinematics.curvature_law import K_BOUNDS, PARAM_NAMES, TAU_BOUNDS, CurvatureLaw, Gait
 from kinematics.frames import FRAMES
+from kinematics.gaits import GAITS, GLOBAL_OPTIMUM, LOCAL_OPTIMUM
 from kinematics.validation import (
     ParameterError,
     reject_unknown_keys,
@@ -304,14 +305,14 @@ def run(settings: OptimiseSettings | None = None, do_global: bool = True) -> dic
     loc = local_optimise(settings, "G0")
     if not loc["feasible"]:
         raise RuntimeError("local optimisation from G0 ended at an infeasible point")
-    named = {"G2": {"params": loc["params"], "alpha": loc["alpha"]}}
+    named = {LOCAL_OPTIMUM: {"params": loc["params"], "alpha": loc["alpha"]}}
     glob = None
     if do_global:
         glob = global_search(settings, loc)
         best = glob["best"]
         if best["alpha"] < loc["alpha"]:  # cannot happen: the local optimum is a start
             best = loc
-        named["Gglobal"] = {"params": best["params"], "alpha": best["alpha"]}
+        named[GLOBAL_OPTIMUM] = {"params": best["params"], "alpha": best["alpha"]}
     for v in named.values():
         if not math.isfinite(v["alpha"]):
             raise FloatingPointError("non-finite alpha in the optimisation result")
