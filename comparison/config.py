@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from kinematics.frames import FRAMES
+from kinematics.gaits import names as _gait_names
 from kinematics.validation import (
     ParameterError,
     reject_unknown_keys,
@@ -264,9 +265,9 @@ class ComparisonConfig:
         return cls(**d, **kw)
 
     def gait_names(self, kin_cfg: dict) -> list[str]:
-        """The compared gaits, checked against the kinematics section's extra gaits."""
-        extra = list((kin_cfg.get("extra_gaits") or {}).keys())
-        known = ["G0", "G1", "G2", "Gglobal", *extra]
+        """The compared gaits, checked against the gait registry and the kinematics
+        section's extra gaits (:func:`kinematics.gaits.names`)."""
+        known = _gait_names(kin_cfg.get("extra_gaits"))
         if self.gaits is None:
             return known
         for g in self.gaits:

@@ -8,8 +8,8 @@ with the gait set by ``body.gait`` -- with the resolution, end time and field
 interval of the comparison on top of the ``ib_solver`` section's common and
 eel overrides. Nothing of the solver is duplicated here.
 
-Gaits that :mod:`ib_solver` does not know by name (the ``extra_gaits`` of
-the kinematics section) are passed to it as their five parameters
+Gaits that :mod:`ib_solver` does not know by name (not named gaits of
+:mod:`kinematics.gaits`: the ``extra_gaits`` of the kinematics section) are passed to it as their five parameters
 (``body.gait = [K0, K1, K2, K3, tau_tail]``).
 
 Velocity convention: the eel starts along +x and swims toward -x, so the
@@ -28,12 +28,11 @@ import numpy as np
 
 from ib_solver.diagnostics import full_periods, interval_mean
 from kinematics.curvature_law import Gait
+from kinematics.gaits import is_named
 
 from .config import Resolved3DSettings, ResolvedSettings
 
 log = logging.getLogger("comparison")
-
-NAMED = ("G0", "G1", "G2", "Gglobal")
 
 
 def case_name(gait: str) -> str:
@@ -142,11 +141,11 @@ def run_resolved(gait_name: str, gait: Gait, resolution: int, settings: Resolved
     over = overrides(ib_cfg, settings, resolution)
     if settings.box == "frame":
         over["case"]["case"] = f"eel2d-frame-{gait_name}"
-        over["case"]["body.gait"] = (gait_name if gait_name in NAMED
+        over["case"]["body.gait"] = (gait_name if is_named(gait_name)
                                      else [float(x) for x in gait.params])
         return run_case("eel2d-frame", over, outdir, gait_results=gait_results,
                         progress=progress, init_from=init_from)
-    if gait_name in NAMED:
+    if is_named(gait_name):
         return run_case(case_name(gait_name), over, outdir, gait_results=gait_results,
                         progress=progress, init_from=init_from)
     over["case"]["case"] = f"eel2d-{gait_name}"

@@ -11,10 +11,15 @@ from __future__ import annotations
 import numpy as np
 
 from kinematics.curvature_law import PARAM_NAMES, Gait
+from kinematics.gaits import NAMED_GAITS
 
 from . import convergence, ranking
 
 FRAME_COLS = {"head": "alpha_head", "com": "alpha_com", "momentum-free": "alpha_momentum_free"}
+
+# The explicit ranking claims "first > second" between the named gaits.
+_G0, _G1, _G2, _GGLOBAL = NAMED_GAITS
+CLAIMS = ((_GGLOBAL, _G2), (_G2, _G1), (_G1, _G0), (_G2, _G0))
 
 GAIT_COLUMNS = [
     "gait", *PARAM_NAMES, "alpha_head", "alpha_com", "alpha_momentum_free",
@@ -204,7 +209,7 @@ def ranking_rows(rows: list[dict], rank_frame: str = "head",
                     "order_a": [names[i] for i in np.argsort(-va, kind="stable")],
                     "order_b": [names[i] for i in np.argsort(-vb, kind="stable")]})
     claims = []
-    for first, second in (("Gglobal", "G2"), ("G2", "G1"), ("G1", "G0"), ("G2", "G0")):
+    for first, second in CLAIMS:
         claims.append({
             "claim": f"{first} > {second}",
             "by_alpha": ranking.beats(names, scores[FRAME_COLS[rank_frame]], first, second),

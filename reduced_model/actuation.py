@@ -32,7 +32,8 @@ from typing import Any
 
 import numpy as np
 
-from kinematics.curvature_law import CurvatureLaw, Gait, get_gait
+from kinematics.curvature_law import CurvatureLaw
+from kinematics.gaits import resolve
 from kinematics.travelling_wave import preferred_curvature
 from kinematics.validation import require_positive
 
@@ -114,13 +115,7 @@ class TravellingWave:
 @lru_cache(maxsize=64)
 def _law(gait, L, f, ramp):
     """The kinematics package's Eq. 55 law for a gait name, Gait or 5 numbers."""
-    if isinstance(gait, str):
-        g = get_gait(gait)
-    elif isinstance(gait, Gait):
-        g = gait
-    else:
-        g = Gait.from_params(gait)
-    return CurvatureLaw(g, L=L, f=f, ramp=ramp)
+    return CurvatureLaw(resolve(gait), L=L, f=f, ramp=ramp)
 
 
 @dataclass(frozen=True)
@@ -129,7 +124,8 @@ class CurvatureLawActuation:
 
     Attributes
     ----------
-    gait : a gait name (``"G0"``, ``"G1"``), a ``kinematics.curvature_law.Gait``
+    gait : a gait name (``"G0"``, ``"G1"``; see :mod:`kinematics.gaits`), a
+        ``kinematics.curvature_law.Gait``
         or the five numbers (K0, K1, K2, K3, tau_tail).
     ramp : the law's tanh(pi f t) start (default True).
     """
