@@ -19,8 +19,9 @@ from kinematics.alpha import alpha
 from kinematics.backbone import midline
 from kinematics.body import ibamr_eel_halfheight, ibamr_eel_halfwidth, lattice
 from kinematics.cli_output import emit
-from kinematics.curvature_law import GAITS, CurvatureLaw
+from kinematics.curvature_law import CurvatureLaw
 from kinematics.frames import FRAMES
+from kinematics.gaits import GAITS
 
 
 def reference(law, t, s_eval):

@@ -16,7 +16,8 @@ import numpy as np
 from kinematics.alpha import alpha_from_state, period_times
 from kinematics.backbone import MidlineState, integrate_fine, quadrature_weights
 from kinematics.cli_output import emit
-from kinematics.curvature_law import GAITS, CurvatureLaw
+from kinematics.curvature_law import CurvatureLaw
+from kinematics.gaits import GAITS
 
 
 def alpha_loop(law, n_s, n_t):

@@ -9,7 +9,7 @@ from comparison import io as comparison_io
 from comparison import reduced, resolved, tables
 from comparison.config import ComparisonConfig
 from kinematics.body import ibamr_eel_halfwidth
-from kinematics.curvature_law import GAITS
+from kinematics.gaits import GAITS
 from kinematics.validation import ParameterError
 
 

@@ -50,7 +50,7 @@ def test_eel_gait_given_as_five_parameters_equals_the_named_gait():
     import numpy as np
 
     from ib_solver.simulation import Simulation
-    from kinematics.curvature_law import GAITS
+    from kinematics.gaits import GAITS
 
     named = Simulation(_eel_cfg("G1"))
     named.run(progress=False)

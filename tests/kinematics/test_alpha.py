@@ -12,8 +12,9 @@ from kinematics.alpha import (
     spectral_angle,
 )
 from kinematics.backbone import integrate_fine
-from kinematics.curvature_law import GAITS, Gait
+from kinematics.curvature_law import Gait
 from kinematics.frames import FRAMES
+from kinematics.gaits import GAITS
 from kinematics.validation import ParameterError
 
 from .helpers import ConstantCurvature

@@ -5,7 +5,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from kinematics.backbone import backbone, integrate_fine, midline, quadrature_weights
-from kinematics.curvature_law import GAITS, CurvatureLaw
+from kinematics.curvature_law import CurvatureLaw
+from kinematics.gaits import GAITS
 from kinematics.validation import ParameterError
 
 from .helpers import ConstantCurvature

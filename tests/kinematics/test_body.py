@@ -12,7 +12,8 @@ from kinematics.body import (
     lattice,
     place,
 )
-from kinematics.curvature_law import GAITS, CurvatureLaw
+from kinematics.curvature_law import CurvatureLaw
+from kinematics.gaits import GAITS
 from kinematics.validation import ParameterError
 
 from .helpers import BreathingArc, ConstantCurvature

@@ -3,7 +3,8 @@ import math
 import numpy as np
 import pytest
 
-from kinematics.curvature_law import GAITS, CurvatureLaw, Gait, get_gait
+from kinematics.curvature_law import CurvatureLaw, Gait
+from kinematics.gaits import GAITS, get_gait
 from kinematics.validation import ParameterError
 
 

@@ -5,8 +5,9 @@ import pytest
 
 from kinematics.backbone import backbone, midline, quadrature_weights
 from kinematics.body import line_density
-from kinematics.curvature_law import GAITS, CurvatureLaw
+from kinematics.curvature_law import CurvatureLaw
 from kinematics.frames import centre_of_mass, momenta, remove_rigid_motion, to_frame
+from kinematics.gaits import GAITS
 from kinematics.validation import ParameterError
 
 G1 = CurvatureLaw(GAITS["G1"])

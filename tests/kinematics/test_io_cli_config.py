@@ -12,7 +12,8 @@ import yaml
 from kinematics.alpha import alpha
 from kinematics.backbone import backbone
 from kinematics.config import KinematicsConfig
-from kinematics.curvature_law import GAITS, CurvatureLaw, get_gait
+from kinematics.curvature_law import CurvatureLaw
+from kinematics.gaits import GAITS, get_gait
 from kinematics.io import read_optimise_results, write_backbone_vtkhdf, write_optimise_results
 from kinematics.validation import ParameterError
 

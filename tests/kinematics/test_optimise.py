@@ -2,7 +2,8 @@ import numpy as np
 import pytest
 
 from kinematics.alpha import AlphaSettings, Evaluator, alpha
-from kinematics.curvature_law import GAITS, PARAM_NAMES
+from kinematics.curvature_law import PARAM_NAMES
+from kinematics.gaits import GAITS
 from kinematics.optimise import (
     BOUNDS,
     OptimiseSettings,

@@ -92,7 +92,8 @@ def test_cli_refuses_unknown_key_and_bad_value_naming_it():
 
 
 def test_actuations_sample_the_kinematics_laws_at_the_joints():
-    from kinematics.curvature_law import GAITS, CurvatureLaw
+    from kinematics.curvature_law import CurvatureLaw
+    from kinematics.gaits import GAITS
     from reduced_model.actuation import CurvatureLawActuation, NoActuation, TravellingWave
 
     p = TABLE1.replace(N=10)
