@@ -126,6 +126,31 @@ def test_schema_knows_every_key_of_the_solver_configuration():
             assert set(v) <= set(props[k]["properties"]), (k, set(v) - set(props[k]["properties"]))
 
 
+def _gait_enums(node, path=""):
+    """Every ``gait: {enum: [...]}`` of the schema, by its path."""
+    found = {}
+    if isinstance(node, dict):
+        for k, v in node.items():
+            if k == "gait" and isinstance(v, dict) and "enum" in v:
+                found[f"{path}/{k}"] = v["enum"]
+            found.update(_gait_enums(v, f"{path}/{k}"))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            found.update(_gait_enums(v, f"{path}/{i}"))
+    return found
+
+
+def test_schema_gait_enum_is_the_gait_registry():
+    # The schema cannot ask kinematics.gaits, so it writes the named gaits out; they must
+    # not drift apart.
+    from kinematics.gaits import names
+
+    enums = _gait_enums(yaml.safe_load(SCHEMA.read_text()))
+    assert enums, "no gait enum in the schema"
+    for where, enum in enums.items():
+        assert enum == names(), where
+
+
 def test_gglobal_long_config_runs_every_grid_from_rest(tmp_path):
     """config/gglobal_long.yaml over paper.yaml: Gglobal only, every grid from rest to
     t = 40/f (no grid sequencing), in its own results folder."""

@@ -9,6 +9,7 @@
 #   report_index  captioned copies of every other figure/table, for `snakemake --report`
 
 from comparison.config import ComparisonConfig as _CmpConfig
+from kinematics.gaits import names as _gait_names
 
 CMP = f"{RESULTS}/comparison"
 _CMP = _CmpConfig.from_dict(config.get("comparison"))
@@ -225,7 +226,8 @@ TARGETS["fig11"] = rules.fig11.output
 # (their rules do not wrap outputs in report(); copying keeps their rules untouched)
 
 def _kin_report_gaits():
-    return ["G0", "G1", "G2", "Gglobal"] + list((config["kinematics"].get("extra_gaits") or {}))
+    """The gaits of rule `gaits` (named and extra), from the gait registry."""
+    return _gait_names(config["kinematics"].get("extra_gaits"))
 
 
 _REPORT_SOURCES = {

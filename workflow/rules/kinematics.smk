@@ -1,12 +1,14 @@
 # kinematics rules: optimise, alpha_table, gaits (Bhalla et al. 2013, §3.3.2).
 # The science lives in the `kinematics` package; scripts are thin.
 
+from kinematics.gaits import names as _gait_names
+
 KIN = f"{RESULTS}/kinematics"
 
 
 def _kin_gait_names():
-    extra = list((config["kinematics"].get("extra_gaits") or {}).keys())
-    return ["G0", "G1", "G2", "Gglobal"] + extra
+    """The named gaits and kinematics.extra_gaits, from the gait registry."""
+    return _gait_names(config["kinematics"].get("extra_gaits"))
 
 
 rule optimise:
