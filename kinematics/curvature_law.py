@@ -89,20 +89,6 @@ class Gait:
 
 
 # The named gaits (G0, G1 and the optimised G2, Gglobal) live in :mod:`kinematics.gaits`.
-# Their old names here are forwarded, for callers not yet switched over (ib_solver).
-_MOVED_TO_GAITS = ("GAITS", "OPTIMISED_GAITS", "get_gait")
-
-
-def __getattr__(name: str):
-    if name in _MOVED_TO_GAITS:
-        import warnings
-
-        from kinematics import gaits
-
-        warnings.warn(f"kinematics.curvature_law.{name} has moved to kinematics.gaits.{name}",
-                      DeprecationWarning, stacklevel=2)
-        return getattr(gaits, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def cubic_coefficients(K: np.ndarray | tuple, L: float) -> np.ndarray:

@@ -143,11 +143,7 @@ def test_curvature_law_no_longer_defines_the_gaits():
     from kinematics import curvature_law
 
     for name in ("GAITS", "OPTIMISED_GAITS", "get_gait"):
-        assert name not in vars(curvature_law), name
-        with pytest.warns(DeprecationWarning, match=f"kinematics.gaits.{name}"):
-            assert getattr(curvature_law, name) is getattr(gaits, name)
-    with pytest.raises(AttributeError):
-        curvature_law.NO_SUCH_NAME  # noqa: B018
+        assert not hasattr(curvature_law, name), name
 
 
 def test_curvature_law_does_not_import_the_registry():
