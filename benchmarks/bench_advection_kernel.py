@@ -1,4 +1,4 @@
-"""Advection kernels: the row-wise, select-based kernels of ``ib_solver.advection`` vs
+"""Advection kernels: the row-wise, select-based kernels of ``ib_solver.fluid.advection`` vs
 the index-per-element, branching kernels they replaced (the baseline, kept here).
 
 Both compute all ``dim**2`` flux sweeps of one advection term on the same random padded
@@ -15,8 +15,8 @@ import numba
 import numpy as np
 from timing import median_time
 
-from ib_solver.advection import SCHEMES, advection_term
-from ib_solver.operators import G
+from ib_solver.fields import G
+from ib_solver.fluid.advection import SCHEMES, advection_term
 from kinematics.cli_output import emit
 
 

@@ -65,9 +65,9 @@ def baseline_resample(fine, law, s):
 
 
 def _eel_sim(resolution: float):
-    from ib_solver.cases import get_case
-    from ib_solver.config import DEFAULTS, merge
-    from ib_solver.simulation import Simulation
+    from ib_solver.run.cases import get_case
+    from ib_solver.run.config import DEFAULTS, merge
+    from ib_solver.run.simulation import Simulation
 
     cfg = merge(merge(DEFAULTS, get_case("eel2d-frame")), {
         "resolution": resolution, "body": {"gait": "G1"}, "fluid": {"workers": 1},

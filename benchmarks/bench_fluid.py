@@ -37,11 +37,10 @@ import tracemalloc  # noqa: E402
 import numpy as np  # noqa: E402
 from timing import best_time  # noqa: E402
 
-from ib_solver.advection import advection_term  # noqa: E402
-from ib_solver.boundary import pad_velocity  # noqa: E402
-from ib_solver.grid import Grid  # noqa: E402
-from ib_solver.navier_stokes import INSSolver  # noqa: E402
-from ib_solver.poisson_fft import FFTPoisson  # noqa: E402
+from ib_solver.fluid.advection import advection_term  # noqa: E402
+from ib_solver.fluid.navier_stokes import INSSolver  # noqa: E402
+from ib_solver.fluid.poisson_fft import FFTPoisson  # noqa: E402
+from ib_solver.mesh import uniform_level  # noqa: E402
 from kinematics.cli_output import emit  # noqa: E402
 
 
@@ -60,26 +59,26 @@ def interleaved(fa, fb, repeat):
 
 
 def random_solenoidal(grid, solver, seed=0):
+    """Set the solver's velocity to the projection of a random field."""
     rng = np.random.default_rng(seed)
-    u = [rng.standard_normal(grid.face_shape(d)) for d in range(grid.dim)]
-    return solver.project(u)[0]
+    solver.set_velocity([rng.standard_normal(grid.face_shape(d)) for d in range(grid.dim)])
+    solver.project()
 
 
 def bench_periodic(n, repeat, workers=2):
     dim = len(n)
-    g = Grid(n, (0.0,) * dim, tuple(m / n[0] for m in n), ("periodic",) * dim)
+    g = uniform_level(n, (0.0,) * dim, tuple(m / n[0] for m in n), ("periodic",) * dim)
     s = INSSolver(g, 1000.0, 1e-3, advection="koren", workers=workers)
     P = FFTPoisson(g, workers=workers)
-    u = random_solenoidal(g, s)
-    p = g.zeros_cell()
+    random_solenoidal(g, s)
     f = np.random.default_rng(1).standard_normal(n)
-    dt = 0.5 * s.stable_dt(u)
-    s.advance(u, p, dt)  # warm-up / compile
+    dt = 0.5 * s.stable_dt()
+    s.advance(dt)  # warm-up / compile
     P.solve(f)
-    t_step, t_poisson, ratio_pairs = interleaved(lambda: s.advance(u, p, dt),
+    t_step, t_poisson, ratio_pairs = interleaved(lambda: s.advance(dt),
                                                  lambda: P.solve(f), repeat)
     # serial vs parallel advection kernels
-    up = pad_velocity(g, u)
+    up = s.velocity.patch(0)
     out = [np.empty(g.face_shape(d)) for d in range(dim)]
     advection_term(up, "koren", g.dx, out=out, parallel=True)
     t_adv_par, t_adv_ser, _ = interleaved(
@@ -100,7 +99,7 @@ def bench_periodic(n, repeat, workers=2):
     }
     if dim == 3:
         tracemalloc.start()
-        s.advance(u, p, dt)
+        s.advance(dt)
         _, peak = tracemalloc.get_traced_memory()
         tracemalloc.stop()
         res["tracemalloc_peak_step_MiB"] = peak / 2**20
@@ -108,18 +107,17 @@ def bench_periodic(n, repeat, workers=2):
 
 
 def bench_channel(n, repeat):
-    g = Grid(n, (0.0, 0.0), (n[0] / n[1], 1.0), ("periodic", "wall"))
+    g = uniform_level(n, (0.0, 0.0), (n[0] / n[1], 1.0), ("periodic", "wall"))
     s = INSSolver(g, 1.0, 1e-3)
     u = g.zeros_velocity()
     X, Y = g.face_mesh(0)
     u[0][...] = np.sin(np.pi * Y) * (1 + 0.1 * np.cos(2 * np.pi * X))
-    u = s.project(u)[0]
-    p = g.zeros_cell()
-    dt = 0.5 * s.stable_dt(u)
-    state = {"u": u, "p": p}
+    s.set_velocity(u)
+    s.project()
+    dt = 0.5 * s.stable_dt()
 
     def step():
-        state["u"], state["p"] = s.advance(state["u"], state["p"], dt)
+        s.advance(dt)
 
     step()
     t = best_time(step, repeat)

@@ -1,8 +1,16 @@
-"""Cost of one full periodic constraint-IB step with an eel vs one FFT Poisson solve.
+"""Cost of one full periodic constraint-IB step with an eel vs one FFT Poisson solve, and
+against the same step of another commit (the uniform-grid solver before the patch hierarchy).
 
 Usage::
 
-    python benchmarks/bench_ib_step.py [--nx 1024 --ny 512] [--dim 3 --n3 128] [--json]
+    python benchmarks/bench_ib_step.py [--nx 1024 --ny 512] [--dim 3 --n3 128]
+        [--baseline REV | --no-baseline] [--patches PX PY [PZ]] [--json]
+
+``--baseline REV`` (default :data:`BASELINE_REV`, the last commit of the uniform-grid
+solver) loads that commit's ``ib_solver`` into this process (``benchmarks/baseline.py``) and
+times its step on the same eel and the same initial field, interleaved with this checkout's:
+``candidate_over_baseline`` is the ratio of the medians.  ``--patches`` cuts the candidate's
+level into that many patches per axis (default one).
 
 2D (default 1024 x 512, the issue's size): domain 8L x 4L, eel L = 1 with gait
 G0 at t ~ 2 periods.  3D (``--dim 3``, default 128^3): the same eel in a
@@ -12,11 +20,11 @@ repeats, after a warm-up that compiles the Numba kernels) and the ratio is
 printed, together with the split of the IB step into its fluid solve and its
 Lagrangian part (interpolation, constraint, spreading, body kinematics), the
 step that transforms the pressure back every step (the baseline of the
-on-demand pressure, :meth:`ib_solver.navier_stokes.INSSolver.last_pressure`), the
+on-demand pressure, :meth:`ib_solver.fluid.navier_stokes.INSSolver.last_pressure`), the
 step with one FFT thread (the baseline of ``--workers``), the
 step with the indexed, branching advection kernels kept in
 ``bench_advection_kernel.py`` (the baseline of the row-wise ones), the
-*run-loop step* -- the step plus what :meth:`ib_solver.simulation.Simulation.run`
+*run-loop step* -- the step plus what :meth:`ib_solver.run.simulation.Simulation.run`
 does around it (the time step from the CFL limit, which reuses the step's
 ``max|u_d|``, baseline recomputing them; the field diagnostics every
 ``output.field_diag_every`` steps, amortised; baseline the same numbers from the
@@ -29,22 +37,26 @@ from __future__ import annotations
 
 import argparse
 import functools
+import importlib
 import os
 import resource
 import sys
 import time
 import tracemalloc
 
+import baseline as baseline_loader
 import numpy as np
 from bench_advection_kernel import BASELINE
 
-import ib_solver.navier_stokes as navier_stokes
-from ib_solver.boundary import pad_velocity
-from ib_solver.config import DEFAULTS, merge
-from ib_solver.operators import curl_cell_reference
-from ib_solver.poisson_fft import FFTPoisson
-from ib_solver.simulation import Simulation
+import ib_solver.fluid.navier_stokes as navier_stokes
+from ib_solver.fluid.operators import curl_cell_reference
+from ib_solver.fluid.poisson_fft import FFTPoisson
+from ib_solver.run.config import DEFAULTS, merge
+from ib_solver.run.simulation import Simulation
 from kinematics.cli_output import emit
+
+#: The last commit of the uniform-grid solver (before the patch hierarchy, issue 24).
+BASELINE_REV = "dcd3033"
 
 
 def _time(fn):
@@ -53,8 +65,8 @@ def _time(fn):
     return time.perf_counter() - t0
 
 
-def build(dim, n, workers):
-    """A periodic eel simulation on ``n`` cells, the gait developed (t = 2)."""
+def _config(dim, n, workers, patches=None):
+    """A periodic eel configuration on ``n`` cells (both commits read it)."""
     if dim == 2:
         nx, ny = n
         upper, centre = [8.0, 8.0 * ny / nx], [5.0, 4.0 * ny / nx]
@@ -62,7 +74,7 @@ def build(dim, n, workers):
     else:
         upper, centre = [2.0, 2.0 * n[1] / n[0], 2.0 * n[2] / n[0]], [1.0, n[1] / n[0], n[2] / n[0]]
         res = n[0] / 2.0
-    cfg = merge(DEFAULTS, {
+    cfg = {
         "dim": dim,
         "domain": {"lower": [0.0] * dim, "upper": upper, "bc": ["periodic"] * dim},
         "resolution": res,
@@ -70,53 +82,79 @@ def build(dim, n, workers):
         "fringe": {"enabled": False},
         "body": {"type": "eel", "centre": centre, "gait": "G0"},
         "time": {"t_end": 100.0, "dt_max": 1e-3},
-    })
-    sim = Simulation(cfg)
-    ib = sim.ib
-    ib.t = 2.0  # a developed gait (the ramp is saturated)
+    }
+    if patches is not None:
+        cfg["mesh"] = {"patches": list(patches)}
+    return cfg
+
+
+def _random_field(shapes):
     rng = np.random.default_rng(0)
-    ib.u = [0.05 * rng.standard_normal(sim.grid.face_shape(d)) for d in range(dim)]
+    return [0.05 * rng.standard_normal(s) for s in shapes]
+
+
+def build(dim, n, workers, patches=None):
+    """A periodic eel simulation on ``n`` cells, the gait developed (t = 2)."""
+    sim = Simulation(merge(DEFAULTS, _config(dim, n, workers, patches)))
+    sim.ib.t = 2.0  # a developed gait (the ramp is saturated)
+    sim.fluid.set_velocity(_random_field([sim.grid.face_shape(d) for d in range(dim)]))
+    sim.fluid.project()
+    return sim
+
+
+def build_baseline(pkg, dim, n, workers):
+    """The same simulation and field with the baseline commit's ``ib_solver`` (``pkg``)."""
+    config = importlib.import_module(pkg.__name__ + ".config")
+    simulation = importlib.import_module(pkg.__name__ + ".simulation")
+    sim = simulation.Simulation(config.merge(config.DEFAULTS, _config(dim, n, workers)))
+    ib = sim.ib
+    ib.t = 2.0
+    ib.u = _random_field([sim.grid.face_shape(d) for d in range(dim)])
     ib.u, _ = sim.fluid.project(ib.u)
     return sim
 
 
 def field_diagnostics_numpy(sim):
     """Baseline of :meth:`Simulation.field_diagnostics`: the same three numbers with the
-    vorticity by NumPy slicing (:func:`ib_solver.operators.curl_cell_reference`) and NumPy
-    reductions (grid-sized temporaries)."""
-    f, u, grid = sim.fluid, sim.ib.u, sim.grid
-    up = pad_velocity(grid, u)
+    vorticity by NumPy slicing (:func:`ib_solver.fluid.operators.curl_cell_reference`) and NumPy
+    reductions (grid-sized temporaries); one patch only."""
+    f, u, grid = sim.fluid, sim.velocity(), sim.grid
+    up = f.velocity.patch(0)
     pairs = [(0, 1)] if sim.dim == 2 else [(1, 2), (2, 0), (0, 1)]
     w = [curl_cell_reference(up, a, b, grid.n, grid.dx) for a, b in pairs]
     dv = grid.cell_volume
-    return {"div_max": float(np.abs(f.divergence(u)).max()),
+    return {"div_max": float(np.abs(f.divergence()).max()),
             "kinetic_energy": 0.5 * f.rho * sum(float(np.sum(c**2)) for c in u) * dv,
             "enstrophy": 0.5 * sum(float(np.sum(c**2)) for c in w) * dv}
 
 
-def bench(dim, n, repeats, workers):
-    sim = build(dim, n, workers)
+def bench(dim, n, repeats, workers, base_pkg=None, patches=None):
+    sim = build(dim, n, workers, patches)
     ib, dt = sim.ib, 2e-4
     ib.step(dt)  # warm-up (Numba compilation, AB2 history)
+    base = None
+    if base_pkg is not None:
+        base = build_baseline(base_pkg, dim, n, workers)
+        base.ib.step(dt)
     fft = FFTPoisson(sim.grid, workers=workers)
     f = np.random.default_rng(1).standard_normal(sim.grid.n)
     f -= f.mean()
     fft.solve_poisson(f)
-    # Interleaved (Poisson, IB step, fluid-only advance) so that a changing load on a
-    # shared machine affects all three alike; medians over the repeats.
+    # Interleaved (Poisson, IB step, baseline commit's step, fluid-only advance) so that a
+    # changing load on a shared machine affects all alike; medians over the repeats.
     # The eager step (pressure transformed back every step, as before the on-demand
     # pressure) is the baseline of the lazy one.
     # The step with the indexed, branching advection kernels (bench_advection_kernel.py)
     # is the baseline of the row-wise ones.
-    tp, ts, tf, te, ta, tc, tu, td, tn, t1 = [], [], [], [], [], [], [], [], [], []
+    tp, ts, tf, te, ta, tc, tu, td, tn, t1, tb = [], [], [], [], [], [], [], [], [], [], []
     a, b = sim.field_diagnostics(), field_diagnostics_numpy(sim)
     for k in a:  # the kernels sum in another order: equal to round-off
         if not np.isclose(a[k], b[k], rtol=1e-12, atol=0.0):
             raise AssertionError(f"field diagnostics differ from the NumPy baseline: {k} {a[k]} {b[k]}")
     def eager():
-        ib._lazy_p = False
+        ib.lazy_pressure = False
         ib.step(dt)
-        ib._lazy_p = True
+        ib.lazy_pressure = True
 
     rowwise = navier_stokes.advection_term
 
@@ -137,14 +175,18 @@ def bench(dim, n, repeats, workers):
     indexed()  # compile the baseline kernels
     for k in range(repeats):
         tp.append(_time(lambda: fft.solve_poisson(f)))
+        # the fluid alone (it changes the fluid's state; the IB steps below go on from it)
+        tf.append(_time(lambda: sim.fluid.advance(dt, pressure=False)))
         pairs = [(ts, lambda: ib.step(dt)), (te, eager), (ta, indexed), (t1, one_thread)]
+        if base is not None:
+            pairs.append((tb, lambda: base.ib.step(dt)))
         for store, fn in (pairs if k % 2 else pairs[::-1]):  # alternate the order
             store.append(_time(fn))
-        u = ib.u
-        tf.append(_time(lambda u=u: sim.fluid.advance(u, None, dt, pressure=False)))
         # what Simulation.run adds to ib.step: the time step (the CFL limit reusing the
         # step's max|u_d|; its baseline recomputes them) and the field diagnostics every
-        # output.field_diag_every steps
+        # output.field_diag_every steps (the body's shape at this time computed first: both
+        # calls find it cached)
+        sim.bodies[0].shape(ib.t)
         tc.append(_time(sim.choose_dt))
         ib._speeds = None
         tu.append(_time(sim.choose_dt))
@@ -153,6 +195,7 @@ def bench(dim, n, repeats, workers):
             store.append(_time(fn))
     t_poisson, t_step, t_fluid, t_eager, t_indexed, t_dt, t_dt_unc, t_diag, t_diag_np, t_one = (
         float(np.median(x)) for x in (tp, ts, tf, te, ta, tc, tu, td, tn, t1))
+    t_base = float(np.median(tb)) if tb else None
     every = int(sim.cfg["output"]["field_diag_every"])
     t_run = t_step + t_dt + t_diag / every
     tracemalloc.start()
@@ -160,8 +203,9 @@ def bench(dim, n, repeats, workers):
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     cells = int(np.prod(sim.grid.n))
-    return {
+    out = {
         "dim": dim, "grid": list(sim.grid.n), "cells": cells,
+        "patches": sim.hierarchy.patches_per_level()[0],
         "lagrangian_points": int(sim.bodies[0].n_points), "repeats": repeats,
         "t_poisson_s": t_poisson, "t_fluid_s": t_fluid, "t_step_s": t_step,
         "t_lagrangian_s": t_step - t_fluid,
@@ -178,6 +222,10 @@ def bench(dim, n, repeats, workers):
         "mcell_steps_per_s": cells / t_step / 1e6,
         "tracemalloc_peak_step_MiB": peak / 2**20,
     }
+    if t_base is not None:
+        out.update(t_step_baseline_s=t_base, candidate_over_baseline=t_step / t_base,
+                   baseline_step_over_poisson=t_base / t_poisson)
+    return out
 
 
 def main(argv=None):
@@ -188,20 +236,36 @@ def main(argv=None):
     ap.add_argument("--n3", type=int, default=128, help="3D cells per side")
     ap.add_argument("--repeats", type=int, default=11)
     ap.add_argument("--workers", type=int, default=2, help="scipy.fft threads (both sides)")
+    ap.add_argument("--baseline", default=BASELINE_REV, metavar="REV",
+                    help=f"commit whose step is timed beside this one (default {BASELINE_REV})")
+    ap.add_argument("--no-baseline", action="store_true", help="time this checkout only")
+    ap.add_argument("--patches", type=int, nargs="+", default=None,
+                    help="patches per axis of the candidate's level (default 1 each)")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     a = ap.parse_args(argv)
+    if a.patches is not None and (len(a.patches) != a.dim or min(a.patches) < 1):
+        ap.error(f"--patches needs {a.dim} integers >= 1 (got {a.patches})")
     for name, v, lo in (("--nx", a.nx, 64), ("--ny", a.ny, 32), ("--n3", a.n3, 32),
                         ("--repeats", a.repeats, 1), ("--workers", a.workers, 1)):
         if v < lo:
             ap.error(f"{name} must be >= {lo} (got {v})")
     n = (a.nx, a.ny) if a.dim == 2 else (a.n3,) * 3
-    r = bench(a.dim, n, a.repeats, a.workers)
+    base_pkg = None if a.no_baseline else baseline_loader.load(a.baseline)
+    r = bench(a.dim, n, a.repeats, a.workers, base_pkg, a.patches)
+    r["baseline_rev"] = None if a.no_baseline else baseline_loader.resolve(a.baseline)
     r["ru_maxrss_MiB"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     r["fft_workers"] = a.workers
     r["load_average"] = os.getloadavg()
+    lines = []
+    if r.get("t_step_baseline_s") is not None:
+        lines.append(f"baseline {r['baseline_rev'][:12]} step : {r['t_step_baseline_s'] * 1e3:8.2f} ms "
+                     f"(this / baseline = {r['candidate_over_baseline']:.3f}; baseline / Poisson "
+                     f"{r['baseline_step_over_poisson']:.2f})")
     text = "\n".join([
-        f"grid {'x'.join(map(str, r['grid']))}, eel with {r['lagrangian_points']} Lagrangian points, "
+        f"grid {'x'.join(map(str, r['grid']))} in {r['patches']} patch(es), eel with "
+        f"{r['lagrangian_points']} Lagrangian points, "
         f"{a.workers} FFT thread(s), load average {r['load_average'][0]:.1f}",
+        *lines,
         f"FFT Poisson solve        : {r['t_poisson_s'] * 1e3:8.2f} ms",
         f"fluid advance only       : {r['t_fluid_s'] * 1e3:8.2f} ms",
         f"full IB step (with eel)  : {r['t_step_s'] * 1e3:8.2f} ms",

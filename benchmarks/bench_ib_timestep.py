@@ -33,9 +33,9 @@ import time
 import numpy as np
 from scipy.optimize import brentq
 
-from ib_solver.cases import CASES, get_case
-from ib_solver.config import DEFAULTS, apply_set, merge
-from ib_solver.simulation import Simulation
+from ib_solver.run.cases import CASES, get_case
+from ib_solver.run.config import DEFAULTS, apply_set, merge
+from ib_solver.run.simulation import Simulation
 from kinematics.cli_output import emit
 from kinematics.validation import ParameterError
 
@@ -78,7 +78,7 @@ def run_measuring_slip(sim: Simulation) -> float:
         sim.record()
         if sim.bodies and ib.t >= t_avg:
             X, res = ib.last_constraint[0]
-            sq.append(float(((ib.transfer.interpolate(ib.u, X) - res.U_b) ** 2)
+            sq.append(float(((ib.transfer.interpolate(sim.fluid.velocity, X) - res.U_b) ** 2)
                             .sum(axis=1).mean()))
     return math.sqrt(np.mean(sq)) / float(cfg["analysis"]["U_ref"]) if sq else math.nan
 
@@ -141,7 +141,7 @@ def main():
                "slip_rms": slip,
                **{k: s[k] for k in KEYS if isinstance(s.get(k), float)}}
         rows.append(row)
-        fields.append([np.asarray(c) + w for c, w in zip(sim.ib.u, sim.ib.W, strict=True)])
+        fields.append([np.asarray(c) + w for c, w in zip(sim.velocity(), sim.ib.W, strict=True)])
         if not a.json:
             vals = ", ".join(f"{k} {row[k]:.5g}" for k in KEYS if k in row)
             print(f"{a.case} dt_max {dt:g}: {row['steps']} steps (mean dt {row['dt_mean']:.4g}), "

@@ -29,9 +29,9 @@ import json
 import time
 from pathlib import Path
 
-from ib_solver.cases import CASES, compare, get_case
-from ib_solver.config import DEFAULTS, apply_set, merge
-from ib_solver.simulation import Simulation
+from ib_solver.run.cases import CASES, compare, get_case
+from ib_solver.run.config import DEFAULTS, apply_set, merge
+from ib_solver.run.simulation import Simulation
 from kinematics.cli_output import emit
 from kinematics.validation import ParameterError
 

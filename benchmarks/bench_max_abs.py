@@ -1,4 +1,4 @@
-"""``max |u|`` per step: ``np.abs(u).max()`` (baseline) vs ``ib_solver.operators.max_abs``.
+"""``max |u|`` per step: ``np.abs(u).max()`` (baseline) vs ``ib_solver.fluid.operators.max_abs``.
 
 Both on the same 129 x 128 x 128 face array in this process, interleaved; prints
 both medians and the ratio (the CFL limit and the blow-up check take it once per
@@ -12,7 +12,7 @@ import argparse
 import numpy as np
 from timing import median_time
 
-from ib_solver.operators import max_abs
+from ib_solver.fluid.operators import max_abs
 from kinematics.cli_output import emit
 
 

@@ -4,7 +4,7 @@ Modules
 -------
 config       the validated ``comparison`` config section (frozen dataclasses)
 reduced      the chain-link body matched to the IBAMR eel, run with a gait's curvature law
-resolved     2D (and coarse 3D) eel runs through :func:`ib_solver.simulation.run_case`;
+resolved     2D (and coarse 3D) eel runs through :func:`ib_solver.run.simulation.run_case`;
              COM velocities and period means
 wake         enstrophy and circulation of shed vortices of a 2D vorticity field
 ranking      ranks, Kendall's tau, discordant pairs

@@ -45,7 +45,7 @@ class ResolvedSettings:
         that follows the eel, a quarter of the cells; see ``VALIDATION.md``).
     sequence_from : grid sequencing -- ``None`` (every run starts from rest at t = 0),
         or one of ``resolutions`` below the finest: every finer run starts from that
-        run's state at ``sequence_time`` (:mod:`ib_solver.regrid`) and pays only for
+        run's state at ``sequence_time`` (:mod:`ib_solver.run.sequencing`) and pays only for
         the time after it. Its speeds are those of its own grid after the switch;
         ``VALIDATION.md`` measured that the third period after a 2 : 1 switch is within
         0.3 % of an uninterrupted run, so leave three periods or more.

@@ -1,7 +1,7 @@
 """All file input and output of :mod:`comparison` (the only module that opens files).
 
 * Resolved runs: ``summary.json`` and ``diagnostics.h5`` through
-  :mod:`ib_solver.io`; one vorticity frame of ``fields.vtkhdf`` (VTKHDF
+  :mod:`ib_solver.run.io`; one vorticity frame of ``fields.vtkhdf`` (VTKHDF
   ImageData, arrays in VTK ``[y, x]`` order, returned as ``(nx, ny)``) and one
   frame of ``points.vtkhdf`` (PolyData, ``(n_points, 3)``).
 * Reduced runs: HDF5 ``/series/{t,tf,U,V}`` and scalar attributes.
@@ -29,13 +29,13 @@ def _part(path) -> tuple[Path, Path]:
 
 
 def read_summary(path) -> dict:
-    from ib_solver.io import read_json
+    from ib_solver.run.io import read_json
 
     return read_json(path)
 
 
 def read_diagnostics(path) -> tuple[dict, dict]:
-    from ib_solver.io import read_diagnostics as rd
+    from ib_solver.run.io import read_diagnostics as rd
 
     return rd(path)
 

@@ -56,7 +56,7 @@ log = logging.getLogger("comparison")
 
 def eel_fluid() -> tuple[float, float]:
     """(rho, mu) of the resolved eel case (kg/m^3, Pa s)."""
-    from ib_solver.cases import get_case
+    from ib_solver.run.cases import get_case
 
     fl = get_case("eel2d")["fluid"]
     return float(fl["rho"]), float(fl["mu"])

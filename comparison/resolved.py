@@ -1,6 +1,6 @@
 """Resolved runs of the 2D (and a coarse 3D) self-propelled eel through :mod:`ib_solver`.
 
-A run is :func:`ib_solver.simulation.run_case` of the shipped case
+A run is :func:`ib_solver.run.simulation.run_case` of the shipped case
 ``eel2d[-<gait>]`` (IBAMR eel2d body, L = 1, rho = 1, mu = 0.785/5609,
 periodic 8L x 4L, tanh ramp) -- or, with ``comparison.resolved.box: frame``,
 of ``eel2d-frame`` (the same eel in a periodic 5L x 2L box that follows it)
@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ib_solver.diagnostics import full_periods, interval_mean
+from ib_solver.run.summaries import full_periods, interval_mean
 from kinematics.curvature_law import Gait
 from kinematics.gaits import is_named
 
@@ -37,12 +37,14 @@ log = logging.getLogger("comparison")
 
 def case_name(gait: str) -> str:
     """The :mod:`ib_solver` case of a named gait (``eel2d`` for G0)."""
-    return "eel2d" if gait == "G0" else f"eel2d-{gait}"
+    from ib_solver.run.cases import eel_case_name
+
+    return eel_case_name(gait)
 
 
 def overrides(ib_cfg: dict | None, settings: ResolvedSettings, resolution: int) -> dict:
     """``run_case`` overrides: the ib_solver section's common+eel ones, then ours."""
-    from ib_solver.config import layer_overrides
+    from ib_solver.run.config import layer_overrides
 
     ib_cfg = ib_cfg or {}
     common = layer_overrides(ib_cfg.get("common"), ib_cfg.get("eel"))
@@ -58,7 +60,7 @@ def overrides(ib_cfg: dict | None, settings: ResolvedSettings, resolution: int) 
 
 # ib_solver keys that the comparison sets for every run (:func:`overrides`), and the
 # run-control keys that leave a run's results as they are: neither is part of what makes
-# one run differ from another. Not ib_solver.config.RUN_CONTROL_KEYS: its time.t_end and
+# one run differ from another. Not ib_solver.run.config.RUN_CONTROL_KEYS: its time.t_end and
 # output.state_times do change a comparison run when given in comparison.resolved.overrides
 _SET_BY_COMPARISON = ("resolution", "time.t_end", "output.field_interval",
                       "output.points_interval", "output.checkpoint_interval",
@@ -69,7 +71,7 @@ _RUN_CONTROL = ("fluid.workers", "output.checkpoint_interval", "output.final_sta
 def _dotted(d: dict, prefix: str = "") -> dict:
     """A mapping of overrides flattened to dotted keys (``{"fluid.cfl": 0.3}``), each with
     the value the solver ends with: nested keys first, then dotted ones on top, as
-    ``ib_solver.simulation`` applies them."""
+    ``ib_solver.run.simulation`` applies them."""
     d = d or {}
     out = {}
     for k, v in sorted(d.items(), key=lambda kv: "." in kv[0]):
@@ -95,7 +97,7 @@ def run_key(settings: ResolvedSettings, ib_cfg: dict | None, kin_cfg: dict | Non
     extra gait's five parameters are part of the key. ``sequence_time`` enters as the
     start of a sequenced run and as the state a ``sequence_from`` run keeps.
     """
-    from ib_solver.config import layer_overrides
+    from ib_solver.run.config import layer_overrides
 
     res = int(resolution)
     ib = ib_cfg or {}
@@ -122,7 +124,7 @@ def start_state(settings: ResolvedSettings, resolution: int, source_dir) -> Path
     """The state a run at ``resolution`` starts from: ``source_dir`` (the
     ``sequence_from`` run's folder) ``/state_t<sequence_time>.h5`` for a sequenced
     resolution, else None (from rest)."""
-    from ib_solver.config import state_file
+    from ib_solver.run.config import state_file
 
     if int(resolution) not in settings.sequenced:
         return None
@@ -136,7 +138,7 @@ def run_resolved(gait_name: str, gait: Gait, resolution: int, settings: Resolved
 
     ``init_from`` : the state to start from (:func:`start_state`), or None for rest.
     """
-    from ib_solver.simulation import run_case
+    from ib_solver.run.simulation import run_case
 
     over = overrides(ib_cfg, settings, resolution)
     if settings.box == "frame":
@@ -155,7 +157,7 @@ def run_resolved(gait_name: str, gait: Gait, resolution: int, settings: Resolved
 
 def box_area(settings: ResolvedSettings) -> float:
     """Area (L^2, L = 1 m) of the box the runs use: the shipped case's domain."""
-    from ib_solver.cases import get_case
+    from ib_solver.run.cases import get_case
 
     d = get_case("eel2d-frame" if settings.box == "frame" else "eel2d")["domain"]
     return float(np.prod(np.subtract(d["upper"], d["lower"])))
@@ -172,7 +174,7 @@ def run_key_3d(settings: Resolved3DSettings, ib_cfg: dict | None) -> dict:
 def run_resolved_3d(settings: Resolved3DSettings, ib_cfg: dict | None, outdir,
                     progress: bool = True) -> dict:
     """The coarse uniform-grid 3D G0 run (``eel3d``), a smoke check of the 3D path."""
-    from ib_solver.simulation import run_case
+    from ib_solver.run.simulation import run_case
 
     common = dict((ib_cfg or {}).get("common", {}) or {})
     case = {"resolution": int(settings.resolution), "time.t_end": float(settings.t_end),
@@ -190,7 +192,7 @@ def velocity_series(series: dict, L: float, f: float) -> dict:
 
 def period_mean(t: np.ndarray, a: np.ndarray, period: float) -> float:
     """Mean of samples ``a(t)`` over the last period, by
-    :func:`ib_solver.diagnostics.interval_mean` (trapezoidal, the period's start
+    :func:`ib_solver.run.summaries.interval_mean` (trapezoidal, the period's start
     interpolated).
 
     A run shorter than one period (the smoke study) is averaged over its whole

@@ -55,8 +55,8 @@ reduced_model:
   fig9: {preset: table1, N: 40, B: 0.025, freqs: [1, 2, 4, 6, 8, 10, 12, 15, 20, 25, 30, 35, 40, 50, 60], periods: 6, max_periods: 40, tol: 1.0e-3, samples_per_period: 50, rtol: 1.0e-6, workers: 1, n_insets: 4}
   fig12: {preset: table1, N: 40, B: 0.025, E_min: 1000.0, E_max: 1.0e+7, n_E: 11, periods: 6, max_periods: 30, tol: 1.0e-3, samples_per_period: 50, rtol: 1.0e-6, workers: 1, n_harmonics: 5}
 ib_solver:
-  # Overrides (nested keys of ib_solver.config, or dotted names) applied on top of
-  # each shipped case (ib_solver.cases): `common` to every case, `eel` to the
+  # Overrides (nested keys of ib_solver.run.config, or dotted names) applied on top of
+  # each shipped case (ib_solver.run.cases): `common` to every case, `eel` to the
   # eel2d runs, `cases.<name>` to one case.  Sized for 2 cores: each run minutes.
   common: {fluid: {workers: 1}}   # FFT threads per run: --cores 2 runs two jobs at once
   eel: {resolution: 64, time: {t_end: 10.0}}   # steady swimming within ~2% by t = 10/f

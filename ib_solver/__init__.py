@@ -1,16 +1,18 @@
 """ib_solver: incompressible flow with immersed bodies by the constraint-based IB method.
 
-Layout (one module per concept; IBAMR's split between the Navier-Stokes solver
-and the Lagrangian coupling, which meet only in :mod:`ib_solver.integrator`):
+The folders are the architecture (IBAMR's split between the Navier-Stokes solver and the
+Lagrangian coupling, which meet through one narrow interface):
 
-Fluid: ``grid`` (MAC grid), ``operators``, ``advection``, ``poisson_fft``,
-``multigrid``, ``boundary``, ``navier_stokes`` (``INSSolver``), ``timestep``.
+* ``mesh``   -- index space and geometry: boxes, the domain, patches, levels, the hierarchy;
+* ``fields`` -- patch data that knows its staggered location, and the ghost fill;
+* ``fluid``  -- operators, advection, the level solvers (FFT, multigrid) and the
+  Navier-Stokes step (:class:`~ib_solver.fluid.navier_stokes.INSSolver`, which owns the
+  velocity, pressure and advection history);
+* ``ib``     -- delta kernels, interpolation/spreading, Lagrangian points, the constraint,
+  bodies, the following frame and the coupled step
+  (:class:`~ib_solver.ib.integrator.IBIntegrator`, which owns the Lagrangian state);
+* ``run``    -- configuration, cases, the run loop, outputs, summaries, checkpoints, grid
+  sequencing and I/O (``ib_solver.run.io`` is the only module that opens files).
 
-Immersed bodies: ``kernels`` (IB_4, IB_3 delta kernels), ``transfer``
-(interpolation/spreading), ``lagrangian`` (point sets, centre, inertia),
-``constraint`` (rigid projection and momentum-free deformation),
-``bodies``, ``integrator`` (the coupled step), ``diagnostics``,
-``simulation`` (a configured run), ``checkpoint``, ``config``, ``cases``,
-``io`` (the only module that opens files) and ``__main__`` (the CLI:
-``python -m ib_solver run --case cylinder-re40 --set resolution=24 --json``).
+Command line: ``python -m ib_solver run --case cylinder-re40 --set resolution=24 --json``.
 """

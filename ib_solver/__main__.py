@@ -1,6 +1,6 @@
 """Command line: ``python -m ib_solver run (--config case.yaml | --case NAME) [--set k=v ...]``.
 
-``--init-from CKPT`` starts from another resolution's state (:mod:`ib_solver.regrid`).
+``--init-from CKPT`` starts from another resolution's state (:mod:`ib_solver.run.sequencing`).
 ``--json`` prints exactly one JSON object (the run summary, or ``{"error": ...}``)
 on stdout; the progress bar goes to stderr.  ``python -m ib_solver cases``
 lists the shipped cases.  ``python -m ib_solver periods FILE`` prints body 0's
@@ -47,9 +47,9 @@ def main(argv=None) -> int:
     if args.command == "periods":
         return _periods(args)
 
-    from ib_solver import io
-    from ib_solver.cases import CASES, get_case
-    from ib_solver.config import DEFAULTS, apply_set, merge
+    from ib_solver.run import io
+    from ib_solver.run.cases import CASES, get_case
+    from ib_solver.run.config import DEFAULTS, apply_set, merge
 
     if args.command == "cases":
         emit({"cases": sorted(CASES)}, args.json, text="\n".join(sorted(CASES)))
@@ -59,8 +59,8 @@ def main(argv=None) -> int:
         cfg = merge(DEFAULTS, over)
         for a in args.set:
             cfg = apply_set(cfg, a)
-        from ib_solver.integrator import SimulationBlowUp
-        from ib_solver.simulation import Simulation
+        from ib_solver.fluid.timestep import SimulationBlowUp
+        from ib_solver.run.simulation import Simulation
 
         sim = Simulation(cfg, outdir=args.out, restart=args.restart, init_from=args.init_from)
     except (ParameterError, FileNotFoundError, ValueError) as e:
@@ -74,8 +74,8 @@ def main(argv=None) -> int:
 
 
 def _periods(args) -> int:
-    from ib_solver import io
-    from ib_solver.diagnostics import period_velocities
+    from ib_solver.run import io
+    from ib_solver.run.summaries import period_velocities
     from kinematics.validation import require_positive
 
     try:

@@ -116,7 +116,7 @@ def test_smoke_study_end_to_end(smoke_study):
 def test_schema_knows_every_key_of_the_solver_configuration():
     # ib_solver overrides in the workflow config are validated by the schema first: a
     # key the solver accepts but the schema lacks would be refused there.
-    from ib_solver.config import DEFAULTS
+    from ib_solver.run.config import DEFAULTS
 
     props = yaml.safe_load(SCHEMA.read_text())["properties"]["ib_solver"]["$defs"][
         "overrides"]["properties"]

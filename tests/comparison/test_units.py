@@ -99,10 +99,10 @@ def test_gait_rows_ratio_and_ranks():
 
 
 def test_extra_gait_reaches_the_solver_as_its_five_parameters(monkeypatch, tmp_path):
-    import ib_solver.simulation as sim
+    import ib_solver.run.simulation as sim
     from comparison.config import ResolvedSettings
-    from ib_solver.cases import get_case
-    from ib_solver.config import DEFAULTS, merge
+    from ib_solver.run.cases import get_case
+    from ib_solver.run.config import DEFAULTS, merge
     from kinematics.curvature_law import Gait
 
     g = Gait(1.0, 2.0, 3.0, 4.0, 1.5)
@@ -227,7 +227,7 @@ def test_grid_sequencing_sets_the_source_state_and_the_starts():
     """The source keeps its state at sequence_time; only the finer runs start from it; the
     figures come from the source, the speeds from every grid."""
     from comparison.config import ResolvedSettings
-    from ib_solver.config import state_file
+    from ib_solver.run.config import state_file
 
     plain = ResolvedSettings(resolutions=(64, 96, 128), t_end=10.0)
     assert plain.sequenced == () and plain.figure_resolution == 128
@@ -265,7 +265,7 @@ def test_a_stopped_resolved_run_resumes_from_its_checkpoint(tmp_path, monkeypatc
     checkpoint leaves checkpoint.h5 and no summary, and running the same job again resumes
     from it and ends with the same speeds as an uninterrupted run, bit for bit."""
     from comparison.config import ResolvedSettings
-    from ib_solver.simulation import Simulation
+    from ib_solver.run.simulation import Simulation
 
     st = ResolvedSettings(resolutions=(8,), t_end=0.1, snapshot_time=0.1, field_interval=0.05,
                           checkpoint_interval=0.03)
@@ -392,7 +392,7 @@ def test_common_and_eel_solver_overrides_are_layered_key_by_key():
     """``ib_solver.common`` under ``ib_solver.eel``: a nested section in both keeps the keys
     of each (eel's win), in the run's overrides and in its run_key."""
     from comparison.config import ResolvedSettings
-    from ib_solver.config import layer_overrides
+    from ib_solver.run.config import layer_overrides
 
     ib = {"common": {"fluid": {"workers": 2, "cfl": 0.3}, "ib": {"kernel": "IB_4"}},
           "eel": {"fluid": {"cfl": 0.2}}}
@@ -407,9 +407,9 @@ def test_common_and_eel_solver_overrides_are_layered_key_by_key():
     mixed = {"common": {"fluid.cfl": 0.25}, "eel": {"fluid": {"cfl": 0.2}}}
     assert resolved.run_key(ResolvedSettings(), mixed, {}, "G0", 64)["ib_solver"] == {
         "fluid.cfl": 0.25}
-    import ib_solver.simulation as sim
-    from ib_solver.cases import get_case
-    from ib_solver.config import DEFAULTS, merge
+    import ib_solver.run.simulation as sim
+    from ib_solver.run.cases import get_case
+    from ib_solver.run.config import DEFAULTS, merge
 
     for cfg_in, cfl in ((ib, 0.2), (mixed, 0.25)):
         run = sim._apply_overrides(merge(DEFAULTS, get_case("eel2d")),

@@ -117,7 +117,7 @@ def test_figures_exist_and_are_images(smoke):
 def test_sequenced_runs_start_from_the_source_runs_state(smoke):
     """The smoke study's finest grid (16) starts from the 12 run's state at t = 0.05
     (``sequence_from``/``sequence_time``); the figures and the wake use the 12 run."""
-    from ib_solver.config import state_file
+    from ib_solver.run.config import state_file
 
     out, cfg = smoke
     rs = cfg["comparison"]["resolved"]

@@ -1,6 +1,11 @@
-"""Test helpers: a small self-propelled eel in a following frame (fast enough for unit tests)."""
+"""Test helpers: a small self-propelled eel in a following frame (fast enough for unit tests),
+and one-patch padded fields on a level."""
 
-from ib_solver.config import DEFAULTS, merge
+import numpy as np
+
+from ib_solver.fields import FaceField, G, VelocityBC
+from ib_solver.fluid.advection import advection_term
+from ib_solver.run.config import DEFAULTS, merge
 
 
 def small_eel_config(**over) -> dict:
@@ -18,3 +23,55 @@ def small_eel_config(**over) -> dict:
         "analysis": {"t_avg": 0.0},
     }
     return merge(merge(DEFAULTS, base), over)
+
+
+def velocity_field(level, u) -> FaceField:
+    """The owned-layout arrays ``u`` as a ghost-filled velocity FaceField on ``level``."""
+    f = FaceField(level, G, VelocityBC(level.domain))
+    f.scatter(u)
+    return f
+
+
+def padded(level, u) -> list[np.ndarray]:
+    """The padded, ghost-filled arrays of a one-patch level's velocity ``u``."""
+    return velocity_field(level, u).patch(0)
+
+
+def advect(level, u, scheme, **kw) -> list[np.ndarray]:
+    """The advection terms of ``u`` on a one-patch level, in the owned layout."""
+    out = [np.empty(level.face_shape(d)) for d in range(level.dim)]
+    return advection_term(padded(level, u), scheme, level.dx, out=out, **kw)
+
+
+def advance(s, u, p, dt, force=None, pressure=True):
+    """One step of the solver ``s`` from the owned-layout velocity ``u`` and pressure ``p``
+    (None: keep the solver's); returns the new velocity and pressure (None when
+    ``pressure=False`` on a periodic domain, as the solver leaves it in Fourier space)."""
+    s.set_velocity(u)
+    if p is not None:
+        s.set_pressure(p)
+    s.advance(dt, force=force, pressure=pressure)
+    lazy = not pressure and s.level.all_periodic
+    return s.velocity_arrays(), (None if lazy else s.pressure)
+
+
+def project(s, u):
+    """The solver's projection of the owned-layout velocity ``u``: ``(P u, phi)``."""
+    s.set_velocity(u)
+    phi = s.project()
+    return s.velocity_arrays(), phi
+
+
+def stable_dt(s, u):
+    """The solver's stable step for the owned-layout velocity ``u``."""
+    s.set_velocity(u)
+    return s.stable_dt()
+
+
+def plain_field(level, u) -> FaceField:
+    """The owned-layout arrays ``u`` as a FaceField without physical boundary rules (ghosts
+    beyond walls stay zero, boundary faces keep their values): the space ``J`` and ``S`` act
+    on."""
+    f = FaceField(level, G)
+    f.scatter(u)
+    return f

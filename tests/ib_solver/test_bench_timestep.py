@@ -8,9 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ib_solver.cases import get_case
-from ib_solver.config import DEFAULTS, apply_set, merge
-from ib_solver.simulation import Simulation
+from ib_solver.run.cases import get_case
+from ib_solver.run.config import DEFAULTS, apply_set, merge
+from ib_solver.run.simulation import Simulation
 
 _PATH = Path(__file__).resolve().parents[2] / "benchmarks" / "bench_ib_timestep.py"
 _spec = importlib.util.spec_from_file_location("bench_ib_timestep", _PATH)

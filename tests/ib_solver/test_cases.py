@@ -2,8 +2,8 @@
 
 import pytest
 
-from ib_solver.cases import CASES, REFERENCE, Ref, band_error, compare, get_case
-from ib_solver.config import DEFAULTS, merge, validate
+from ib_solver.run.cases import CASES, REFERENCE, Ref, band_error, compare, get_case
+from ib_solver.run.config import DEFAULTS, merge, validate
 
 
 def test_band_error_is_zero_inside_and_signed_outside():
@@ -49,14 +49,14 @@ def _eel_cfg(gait):
 def test_eel_gait_given_as_five_parameters_equals_the_named_gait():
     import numpy as np
 
-    from ib_solver.simulation import Simulation
+    from ib_solver.run.simulation import Simulation
     from kinematics.gaits import GAITS
 
     named = Simulation(_eel_cfg("G1"))
     named.run(progress=False)
     params = Simulation(_eel_cfg([float(x) for x in GAITS["G1"].params]))
     params.run(progress=False)
-    for a, b in zip(named.ib.u, params.ib.u, strict=True):
+    for a, b in zip(named.velocity(), params.velocity(), strict=True):
         np.testing.assert_array_equal(a, b)
 
 

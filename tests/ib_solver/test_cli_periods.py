@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 
 from ib_solver.__main__ import main
-from ib_solver.diagnostics import full_periods, interval_mean, period_velocities
-from ib_solver.simulation import Simulation
+from ib_solver.run.history import full_periods, interval_mean
+from ib_solver.run.simulation import Simulation
+from ib_solver.run.summaries import period_velocities
 
 from .helpers import small_eel_config
 

@@ -3,16 +3,16 @@
 import numpy as np
 import pytest
 
-from ib_solver.advection import advection_term
-from ib_solver.boundary import pad_velocity
-from ib_solver.grid import Grid
+from ib_solver.mesh import uniform_level
+
+from .helpers import advect
 
 L = 2.0 * np.pi
 
 
 def smooth_errors(n, scheme, dim):
     """N_0 vs the exact (u . grad) u_x for a divergence-free field with a mean flow."""
-    g = Grid((n,) * dim, (0.0,) * dim, (L,) * dim, ("periodic",) * dim)
+    g = uniform_level((n,) * dim, (0.0,) * dim, (L,) * dim, ("periodic",) * dim)
     if dim == 2:
         X, Y = g.face_mesh(0)
         X1, Y1 = g.face_mesh(1)
@@ -32,7 +32,7 @@ def smooth_errors(n, scheme, dim):
         v = 0.7 * np.sin(X) + np.cos(Z)
         w = 0.5 * np.sin(Y) + 0.7 * np.cos(X)
         ex = -v * 0.5 * np.sin(Y) + w * np.cos(Z)
-    N = advection_term(pad_velocity(g, U), scheme, g.dx)
+    N = advect(g, U, scheme)
     e = N[0] - ex
     return float(np.max(np.abs(e))), float(np.mean(np.abs(e)))
 
@@ -54,15 +54,13 @@ def test_koren_orders():
 
 def pulse_run(scheme, steps=200, cfl=0.4, n=64):
     """Linear advection of a square pulse: u_y = f(x) carried by u_x = 1, forward Euler."""
-    g = Grid((n, 8), (0.0, 0.0), (1.0, 8.0 / n), ("periodic",) * 2)
+    g = uniform_level((n, 8), (0.0, 0.0), (1.0, 8.0 / n), ("periodic",) * 2)
     u0 = np.ones(g.face_shape(0))
     X1, _ = g.face_mesh(1)
     q = ((X1 > 0.2) & (X1 < 0.45)).astype(float)
     dt = cfl * g.dx
-    up = None
     for _ in range(steps):
-        up = pad_velocity(g, [u0, q], up)
-        N = advection_term(up, scheme, g.dx)
+        N = advect(g, [u0, q], scheme)
         q = q - dt * N[1]
     return q
 
@@ -124,19 +122,19 @@ def test_kernels_match_numpy_transcription(scheme, n):
     """The row-wise kernels against an independent NumPy transcription of the formulas, on a
     random field (both signs of every advecting velocity, limiter active and inactive)."""
     dim = len(n)
-    g = Grid(n, (0.0,) * dim, tuple(0.1 * m for m in n), ("periodic",) * dim)
+    g = uniform_level(n, (0.0,) * dim, tuple(0.1 * m for m in n), ("periodic",) * dim)
     rng = np.random.default_rng(7)
     U = [rng.standard_normal(g.face_shape(d)) for d in range(dim)]
-    N = advection_term(pad_velocity(g, U), scheme, g.dx)
+    N = advect(g, U, scheme)
     for d in range(dim):
         ref = _reference_term(U, d, scheme, g.dx)
         np.testing.assert_allclose(N[d], ref, rtol=0, atol=1e-12 * np.abs(ref).max())
 
 
 def test_threaded_build_equals_serial():
-    g = Grid((16, 12, 8), (0.0,) * 3, (1.6, 1.2, 0.8), ("periodic",) * 3)
+    g = uniform_level((16, 12, 8), (0.0,) * 3, (1.6, 1.2, 0.8), ("periodic",) * 3)
     rng = np.random.default_rng(1)
-    up = pad_velocity(g, [rng.standard_normal(g.face_shape(d)) for d in range(3)])
-    serial = advection_term(up, "koren", g.dx)
-    threaded = advection_term(up, "koren", g.dx, parallel=True)
+    U = [rng.standard_normal(g.face_shape(d)) for d in range(3)]
+    serial = advect(g, U, "koren")
+    threaded = advect(g, U, "koren", parallel=True)
     assert all(np.array_equal(a, b) for a, b in zip(serial, threaded, strict=True))

@@ -3,8 +3,10 @@
 import numpy as np
 import pytest
 
-from ib_solver.grid import Grid
-from ib_solver.navier_stokes import INSSolver
+from ib_solver.fluid.navier_stokes import INSSolver
+from ib_solver.mesh import uniform_level
+
+from .helpers import advance, project, stable_dt
 
 
 def poiseuille_error(ny, dim, steps=250, dt=0.02):
@@ -12,7 +14,7 @@ def poiseuille_error(ny, dim, steps=250, dt=0.02):
     u = f y (1 - y) / (2 mu)."""
     h = 1.0 / ny
     n = (4, ny) if dim == 2 else (4, ny, 4)
-    g = Grid(n, (0.0,) * dim, (4 * h, 1.0) + ((4 * h,) if dim == 3 else ()),
+    g = uniform_level(n, (0.0,) * dim, (4 * h, 1.0) + ((4 * h,) if dim == 3 else ()),
              ("periodic", "wall") + (("periodic",) if dim == 3 else ()))
     mu, fx = 1.0, 8.0
     s = INSSolver(g, 1.0, mu)
@@ -21,7 +23,7 @@ def poiseuille_error(ny, dim, steps=250, dt=0.02):
     f = g.zeros_velocity()
     f[0][...] = fx
     for _ in range(steps):
-        u, p = s.advance(u, p, dt, force=f)
+        u, p = advance(s, u, p, dt, force=f)
     y = g.face_coords(0, 1)
     ex = fx / (2 * mu) * y * (1 - y)
     ex = ex[None, :, None] if dim == 3 else ex[None, :]
@@ -39,13 +41,13 @@ def test_channel_converges_to_poiseuille_second_order(dim):
 
 
 def test_uniform_inflow_outflow_with_slip_walls_is_steady():
-    g = Grid((32, 8), (0.0, 0.0), (4.0, 1.0), ("inflow-outflow", "slip"), inflow=1.5)
+    g = uniform_level((32, 8), (0.0, 0.0), (4.0, 1.0), ("inflow-outflow", "slip"), inflow=1.5)
     s = INSSolver(g, 1.0, 0.01)
     u = g.zeros_velocity()
     u[0][...] = 1.5
     p = g.zeros_cell()
     for _ in range(20):
-        u, p = s.advance(u, p, s.stable_dt(u))
+        u, p = advance(s, u, p, stable_dt(s, u))
     assert np.max(np.abs(u[0] - 1.5)) < 1e-10
     assert np.max(np.abs(u[1])) < 1e-10
     assert np.max(np.abs(p)) < 1e-8
@@ -53,13 +55,13 @@ def test_uniform_inflow_outflow_with_slip_walls_is_steady():
 
 def test_impulsive_inflow_3d_mass_conserving():
     """Start from rest with inflow U through x, slip y, wall z: the projection sets the flux."""
-    g = Grid((16, 8, 8), (0.0,) * 3, (2.0, 1.0, 1.0), ("inflow-outflow", "slip", "wall"),
+    g = uniform_level((16, 8, 8), (0.0,) * 3, (2.0, 1.0, 1.0), ("inflow-outflow", "slip", "wall"),
              inflow=1.0)
     s = INSSolver(g, 1.0, 0.05)
     u = g.zeros_velocity()
     p = g.zeros_cell()
     for _ in range(5):
-        u, p = s.advance(u, p, 0.02)
+        u, p = advance(s, u, p, 0.02)
     assert np.max(np.abs(s.divergence(u))) < 1e-9
     flux = u[0].sum(axis=(1, 2)) * g.dx**2  # volume flux through every x-face plane
     np.testing.assert_allclose(flux, 1.0, rtol=1e-9)
@@ -68,33 +70,33 @@ def test_impulsive_inflow_3d_mass_conserving():
 
 def test_projection_bounded_divergence_free_keeps_wall_flux():
     rng = np.random.default_rng(7)
-    g = Grid((16, 12), (0.0, 0.0), (4.0 / 3.0, 1.0), ("periodic", "wall"))
+    g = uniform_level((16, 12), (0.0, 0.0), (4.0 / 3.0, 1.0), ("periodic", "wall"))
     s = INSSolver(g, 1.0, 0.1)
     u = [rng.standard_normal(g.face_shape(d)) for d in range(2)]
     u[1][:, [0, -1]] = 0.0
-    w, phi = s.project(u)
+    w, phi = project(s, u)
     assert np.max(np.abs(s.divergence(w))) < 1e-9 * np.max(np.abs(s.divergence(u)))
     assert np.array_equal(w[1][:, [0, -1]], u[1][:, [0, -1]])
-    w2, _ = s.project(w)
+    w2, _ = project(s, w)
     assert max(np.max(np.abs(w2[d] - w[d])) for d in range(2)) < 1e-9
 
 
 def test_wall_bounded_time_order():
     """Start-up of a forced channel flow plus a decaying perturbation: dt halved on a fixed
     grid, successive differences shrink by ~4 (second order of the projection scheme)."""
-    g = Grid((16, 16), (0.0, 0.0), (1.0, 1.0), ("periodic", "wall"))
+    g = uniform_level((16, 16), (0.0, 0.0), (1.0, 1.0), ("periodic", "wall"))
     res = []
     for dt in (0.02, 0.01, 0.005):
         s = INSSolver(g, 1.0, 0.05)
         X, Y = g.face_mesh(0)
         u = g.zeros_velocity()
         u[0][...] = np.sin(np.pi * Y) * (1 + 0.5 * np.cos(2 * np.pi * X))
-        u, _ = s.project(u)
+        u, _ = project(s, u)
         p = g.zeros_cell()
         f = g.zeros_velocity()
         f[0][...] = 1.0
         for _ in range(int(round(0.4 / dt))):
-            u, p = s.advance(u, p, dt, force=f)
+            u, p = advance(s, u, p, dt, force=f)
         res.append(u)
     d = [max(float(np.max(np.abs(res[i][k] - res[i + 1][k]))) for k in range(2))
          for i in range(2)]
@@ -106,13 +108,13 @@ def test_developing_channel_reaches_poiseuille():
     """Uniform inflow between no-slip walls develops into Poiseuille flow (u_max = 1.5 U) and
     the pressure gradient -12 mu U / H^2 (slow: ~3000 steps)."""
     mu, U = 0.05, 1.0
-    g = Grid((64, 16), (0.0, 0.0), (4.0, 1.0), ("inflow-outflow", "wall"), inflow=U)
+    g = uniform_level((64, 16), (0.0, 0.0), (4.0, 1.0), ("inflow-outflow", "wall"), inflow=U)
     s = INSSolver(g, 1.0, mu)
     u = g.zeros_velocity()
     u[0][...] = U
     p = g.zeros_cell()
     for _ in range(3000):
-        u, p = s.advance(u, p, s.stable_dt(u))
+        u, p = advance(s, u, p, stable_dt(s, u))
     y = g.face_coords(0, 1)
     ex = 6 * U * y * (1 - y)
     assert np.max(np.abs(u[0][-1] - ex)) < 0.01
@@ -121,21 +123,21 @@ def test_developing_channel_reaches_poiseuille():
 
 
 def test_restart_bit_for_bit_bounded():
-    g = Grid((16, 8), (0.0, 0.0), (2.0, 1.0), ("inflow-outflow", "wall"), inflow=1.0)
+    g = uniform_level((16, 8), (0.0, 0.0), (2.0, 1.0), ("inflow-outflow", "wall"), inflow=1.0)
     u = g.zeros_velocity()
     u[0][...] = 1.0
     p = g.zeros_cell()
     a = INSSolver(g, 1.0, 0.02)
     for _ in range(3):
-        u, p = a.advance(u, p, 0.03)
+        u, p = advance(a, u, p, 0.03)
     state = {k: (v.copy() if isinstance(v, np.ndarray) else v) for k, v in a.state_dict().items()}
     ua, pa = u, p
     for _ in range(3):
-        ua, pa = a.advance(ua, pa, 0.025)
+        ua, pa = advance(a, ua, pa, 0.025)
     b = INSSolver(g, 1.0, 0.02).from_state_dict(state)
     ub, pb = u, p
     for _ in range(3):
-        ub, pb = b.advance(ub, pb, 0.025)
+        ub, pb = advance(b, ub, pb, 0.025)
     assert all(np.array_equal(ua[d], ub[d]) for d in range(2))
     assert np.array_equal(pa, pb)
 
@@ -143,7 +145,7 @@ def test_restart_bit_for_bit_bounded():
 def slip_channel_error(ny):
     """Slip walls y = 0, 1, periodic x, force f = cos(pi y): steady u = cos(pi y)/(mu pi^2)."""
     h = 1.0 / ny
-    g = Grid((4, ny), (0.0, 0.0), (4 * h, 1.0), ("periodic", "slip"))
+    g = uniform_level((4, ny), (0.0, 0.0), (4 * h, 1.0), ("periodic", "slip"))
     mu = 1.0
     s = INSSolver(g, 1.0, mu)
     u = g.zeros_velocity()
@@ -152,7 +154,7 @@ def slip_channel_error(ny):
     y = g.face_coords(0, 1)
     f[0][...] = np.cos(np.pi * y)[None, :]
     for _ in range(250):
-        u, p = s.advance(u, p, 0.02, force=f)
+        u, p = advance(s, u, p, 0.02, force=f)
     return float(np.max(np.abs(u[0] - np.cos(np.pi * y)[None, :] / (mu * np.pi**2))))
 
 
@@ -162,17 +164,17 @@ def test_slip_channel_second_order():
 
 
 def test_parabolic_inflow_profile_has_the_mean_speed_and_zero_wall_values():
-    g = Grid((8, 16), (0.0, -1.0), (1.0, 1.0), ("inflow-outflow", "wall"), inflow=0.2,
+    g = uniform_level((8, 16), (0.0, -1.0), (1.0, 1.0), ("inflow-outflow", "wall"), inflow=0.2,
              inflow_profile="parabolic")
-    u = g.inflow_values()
+    u = g.domain.inflow_values()
     y = g.cell_centres(1)
     np.testing.assert_allclose(u, 0.2 * 6 * ((y + 1) / 2) * (1 - (y + 1) / 2), rtol=1e-14)
-    assert g.inflow_peak == pytest.approx(0.3)
-    assert g.inflow_values(3).shape == (16 + 6,)
-    g3 = Grid((8, 8, 4), (0.0,) * 3, (1.0, 1.0, 0.5), ("inflow-outflow", "wall", "wall"),
+    assert g.domain.inflow_peak == pytest.approx(0.3)
+    assert g.domain.inflow_values(g.n, start=(0, -3), count=(8, 16 + 6)).shape == (16 + 6,)
+    g3 = uniform_level((8, 8, 4), (0.0,) * 3, (1.0, 1.0, 0.5), ("inflow-outflow", "wall", "wall"),
               inflow=1.0, inflow_profile="parabolic")
-    v = g3.inflow_values()
-    assert v.shape == (8, 4) and g3.inflow_peak == pytest.approx(2.25)
+    v = g3.domain.inflow_values()
+    assert v.shape == (8, 4) and g3.domain.inflow_peak == pytest.approx(2.25)
     # pointwise values at the cell centres: their mean is the midpoint rule, 1 + h^2/2 per axis
     assert v.mean() == pytest.approx((1 + 1 / 128) * (1 + 1 / 32), rel=1e-14)
 
@@ -182,14 +184,14 @@ def test_parabolic_inflow_between_walls_stays_poiseuille(ny):
     """Started from the parabolic inflow profile everywhere, the channel stays in Poiseuille
     flow: outflow flux = inflow flux, u within O(h^2) of the profile, dp/dx = -12 mu U / H^2."""
     mu, U = 0.05, 1.0
-    g = Grid((4 * ny, ny), (0.0, 0.0), (4.0, 1.0), ("inflow-outflow", "wall"), inflow=U,
+    g = uniform_level((4 * ny, ny), (0.0, 0.0), (4.0, 1.0), ("inflow-outflow", "wall"), inflow=U,
              inflow_profile="parabolic")
     s = INSSolver(g, 1.0, mu)
     u = g.zeros_velocity()
-    u[0][...] = g.inflow_values()[None, :]
+    u[0][...] = g.domain.inflow_values()[None, :]
     p = g.zeros_cell()
     for _ in range(200):
-        u, p = s.advance(u, p, 0.5 * s.stable_dt(u))
+        u, p = advance(s, u, p, 0.5 * stable_dt(s, u))
     h = g.dx
     assert u[0][-1].sum() * h == pytest.approx(u[0][0].sum() * h, rel=1e-10)
     y = g.face_coords(0, 1)

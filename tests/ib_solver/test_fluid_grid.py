@@ -1,14 +1,14 @@
-"""MAC grid layout and validation."""
+"""Domain validation and the owned layout of a uniform level."""
 
 import numpy as np
 import pytest
 
-from ib_solver.grid import Grid
+from ib_solver.mesh import Domain, uniform_level
 from kinematics.validation import ParameterError
 
 
 def test_layout_2d_mixed_bc():
-    g = Grid((8, 4), (0.0, -1.0), (4.0, 1.0), ("inflow-outflow", "wall"), inflow=2.0)
+    g = uniform_level((8, 4), (0.0, -1.0), (4.0, 1.0), ("inflow-outflow", "wall"), inflow=2.0)
     assert g.dim == 2 and g.dx == 0.5 and g.cell_volume == 0.25
     assert g.face_shape(0) == (9, 4) and g.face_shape(1) == (8, 5)
     assert g.face_origin(0) == (0.0, -0.75) and g.face_origin(1) == (0.25, -1.0)
@@ -20,7 +20,7 @@ def test_layout_2d_mixed_bc():
 
 
 def test_layout_3d_periodic():
-    g = Grid((8, 8, 4), (0.0,) * 3, (1.0, 1.0, 0.5), ("periodic",) * 3)
+    g = uniform_level((8, 8, 4), (0.0,) * 3, (1.0, 1.0, 0.5), ("periodic",) * 3)
     assert g.all_periodic and g.dim == 3
     assert all(g.face_shape(d) == (8, 8, 4) for d in range(3))
     assert g.face_origin(2) == (0.0625, 0.0625, 0.0)
@@ -42,10 +42,10 @@ def test_layout_3d_periodic():
 def test_bad_grid_rejected_naming_parameter(kw, name):
     args = {"n": (8, 8), "lower": (0.0, 0.0), "upper": (1.0, 1.0), "bc": ("periodic",) * 2} | kw
     with pytest.raises(ParameterError, match=name):
-        Grid(**args)
+        Domain(**args)
 
 
 def test_axis_index_checked():
-    g = Grid((8, 8), (0.0, 0.0), (1.0, 1.0), ("periodic",) * 2)
+    g = uniform_level((8, 8), (0.0, 0.0), (1.0, 1.0), ("periodic",) * 2)
     with pytest.raises(ParameterError, match="d must be"):
         g.face_shape(2)

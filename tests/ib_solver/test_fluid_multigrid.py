@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from ib_solver.multigrid import Multigrid
+from ib_solver.fluid.multigrid import Multigrid
 from kinematics.validation import ParameterError
 
 

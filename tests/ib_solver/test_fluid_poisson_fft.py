@@ -3,15 +3,15 @@
 import numpy as np
 import pytest
 
-from ib_solver.grid import Grid
-from ib_solver.poisson_fft import FFTPoisson
+from ib_solver.fluid.poisson_fft import FFTPoisson
+from ib_solver.mesh import uniform_level
 from kinematics.validation import ParameterError
 
 L = 2.0 * np.pi
 
 
 def manufactured(n, dim, alpha, beta):
-    g = Grid((n,) * dim, (0.0,) * dim, (L,) * dim, ("periodic",) * dim)
+    g = uniform_level((n,) * dim, (0.0,) * dim, (L,) * dim, ("periodic",) * dim)
     X = g.cell_mesh()
     q = np.sin(X[0]) * np.cos(2 * X[1])
     k2 = 5.0
@@ -35,7 +35,7 @@ def test_fft_solver_second_order(dim, alpha, beta):
 
 def test_fft_solver_exact_for_discrete_operator():
     """The residual of the discrete operator is round-off."""
-    g = Grid((16, 8), (0.0, 0.0), (2.0, 1.0), ("periodic",) * 2)
+    g = uniform_level((16, 8), (0.0, 0.0), (2.0, 1.0), ("periodic",) * 2)
     rng = np.random.default_rng(0)
     f = rng.standard_normal(g.n)
     q = FFTPoisson(g).solve_poisson(f)
@@ -46,11 +46,11 @@ def test_fft_solver_exact_for_discrete_operator():
 
 
 def test_fft_rejects_bad_input():
-    g = Grid((8, 8), (0.0, 0.0), (1.0, 1.0), ("periodic",) * 2)
+    g = uniform_level((8, 8), (0.0, 0.0), (1.0, 1.0), ("periodic",) * 2)
     s = FFTPoisson(g)
     with pytest.raises(ParameterError, match="alpha"):
         s.solve(np.zeros((8, 8)), -1.0)
     with pytest.raises(ParameterError, match="shape"):
         s.solve(np.zeros((8, 4)))
     with pytest.raises(ParameterError, match="periodic"):
-        FFTPoisson(Grid((8, 8), (0.0, 0.0), (1.0, 1.0), ("periodic", "wall")))
+        FFTPoisson(uniform_level((8, 8), (0.0, 0.0), (1.0, 1.0), ("periodic", "wall")))

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from ib_solver.timestep import ab2_weights, convective_dt, viscous_dt
+from ib_solver.fluid.timestep import ab2_weights, convective_dt, viscous_dt
 
 
 @pytest.mark.parametrize("dt, dt_prev", [(0.1, 0.1), (0.05, 0.2), (0.3, 0.1)])
@@ -25,7 +25,7 @@ def test_limits():
 
 
 def test_max_abs_one_pass_matches_numpy_and_finds_the_first_nan():
-    from ib_solver.operators import max_abs, where_max_abs
+    from ib_solver.fluid.operators import max_abs, where_max_abs
 
     a = np.random.default_rng(3).standard_normal((17, 9, 5))
     assert max_abs(a) == np.abs(a).max()

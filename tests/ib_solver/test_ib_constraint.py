@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from ib_solver.constraint import solve_constraint
-from ib_solver.lagrangian import cross, omega_cross
+from ib_solver.ib.constraint import solve_constraint
+from ib_solver.ib.lagrangian import cross, omega_cross
 
 
 def _body(dim, n=300, seed=0):

@@ -3,15 +3,15 @@
 import numpy as np
 import pytest
 
-from ib_solver.diagnostics import (
+from ib_solver.run.history import interval_mean
+from ib_solver.run.summaries import (
     force_coefficients,
-    interval_mean,
     mean_velocity,
+    morison_fit,
     oscillation_amplitude,
     recirculation_length,
     strouhal,
 )
-from ib_solver.simulation import morison_fit
 
 
 def test_strouhal_of_a_sinusoid_on_a_nonuniform_time_grid():

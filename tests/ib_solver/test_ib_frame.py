@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from ib_solver.config import DEFAULTS, merge
-from ib_solver.simulation import Simulation
+from ib_solver.run.config import DEFAULTS, merge
+from ib_solver.run.simulation import Simulation
 from kinematics.validation import ParameterError
 
 
@@ -39,8 +39,9 @@ def test_free_body_carried_by_uniform_flow_is_exact_in_the_following_frame():
     # the frame caught up with the body along x only, and the body sits at the target
     assert abs(ib.W[0] - 0.7) < 5e-3 and ib.W[1] == 0.0
     assert abs(ib.states[0].centre[0] - 1.0) < 5e-3
+    u = sim.velocity()
     for d in range(2):
-        assert np.abs(ib.u[d] - (U[d] - ib.W[d])).max() < 1e-12
+        assert np.abs(u[d] - (U[d] - ib.W[d])).max() < 1e-12
     assert np.allclose(H["frame_S"][-1, 0] + ib.states[0].centre[0], H["b0_centre"][-1, 0],
                        atol=1e-14)
 
@@ -111,7 +112,7 @@ def test_following_frame_restart_is_bit_for_bit(tmp_path):
     for k in ("W", "S", "a"):
         assert np.array_equal(getattr(resumed.ib, k), getattr(full.ib, k))
     for d in range(2):
-        assert np.array_equal(resumed.ib.u[d], full.ib.u[d])
+        assert np.array_equal(resumed.velocity()[d], full.velocity()[d])
     for k in ("centre", "V", "F"):
         assert np.array_equal(getattr(resumed.ib.states[0], k), getattr(full.ib.states[0], k))
 

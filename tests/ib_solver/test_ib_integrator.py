@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from ib_solver.config import DEFAULTS, merge
-from ib_solver.constraint import solve_constraint
-from ib_solver.lagrangian import cross
-from ib_solver.simulation import Simulation
+from ib_solver.ib.constraint import solve_constraint
+from ib_solver.ib.lagrangian import cross
+from ib_solver.run.config import DEFAULTS, merge
+from ib_solver.run.simulation import Simulation
 from kinematics.validation import ParameterError
 
 
@@ -34,7 +34,8 @@ def test_free_rigid_body_moves_with_uniform_flow():
     assert np.allclose(st.centre, np.array([1.0, 1.0]) + U * sim.ib.t, atol=1e-12, rtol=0)
     assert abs(st.omega[0]) < 1e-12
     # the flow stays uniform and the body feels no force
-    assert max(np.abs(sim.ib.u[0] - 0.7).max(), np.abs(sim.ib.u[1] + 0.2).max()) < 1e-12
+    u = sim.velocity()
+    assert max(np.abs(u[0] - 0.7).max(), np.abs(u[1] + 0.2).max()) < 1e-12
     assert np.abs(st.F).max() < 1e-10
 
 
@@ -51,7 +52,7 @@ def test_fixed_cylinder_feels_drag_and_no_lift():
     assert abs(s["Cl_mean"]) < 1e-10  # symmetric about the centre line
     # after the correction the velocity at the body points is the body's (zero) velocity
     X = sim.ib.points(sim.bodies[0], st, sim.ib.t)
-    Ub = sim.ib.transfer.interpolate(sim.ib.u, X)
+    Ub = sim.ib.transfer.interpolate(sim.fluid.velocity, X)
     assert np.abs(Ub).max() < 0.35 * 1.0   # IB leaks: not exact, but much below U_inf
 
 
@@ -75,7 +76,7 @@ def test_deforming_eel_correction_has_no_net_force_or_torque():
     t = sim.ib.t
     q, q_t = b.shape(t)
     X = st.centre + q @ st.R.T
-    Ustar = sim.ib.transfer.interpolate(sim.ib.u, X) + 0.3 * np.sin(3 * X[:, ::-1])
+    Ustar = sim.ib.transfer.interpolate(sim.fluid.velocity, X) + 0.3 * np.sin(3 * X[:, ::-1])
     res = solve_constraint(X, b.dV, Ustar, q_t @ st.R.T)
     r = X - res.centre
     F = (res.dU * b.dV[:, None]).sum(0)
@@ -104,11 +105,11 @@ def test_projection_option_makes_velocity_divergence_free():
     sim = Simulation(_cfg(body={"type": "cylinder", "centre": [1.5, 1.0], "diameter": 0.5},
                           ib={"projection": True}, time={"t_end": 0.1}))
     sim.run(progress=False)
-    assert np.abs(sim.fluid.divergence(sim.ib.u)).max() < 1e-10
+    assert np.abs(sim.fluid.divergence()).max() < 1e-10
     sim2 = Simulation(_cfg(body={"type": "cylinder", "centre": [1.5, 1.0], "diameter": 0.5},
                            time={"t_end": 0.1}))
     sim2.run(progress=False)
-    assert np.abs(sim2.fluid.divergence(sim2.ib.u)).max() > 1e-3
+    assert np.abs(sim2.fluid.divergence()).max() > 1e-3
 
 
 def _cfg3d(body, U=(0.3, -0.2, 0.1), t_end=0.2):
@@ -161,7 +162,7 @@ def test_eel_points_move_with_the_velocity_given_to_the_fluid():
     This fails (O(1) error) if the spin of the body-frame deformation that the constraint
     removes from the velocity is not removed from the positions as well.
     """
-    from ib_solver.lagrangian import omega_cross
+    from ib_solver.ib.lagrangian import omega_cross
 
     errs = []
     for dt in (4e-3, 2e-3):
@@ -209,17 +210,17 @@ def test_lazy_pressure_matches_the_eager_step():
     cfg = _cfg(body={"type": "cylinder", "centre": [1.0, 1.0], "diameter": 0.5},
                fluid={"U_inf": [1.0, 0.0], "perturbation": 0.1})
     lazy, eager = Simulation(cfg), Simulation(cfg)
-    assert lazy.ib._lazy_p
-    eager.ib._lazy_p = False
+    assert lazy.ib.lazy_pressure
+    eager.ib.lazy_pressure = False
     for _ in range(4):
         lazy.ib.step(0.01)
         eager.ib.step(0.01)
         if _ == 1:  # asked for mid-run, then the run goes on
-            assert np.array_equal(lazy.ib.p, eager.ib.p)
+            assert np.array_equal(lazy.fluid.pressure, eager.fluid.pressure)
     for d in range(2):
-        assert np.array_equal(lazy.ib.u[d], eager.ib.u[d])
-    assert np.abs(eager.ib.p).max() > 0
-    assert np.array_equal(lazy.ib.p, eager.ib.p)
+        assert np.array_equal(lazy.velocity()[d], eager.velocity()[d])
+    assert np.abs(eager.fluid.pressure).max() > 0
+    assert np.array_equal(lazy.fluid.pressure, eager.fluid.pressure)
     assert np.array_equal(lazy.ib.states[0].F, eager.ib.states[0].F)
 
 
@@ -231,17 +232,17 @@ def test_stable_dt_reuses_the_checks_speeds_only_for_the_velocity_they_belong_to
     sim = Simulation(cfg)
     ib = sim.ib
     ib.step(0.01)
-    assert ib._speeds is not None and ib._speeds[0] is ib.u
-    assert ib.stable_dt() == sim.fluid.stable_dt(ib.u)
+    assert ib._speeds is not None and ib._speeds[0] == sim.fluid.version
+    assert ib.stable_dt() == sim.fluid.stable_dt()
     # the cached maxima are the ones used: doctor them and the limit follows
-    ib._speeds = (ib.u, tuple(10.0 * v for v in ib._speeds[1]))
-    assert ib.stable_dt() < 0.5 * sim.fluid.stable_dt(ib.u)
-    # a new velocity list is not mistaken for the checked one
-    ib.u = [3.0 * c for c in ib.u]
-    assert ib.stable_dt() == sim.fluid.stable_dt(ib.u)
-    assert ib.stable_dt() < 0.5 * sim.fluid.stable_dt([c / 3.0 for c in ib.u])
+    ib._speeds = (sim.fluid.version, tuple(10.0 * v for v in ib._speeds[1]))
+    assert ib.stable_dt() < 0.5 * sim.fluid.stable_dt()
+    # a new velocity is not mistaken for the checked one
+    sim.fluid.set_velocity([3.0 * c for c in sim.velocity()])
+    assert ib.stable_dt() == sim.fluid.stable_dt()
+    assert ib.stable_dt() < 0.5 * sim.fluid.stable_dt(speeds=[v / 3.0 for v in sim.fluid.speeds()])
     with pytest.raises(ParameterError, match="speeds must have 2 entries"):
-        sim.fluid.stable_dt(ib.u, speeds=(1.0,))
+        sim.fluid.stable_dt(speeds=(1.0,))
 
 
 @pytest.mark.parametrize("when", ["midpoint", "end"])

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from ib_solver.kernels import KERNEL_WIDTH, evaluate
+from ib_solver.ib.kernels import KERNEL_WIDTH, evaluate
 
 SHIFTS = np.linspace(0.0, 1.0, 37)
 

@@ -9,10 +9,10 @@ import sys
 import numpy as np
 import pytest
 
-from ib_solver.config import DEFAULTS, merge, validate
-from ib_solver.integrator import SimulationBlowUp
-from ib_solver.io import read_diagnostics
-from ib_solver.simulation import Simulation
+from ib_solver.fluid.timestep import SimulationBlowUp
+from ib_solver.run.config import DEFAULTS, merge, validate
+from ib_solver.run.io import read_diagnostics
+from ib_solver.run.simulation import Simulation
 from kinematics.validation import ParameterError
 
 
@@ -43,8 +43,8 @@ def test_checkpoint_restart_is_bit_for_bit(tmp_path):
     resumed.run(progress=False)
     assert resumed.ib.step_index == full.ib.step_index
     for d in range(2):
-        assert np.array_equal(resumed.ib.u[d], full.ib.u[d])
-    assert np.array_equal(resumed.ib.p, full.ib.p)
+        assert np.array_equal(resumed.velocity()[d], full.velocity()[d])
+    assert np.array_equal(resumed.fluid.pressure, full.fluid.pressure)
     for k in ("centre", "V", "R", "omega", "F", "T"):
         assert np.array_equal(getattr(resumed.ib.states[0], k), getattr(full.ib.states[0], k))
     s_full, _ = read_diagnostics(tmp_path / "full" / "diagnostics.h5")
@@ -89,7 +89,7 @@ def test_a_resumed_run_may_change_its_fft_threads_and_checkpoint_interval(tmp_pa
     resumed.run(progress=False)
     assert resumed.ib.step_index == full.ib.step_index
     for d in range(2):
-        assert np.array_equal(resumed.ib.u[d], full.ib.u[d])
+        assert np.array_equal(resumed.velocity()[d], full.velocity()[d])
     assert np.array_equal(resumed.ib.states[0].V, full.ib.states[0].V)
     s_full, _ = read_diagnostics(tmp_path / "full" / "diagnostics.h5")
     s_cut, _ = read_diagnostics(tmp_path / "cut" / "diagnostics.h5")
@@ -101,7 +101,7 @@ def test_restart_resumes_a_checkpoint_from_before_a_key_was_added(tmp_path):
     """A checkpoint whose recorded configuration lacks a key added since (here
     ``ib.deformation_velocity_time``) was written by code that behaved as the key's default: it
     resumes a run at the default and is refused by a run at another value."""
-    from ib_solver import io
+    from ib_solver.run import io
 
     killed = Simulation(_eel_cfg(), outdir=tmp_path / "cut")
     assert killed.run(progress=False, max_steps=27) is None
@@ -231,7 +231,7 @@ def test_cli_json_summary_swimmer_and_refusal(tmp_path):
     # the axial speed -mean V_x is the comparison's U: the same quadrature of the
     # diagnostics series written to disk
     from comparison.resolved import period_mean
-    from ib_solver.io import read_diagnostics
+    from ib_solver.run.io import read_diagnostics
     series, _ = read_diagnostics(tmp_path / "run" / "diagnostics.h5")
     t, V = series["t"], series["b0_V"]
     axial = period_mean(t, -V[:, 0], 1.0)   # f = 1, L = 1

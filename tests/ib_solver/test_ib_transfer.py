@@ -3,12 +3,14 @@
 import numpy as np
 import pytest
 
-from ib_solver.grid import Grid
-from ib_solver.transfer import Transfer
+from ib_solver.ib.transfer import Transfer
+from ib_solver.mesh import uniform_level
+
+from .helpers import plain_field
 
 
 def _grid(n, L, bc):
-    return Grid(n=tuple(n), lower=(0.0,) * len(n), upper=tuple(L), bc=tuple(bc))
+    return uniform_level(tuple(n), (0.0,) * len(n), tuple(L), tuple(bc))
 
 
 CASES = [
@@ -36,8 +38,8 @@ def test_adjoint(n, L, bc, kernel):
     dV = rng.uniform(0.5, 1.5, npts) * g.dx**dim
     u = [rng.standard_normal(g.face_shape(d)) for d in range(dim)]
     U = rng.standard_normal((npts, dim))
-    Ju = T.interpolate(u, X)
-    SU = T.spread(U, X, dV)
+    Ju = T.interpolate(plain_field(g, u), X)
+    SU = T.spread(U, X, dV).gather()
     lhs = float((Ju * U * dV[:, None]).sum())
     rhs = g.dx**dim * sum(float((u[d] * SU[d]).sum()) for d in range(dim))
     assert abs(lhs - rhs) <= 1e-13 * (abs(lhs) + abs(rhs) + 1.0)
@@ -55,7 +57,7 @@ def test_linear_field_interpolated_exactly(kernel):
         gx, gy = np.meshgrid(*xs, indexing="ij")
         u.append(1.0 + 2.0 * gx - 3.0 * gy if d == 0 else -0.5 + gx + gy)
     X = np.random.default_rng(2).uniform(1.0, 3.0, size=(40, 2))
-    U = T.interpolate(u, X)
+    U = T.interpolate(plain_field(g, u), X)
     assert np.allclose(U[:, 0], 1.0 + 2.0 * X[:, 0] - 3.0 * X[:, 1], atol=1e-13)
     assert np.allclose(U[:, 1], -0.5 + X[:, 0] + X[:, 1], atol=1e-13)
 
@@ -67,6 +69,6 @@ def test_spread_conserves_total_force_periodic():
     X = rng.uniform(0, 2, size=(20, 3))
     dV = np.full(20, g.dx**3)
     F = rng.standard_normal((20, 3))
-    f = T.spread(F, X, dV)
+    f = T.spread(F, X, dV).gather()
     for d in range(3):
         assert abs(f[d].sum() * g.dx**3 - (F[:, d] * dV).sum()) < 1e-12

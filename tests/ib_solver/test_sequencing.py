@@ -5,18 +5,41 @@ import json
 import numpy as np
 import pytest
 
-from ib_solver import checkpoint, io
 from ib_solver.__main__ import main
-from ib_solver.grid import Grid
-from ib_solver.regrid import periodic_linear
-from ib_solver.simulation import Simulation
+from ib_solver.fields import PatchArrays
+from ib_solver.fluid.navier_stokes import join_patches
+from ib_solver.mesh import uniform_level
+from ib_solver.run import checkpoint, io
+from ib_solver.run.sequencing import linear_resample
+from ib_solver.run.simulation import Simulation
 from kinematics.validation import ParameterError
 
 from .helpers import small_eel_config
 
 
 def _grid(n):
-    return Grid(n=(2 * n, n), lower=(0.0, 0.0), upper=(2.0, 1.0), bc=("periodic", "periodic"))
+    return uniform_level((2 * n, n), (0.0, 0.0), (2.0, 1.0), ("periodic", "periodic"))
+
+
+def periodic_linear(a, src, d, dst):
+    """Component ``d`` of the owned-layout array ``a`` on level ``src``, resampled onto
+    ``dst`` by :func:`linear_resample` from a ghost-filled copy."""
+    f = PatchArrays(src, d, 1)
+    f.scatter(a)
+    return linear_resample(f, src.face_origin(d), src.dx, dst.face_origin(d), dst.dx,
+                           dst.face_shape(d))
+
+
+def _flat(tree, prefix=""):
+    """A nested checkpoint group as ``{path: value}``."""
+    out = {}
+    items = enumerate(tree) if isinstance(tree, list) else tree.items()
+    for k, v in items:
+        if isinstance(v, dict | list):
+            out.update(_flat(v, f"{prefix}{k}/"))
+        else:
+            out[f"{prefix}{k}"] = v
+    return out
 
 
 def _smooth(x, y):
@@ -31,7 +54,7 @@ def _face_values(g, d):
 def test_periodic_linear_maps_a_grid_onto_itself_exactly():
     g = _grid(12)
     a = np.random.default_rng(0).standard_normal(g.face_shape(1))
-    b = periodic_linear(a, g.face_origin(1), g.dx, g.face_origin(1), g.dx, g.face_shape(1))
+    b = periodic_linear(a, g, 1, g)
     assert np.array_equal(a, b)
 
 
@@ -42,8 +65,7 @@ def test_periodic_linear_is_second_order_on_staggered_grids(ratio):
         src, dst = _grid(n), _grid(round(n * ratio))
         e = 0.0
         for d in range(2):
-            out = periodic_linear(_face_values(src, d), src.face_origin(d), src.dx,
-                                  dst.face_origin(d), dst.dx, dst.face_shape(d))
+            out = periodic_linear(_face_values(src, d), src, d, dst)
             e = max(e, float(np.abs(out - _face_values(dst, d)).max()))
         errs.append(e)
     orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
@@ -73,7 +95,7 @@ def test_init_from_the_same_resolution_continues_like_a_restart(cut_run, tmp_pat
     resumed.run(progress=False)
     s = seq.run(progress=False)
     for d in range(2):
-        assert np.array_equal(seq.ib.u[d], resumed.ib.u[d])
+        assert np.array_equal(seq.velocity()[d], resumed.velocity()[d])
     for k in ("W", "S", "a"):
         assert np.array_equal(getattr(seq.ib, k), getattr(resumed.ib, k))
     for k in ("centre", "V", "angle", "omega", "F"):
@@ -85,25 +107,22 @@ def test_init_from_the_same_resolution_continues_like_a_restart(cut_run, tmp_pat
 
 
 def test_init_from_a_coarser_grid_interpolates_the_state(cut_run, tmp_path):
-    from ib_solver import io
-    from ib_solver.checkpoint import flat_integrator_state
-
     fine = Simulation(_eel_cfg(resolution=36.0, output={"final_state": True}),
                       outdir=tmp_path / "fine", init_from=cut_run)
-    src = flat_integrator_state(io.read_checkpoint(cut_run))
-    g24 = Grid(n=(120, 48), lower=(0.0, 0.0), upper=(5.0, 2.0), bc=("periodic", "periodic"))
+    state = checkpoint.integrator_state(io.read_checkpoint(cut_run))
+    g24 = uniform_level((120, 48), (0.0, 0.0), (5.0, 2.0), ("periodic", "periodic"))
+    src = join_patches(g24, state["fluid"]["levels"][0]["patches"], ["u0", "u1"])
     for d in range(2):
-        want = periodic_linear(src[f"u{d}"], g24.face_origin(d), g24.dx,
-                               fine.grid.face_origin(d), fine.grid.dx, fine.grid.face_shape(d))
-        assert np.array_equal(fine.ib.u[d], want)
+        want = periodic_linear(src[f"u{d}"], g24, d, fine.grid)
+        assert np.array_equal(fine.velocity()[d], want)
     # the interpolated flow carries the coarse run's momentum (to the interpolation error)
     for d in range(2):
         m24 = float(src[f"u{d}"].sum()) * g24.dx**2
-        m36 = float(fine.ib.u[d].sum()) * fine.grid.dx**2
+        m36 = float(fine.velocity()[d].sum()) * fine.grid.dx**2
         assert abs(m36 - m24) < 1e-3 * float(np.abs(src[f"u{d}"]).sum()) * g24.dx**2
-    np.testing.assert_array_equal(fine.ib.states[0].V, src["body0/V"])
+    np.testing.assert_array_equal(fine.ib.states[0].V, state["bodies"][0]["V"])
     s = fine.run(progress=False)
-    assert np.all(np.isfinite(fine.ib.u[0]))
+    assert np.all(np.isfinite(fine.velocity()[0]))
     assert s["init_from"]["resolution"] == 24.0
     assert (tmp_path / "fine" / "final_state.h5").exists()
     assert not (tmp_path / "fine" / "checkpoint.h5").exists()
@@ -176,7 +195,7 @@ def test_a_sequenced_run_restarts_bit_for_bit_and_remembers_its_source(cut_run, 
     assert resumed.ib.t > 0.2 - 1e-9                     # from its own checkpoint, not the source
     s = resumed.run(progress=False)
     for d in range(2):
-        assert np.array_equal(resumed.ib.u[d], full.ib.u[d])
+        assert np.array_equal(resumed.velocity()[d], full.velocity()[d])
     assert s["init_from"] == s_full["init_from"]
 
 
@@ -188,11 +207,11 @@ def test_state_times_keep_states_without_changing_the_run(tmp_path):
     kept = Simulation(_eel_cfg(output={"state_times": [0.05, 0.17]}), outdir=tmp_path / "kept")
     kept.run(progress=False)
     for d in range(2):
-        assert np.array_equal(kept.ib.u[d], plain.ib.u[d])
+        assert np.array_equal(kept.velocity()[d], plain.velocity()[d])
     t = plain.history.arrays()["t"]
     for want, name in ((0.05, "state_t0.05.h5"), (0.17, "state_t0.17.h5")):
         tree = io.read_checkpoint(tmp_path / "kept" / name)
-        got = float(checkpoint.flat_integrator_state(tree)["t"])
+        got = float(checkpoint.integrator_state(tree)["t"])
         assert got == t[np.searchsorted(t, want - 1e-12)]           # the first step at or after
         assert want - 1e-12 <= got < want + 0.011
     # a state is a start for a run at another resolution
@@ -221,8 +240,8 @@ def test_state_times_survive_a_restart(tmp_path):
     ref = tmp_path / "ref"
     Simulation(cfg, outdir=ref).run(progress=False)
     for name in ("state_t0.05.h5", "state_t0.2.h5"):
-        a = checkpoint.flat_integrator_state(io.read_checkpoint(out / name))
-        b = checkpoint.flat_integrator_state(io.read_checkpoint(ref / name))
+        a = _flat(checkpoint.integrator_state(io.read_checkpoint(out / name)))
+        b = _flat(checkpoint.integrator_state(io.read_checkpoint(ref / name)))
         assert a.keys() == b.keys()
         for k in a:
             assert np.array_equal(np.asarray(a[k]), np.asarray(b[k])), k

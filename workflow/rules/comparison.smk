@@ -101,7 +101,7 @@ rule cmp_resolved:
 
 if CMP_SEQ_FROM is not None:
     # the run the finer ones start from also keeps its state at sequence_time
-    from ib_solver.config import state_file as _state_file
+    from ib_solver.run.config import state_file as _state_file
 
     use rule cmp_resolved as cmp_resolved_source with:
         output:

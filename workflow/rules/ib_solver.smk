@@ -1,6 +1,6 @@
 # ib_solver rules: validation cases and 2D eels with named gaits (issue 4).
 # One named target per case: `snakemake ib_cylinder_re40`, `snakemake ib_eel2d_G1`, ...
-# Each runs `ib_solver.simulation.run_case` with the overrides of
+# Each runs `ib_solver.run.simulation.run_case` with the overrides of
 # config["ib_solver"]["cases"][<case>] on top of the shipped case; `ib_validation`
 # tabulates every summary against its reference.
 
@@ -14,15 +14,17 @@ IB_CASES = {
     "ib_channel_cylinder_re20": "channel-cylinder-re20",
     "ib_oscillating_cylinder": "oscillating-cylinder",
     "ib_sphere_re100": "sphere-re100",
-    "ib_eel2d_G0": "eel2d",
-    "ib_eel2d_G1": "eel2d-G1",
-    "ib_eel2d_G2": "eel2d-G2",
-    "ib_eel2d_Gglobal": "eel2d-Gglobal",
 }
+# one 2D eel per named gait (kinematics.gaits); the optimised ones need optimise.json
+from kinematics.gaits import NAMED_GAITS, needs_optimisation
+from ib_solver.run.cases import eel_case_name
+
+IB_CASES.update({f"ib_eel2d_{_g}": eel_case_name(_g) for _g in NAMED_GAITS})
+_IB_OPTIMISED = {eel_case_name(_g) for _g in NAMED_GAITS if needs_optimisation(_g)}
 
 
 def _ib_overrides(case):
-    from ib_solver.config import layer_overrides
+    from ib_solver.run.config import layer_overrides
 
     cfg = config.get("ib_solver", {}) or {}
     common = dict(cfg.get("common", {}) or {})
@@ -37,8 +39,7 @@ for _rule_name, _case in IB_CASES.items():
         name:
             _rule_name
         input:
-            results=(rules.optimise.output.json
-                     if _case in ("eel2d-G2", "eel2d-Gglobal") else []),
+            results=(rules.optimise.output.json if _case in _IB_OPTIMISED else []),
         output:
             summary=f"{IBS}/{_case}/summary.json",
             diagnostics=f"{IBS}/{_case}/diagnostics.h5",

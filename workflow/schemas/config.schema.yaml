@@ -208,8 +208,8 @@ properties:
   ib_solver:
     type: object
     description: >
-      Overrides of the shipped immersed-body cases (ib_solver.cases); every value is
-      validated again, with the key named, by ib_solver.config.validate.
+      Overrides of the shipped immersed-body cases (ib_solver.run.cases); every value is
+      validated again, with the key named, by ib_solver.run.config.validate.
     additionalProperties: false
     properties:
       common: {$ref: "#/properties/ib_solver/$defs/overrides"}
@@ -252,6 +252,20 @@ properties:
               U_inf: {type: array, items: {type: number}, minItems: 2, maxItems: 3}
               perturbation: {type: number, minimum: 0}
               workers: {type: integer, minimum: 1, maximum: 64}
+              viscous_number:
+                type: [number, "null"]
+                exclusiveMinimum: 0
+                description: "viscous time-step limit dt <= viscous_number rho h^2/(2 dim mu); null: none"
+          mesh:
+            type: object
+            additionalProperties: false
+            properties:
+              patches:
+                type: [array, "null"]
+                items: {type: integer, minimum: 1}
+                minItems: 2
+                maxItems: 3
+                description: "patches per axis of the single level (null: one)"
           ib:
             type: object
             additionalProperties: false

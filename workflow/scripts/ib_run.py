@@ -1,8 +1,8 @@
-"""Snakemake script of the ib_* case rules: ib_solver.simulation.run_case."""
+"""Snakemake script of the ib_* case rules: ib_solver.run.simulation.run_case."""
 
 import logging
 
-from ib_solver.simulation import run_case
+from ib_solver.run.simulation import run_case
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, force=True,
                     format="%(asctime)s %(levelname)s %(message)s")

@@ -1,8 +1,8 @@
-"""Snakemake script of rule ib_validation: ib_solver.cases.validation_table."""
+"""Snakemake script of rule ib_validation: ib_solver.run.cases.validation_table."""
 
 import logging
 
-from ib_solver.cases import validation_table
+from ib_solver.run.cases import validation_table
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, force=True,
                     format="%(asctime)s %(levelname)s %(message)s")

@@ -11,7 +11,7 @@ The unknowns live on a logically rectangular box; along each axis they are eithe
 
 Only homogeneous boundary conditions are solved; callers fold inhomogeneous boundary values
 into the right-hand side (defect correction with their own boundary-aware operator, see
-:mod:`ib_solver.projection`).  The operator is the standard second-order ``2 dim + 1``-point
+:mod:`ib_solver.fluid.bounded`).  The operator is the standard second-order ``2 dim + 1``-point
 stencil with isotropic spacing ``h``, rediscretised on every level (spacing ``2h``, ``4h``...).
 
 Cycle (our choices): V(2,2) with red–black Gauss–Seidel smoothing; restriction by averaging

@@ -1,6 +1,7 @@
-"""Fast-transform solvers for the periodic MAC grid (scipy.fft, real transforms).
+"""Fast-transform solvers for a periodic level (scipy.fft, real transforms).
 
-On a fully periodic uniform grid the second-order operators of :mod:`ib_solver.operators`
+On a fully periodic level covering the domain the second-order operators of
+:mod:`ib_solver.fluid.operators`
 are diagonal in the discrete Fourier basis.  With ``theta_a = 2 pi m_a / n_a``:
 
 * Laplacian (any staggering): ``lambda = sum_a (2 cos theta_a - 2) / h**2 <= 0``;
@@ -19,7 +20,7 @@ import numba
 import numpy as np
 import scipy.fft
 
-from ib_solver.grid import Grid
+from ib_solver.mesh import Level
 from kinematics.validation import ParameterError, require_nonnegative, require_positive
 
 
@@ -76,7 +77,7 @@ class FourierSymbols:
         Per-axis gradient symbols (broadcastable) [1/m].
     """
 
-    def __init__(self, grid: Grid):
+    def __init__(self, grid: Level):
         if not grid.all_periodic:
             raise ParameterError(f"Fourier solvers need bc periodic on every axis, got {grid.bc}")
         h = grid.dx
@@ -128,14 +129,15 @@ class FFTPoisson:
 
     Parameters
     ----------
-    grid : Grid
-        Fully periodic grid.  Any array of shape ``grid.n`` can be solved for (cell- or
-        face-centred: on a periodic grid the Laplacian symbol is the same).
+    grid : Level
+        A level of a fully periodic domain (its owned layout, ``grid.n`` per axis, is solved
+        for, whatever its patches).  Any array of shape ``grid.n`` can be solved for (cell-
+        or face-centred: on a periodic level the Laplacian symbol is the same).
     workers : int
         Threads for scipy.fft.
     """
 
-    def __init__(self, grid: Grid, workers: int = 2):
+    def __init__(self, grid: Level, workers: int = 2):
         self.grid = grid
         self.sym = FourierSymbols(grid)
         self.workers = int(workers)

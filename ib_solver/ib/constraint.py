@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ib_solver.lagrangian import angular_velocity, centre_of_mass, inertia, omega_cross
+from ib_solver.ib.lagrangian import angular_velocity, centre_of_mass, inertia, omega_cross
 
 
 @dataclass(frozen=True)

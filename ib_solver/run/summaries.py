@@ -1,10 +1,10 @@
-"""Diagnostics of an immersed-body run: time series, coefficients and run summaries.
+"""Physics summaries of an immersed-body run, written once against its recorded diagnostics.
 
 Recorded every step per body: centre of mass ``X_c`` (m), its velocity ``V``
 (m/s), the body angle (rad, 2D: the integrated rigid rotation), the angular
 velocity ``omega`` (rad/s) and the hydrodynamic force ``F_h`` and torque
 ``T_h`` exerted by the fluid on the body (inertia minus constraint, see
-:mod:`ib_solver.integrator`).  Every ``field_every`` steps: the maximum
+:mod:`ib_solver.ib.integrator`).  Every ``field_every`` steps: the maximum
 discrete divergence ``max |D u|`` (1/s), kinetic energy and enstrophy (from
 the fluid solver's definitions).
 
@@ -39,7 +39,10 @@ interpolation), reported when the flow is steady.  For a swimmer
 swims head first, toward -x), the comparison's ``U``.  The two differ when the
 eel drifts off its initial heading (in the frame box, which follows x only, by
 0.4 % for G2 at 256 cells per L).  Both are also given per period
-(``*_periods``).
+(``*_periods``).  An oscillating cylinder gets the least-squares Morison coefficients
+(:func:`morison_fit`).  Every summary also carries the hierarchy (``levels``, ``cells``,
+``cells_per_level``, ``patches_per_level``, ``finest_h``) and the composite divergence of
+the final velocity ``max_divergence`` (see the note on ``div_max`` above).
 """
 
 from __future__ import annotations
@@ -47,33 +50,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.integrate import trapezoid
 
-
-class History:
-    """Append-only time series, kept as lists of floats/arrays until :meth:`arrays`."""
-
-    def __init__(self):
-        self.data: dict[str, list] = {}
-
-    def append(self, **values) -> None:
-        for k, v in values.items():
-            self.data.setdefault(k, []).append(np.array(v, dtype=float))
-
-    def arrays(self) -> dict[str, np.ndarray]:
-        return {k: np.array(v) for k, v in self.data.items()}
-
-    def __len__(self):
-        return len(next(iter(self.data.values()))) if self.data else 0
-
-    def as_state(self) -> dict[str, np.ndarray]:
-        return self.arrays()
-
-    @classmethod
-    def from_state(cls, d) -> History:
-        h = cls()
-        h.data = {k: list(np.array(v)) for k, v in d.items()}
-        return h
+from ib_solver.ib.bodies import OscillatingCylinder
+from ib_solver.run.history import full_periods, interval_mean
 
 
 def force_coefficients(F: np.ndarray, rho: float, U: float, D: float, dim: int) -> np.ndarray:
@@ -158,42 +137,6 @@ def recirculation_length(x: np.ndarray, ux: np.ndarray, x_rear: float, D: float)
     return float((xz - x_rear) / D)
 
 
-def interval_mean(t: np.ndarray, a: np.ndarray, t0: float, t1: float) -> np.ndarray | float:
-    """Mean of the samples ``a (n,)`` or ``a (n, dim)`` at sorted times ``t (n,)`` over
-    ``[t0, t1]``: the trapezoidal rule on the piecewise-linear interpolant, ends that fall
-    between samples interpolated, so a linear signal is averaged exactly.
-
-    Raises ``ValueError`` unless ``t[0] <= t0 < t1 <= t[-1]`` (to 1e-9 of the span).
-    """
-    t = np.asarray(t, dtype=float)
-    a = np.asarray(a, dtype=float)
-    tol = 1e-9 * max(abs(t1 - t0), 1.0)
-    if t.size < 2 or not (t0 < t1 and t0 >= t[0] - tol and t1 <= t[-1] + tol):
-        raise ValueError(f"interval [{t0}, {t1}] must lie inside the samples' span "
-                         f"[{t[0] if t.size else np.nan}, {t[-1] if t.size else np.nan}]")
-    t0, t1 = max(t0, t[0]), min(t1, t[-1])
-    a2 = a.reshape(t.size, -1)
-    ends = np.array([t0, t1])
-    j = np.clip(np.searchsorted(t, ends, side="right") - 1, 0, t.size - 2)
-    w = ((ends - t[j]) / (t[j + 1] - t[j]))[:, None]
-    a_end = (1.0 - w) * a2[j] + w * a2[j + 1]            # linear interpolation at t0, t1
-    inner = (t > t0) & (t < t1)
-    tt = np.concatenate([ends[:1], t[inner], ends[1:]])
-    aa = np.concatenate([a_end[:1], a2[inner], a_end[1:]])
-    mean = trapezoid(aa, tt, axis=0) / (t1 - t0)
-    return mean.reshape(a.shape[1:]) if a.ndim > 1 else float(mean[0])
-
-
-def full_periods(t: np.ndarray, period: float) -> list[tuple[float, float]]:
-    """The full periods ``[k T, (k+1) T]`` (``k`` integer) inside the samples' span ``t``."""
-    t = np.asarray(t, dtype=float)
-    if t.size < 2:
-        return []
-    k0 = math.ceil(t[0] / period - 1e-9)
-    k1 = math.floor(t[-1] / period + 1e-9)
-    return [(k * period, (k + 1) * period) for k in range(k0, k1)]
-
-
 def period_velocities(t: np.ndarray, V: np.ndarray, period: float) -> list[dict]:
     """Body velocity averaged over each of :func:`full_periods` (by :func:`interval_mean`).
 
@@ -214,3 +157,63 @@ def mean_velocity(t: np.ndarray, V: np.ndarray, period: float) -> np.ndarray:
     if t.size < 2 or t[-1] - t[0] < period * (1 - 1e-9):
         return np.full(V.shape[1], np.nan)
     return interval_mean(t, V, t[-1] - period, t[-1])
+
+
+def morison_fit(t, V, F, rho, D) -> dict:
+    """Least-squares Morison coefficients of the in-line force on a body moving with ``V(t)``.
+
+    ``F = -(rho pi D^2 / 4) C_i dV/dt - (rho D / 2) C_d V |V|`` (per unit span).
+    """
+    a = np.gradient(V, t)
+    A = np.stack([-(rho * math.pi * D * D / 4) * a, -(0.5 * rho * D) * V * np.abs(V)], axis=1)
+    coef, *_ = np.linalg.lstsq(A, F, rcond=None)
+    return {"Ci_morison": float(coef[0]), "Cd_morison": float(coef[1])}
+
+
+def swimmer_summary(t, V, length: float, frequency: float, dim: int, init_from=None) -> dict:
+    """Swimming speeds of a self-propelled body from its velocity series ``V`` (n, dim):
+    ``U_over_Uw``, ``U_axial_over_Uw`` over the last full period and per period (see the
+    module docstring), and ``V_mean_last_period`` [m/s].  For a run started from another
+    run's state (``init_from``, recorded as given) also ``first_period``: the (1-based)
+    period the per-period lists start with (such a run skips the period it starts in)."""
+    L, f = float(length), float(frequency)
+    d = np.zeros(dim)
+    d[0] = -1.0                          # the eel starts along +x, head toward -x
+    Vm = mean_velocity(t, V, 1.0 / f)
+    rows = period_velocities(t, V, 1.0 / f)
+    out = {"U_over_Uw": float(np.linalg.norm(Vm)) / (L * f),
+            "U_axial_over_Uw": float(Vm @ d) / (L * f),
+            # per-period means: steady periodic swimming when they stop changing
+            "U_over_Uw_periods": [r["speed"] / (L * f) for r in rows],
+            "U_axial_over_Uw_periods": [float(np.dot(r["V"], d)) / (L * f) for r in rows],
+            "V_mean_last_period": Vm}
+    if init_from is not None:
+        out["init_from"] = init_from
+        out["first_period"] = rows[0]["period"] if rows else None
+    return out
+
+
+def rigid_body_summary(t, F, V, cfg: dict, body, dim: int, recirculation) -> dict:
+    """Force coefficients of a fixed or moving rigid body over ``t >= analysis.t_avg``:
+    ``Cd``; in 2D ``Cl_amplitude``, ``Cl_cycles``, ``Cl_mean``, and ``St`` (unsteady) or the
+    recirculation length (steady; ``recirculation()`` computes it from the final field), or
+    for an oscillating cylinder the Morison fit."""
+    rho, U = float(cfg["fluid"]["rho"]), float(cfg["analysis"]["U_ref"])
+    s = {}
+    m = t >= float(cfg["analysis"]["t_avg"])
+    C = force_coefficients(F, rho, U, body.length, dim)
+    if m.sum() < 2:
+        m = t >= t[len(t) // 2]
+    s["Cd"] = float(C[m, 0].mean())
+    if dim == 2:
+        cl = C[m, 1]
+        s["Cl_amplitude"], s["Cl_cycles"] = oscillation_amplitude(t[m], cl)
+        s["Cl_mean"] = float(cl.mean())
+        if isinstance(body, OscillatingCylinder):
+            s.update(morison_fit(t[m], V[m, 0], F[m, 0], rho, body.length))
+            return s
+        if s["Cl_amplitude"] > 1e-2:
+            s["St"] = strouhal(t[m], cl, body.length, U)
+        else:
+            s["recirculation_length"] = recirculation()
+    return s

@@ -8,7 +8,9 @@ over:
 
 - the face velocities, the advection history ``N^n`` of the fluid solver's
   Adams-Bashforth step and the pressure, by separable linear interpolation
-  in the periodic box (second order; the same grid maps onto itself exactly);
+  in the periodic box (second order; the same grid maps onto itself exactly), read from the
+  source level's padded, ghost-filled arrays (:func:`linear_resample`: the periodic wrap is
+  the ghost fill's, as everywhere else);
 - every body's rigid state (centre, velocity, rotation, force), the following
   frame's velocity, origin and acceleration, the time and the last step
   (none of which depends on the grid).
@@ -28,6 +30,9 @@ another step or scheme to measure those errors at a fixed grid.  After a change 
 scheme the first step's Adams-Bashforth extrapolation uses the source scheme's ``N^n``
 (a one-step inconsistency, like the interpolated ``N^n`` of a change of grid).  How long
 the state takes to forget the coarse grid is measured, not assumed: see ``VALIDATION.md``.
+
+"Regridding" in this package means the adaptive grid's (cells refined and coarsened as the
+flow changes); this module is grid *sequencing*.
 """
 
 from __future__ import annotations
@@ -36,11 +41,14 @@ import copy
 
 import numpy as np
 
-from ib_solver import io
+from ib_solver.fields import CellField, PatchArrays
+from ib_solver.mesh import Level
+from ib_solver.run import io
 from kinematics.validation import ParameterError
 
 # configuration keys that may differ between the source run and the new one
-FREE_KEYS = ("resolution", "output", "fluid.workers", "fluid.cfl", "fluid.advection",
+FREE_KEYS = ("resolution", "output", "mesh.patches", "fluid.workers", "fluid.cfl",
+             "fluid.viscous_number", "fluid.advection",
              "ib.deformation_velocity_time", "time.dt_max", "time.cfl_hard")
 
 
@@ -61,25 +69,31 @@ def _differences(a, b, where: str = "") -> list[str]:
     return [] if a == b else [where]
 
 
-def periodic_linear(a: np.ndarray, src_origin, src_h: float, dst_origin, dst_h: float,
+def linear_resample(src: PatchArrays, src_origin, src_h: float, dst_origin, dst_h: float,
                     dst_shape) -> np.ndarray:
-    """Values of the periodic grid function ``a`` (entry ``i`` at ``src_origin + i src_h``
-    per axis) at ``dst_origin + j dst_h``, ``j`` in ``dst_shape``, by separable linear
-    interpolation.  Positions that coincide with source entries (to 1e-9 of a cell) take
-    their values exactly."""
-    out = np.asarray(a, dtype=float)
+    """Values of the ghost-filled one-patch field ``src`` (owned entry ``i`` at
+    ``src_origin + i src_h`` per axis, at least one ghost layer) at ``dst_origin + j dst_h``,
+    ``j`` in ``dst_shape``, by separable linear interpolation.  Positions that coincide with
+    source entries (to 1e-9 of a cell) take their values exactly; the two source entries
+    around a position must lie in the padded array (a level of the same periodic domain)."""
+    if len(src.arrays) != 1:
+        raise ParameterError("linear_resample reads a field of one patch")
+    g = src.ghosts
+    out = src.arrays[0]
     for axis, (o_s, o_d, m) in enumerate(zip(src_origin, dst_origin, dst_shape, strict=True)):
-        n = out.shape[axis]
         s = (o_d - o_s) / src_h + np.arange(m) * (dst_h / src_h)
         near = np.rint(s)
         s = np.where(np.abs(s - near) < 1e-9, near, s)
         i0 = np.floor(s).astype(np.int64)
         w = s - i0
+        if i0.min() + g < 0 or i0.max() + 1 + g >= out.shape[axis]:
+            raise ParameterError("linear_resample: destination points outside the source's "
+                                 "padded arrays")
         shape = [1] * out.ndim
         shape[axis] = m
         w = w.reshape(shape)
-        lo = np.take(out, i0 % n, axis=axis)
-        hi = np.take(out, (i0 + 1) % n, axis=axis)
+        lo = np.take(out, i0 + g, axis=axis)
+        hi = np.take(out, i0 + 1 + g, axis=axis)
         out = (1.0 - w) * lo + w * hi            # exactly lo where w = 0
     return out
 
@@ -91,9 +105,10 @@ def load_into(sim, path) -> dict:
     (naming ``init_from``) when the domain is not periodic, the configurations differ
     in more than :data:`FREE_KEYS`, or the source is not before ``time.t_end``.
     """
-    from ib_solver.checkpoint import flat_integrator_state
-    from ib_solver.config import DEFAULTS, merge, recorded, validate
-    from ib_solver.simulation import build_grid
+    from ib_solver.fluid.navier_stokes import join_patches
+    from ib_solver.run.build import build_domain
+    from ib_solver.run.checkpoint import integrator_state
+    from ib_solver.run.config import DEFAULTS, merge, recorded, validate
 
     grid = sim.grid
     if not grid.all_periodic:
@@ -114,31 +129,34 @@ def load_into(sim, path) -> dict:
                              f"{', '.join(diff)} (only {', '.join(FREE_KEYS)} may differ)")
     src_cfg = merge(DEFAULTS, stored)      # the run-control keys back, at their defaults
     src_cfg["time"]["t_end"] = float(sim.cfg["time"]["t_end"])
-    src = build_grid(validate(src_cfg))
-    flat = flat_integrator_state(tree)
-    t0 = float(flat["t"])
+    src = Level(build_domain(validate(src_cfg)))
+    state = integrator_state(tree, path)
+    t0 = float(state["t"])
     t_end = float(sim.cfg["time"]["t_end"])
     if not t0 < t_end:
         raise ParameterError(f"init_from {path}: the source state is at t = {t0:g} s, "
                              f"not before time.t_end = {t_end:g} s")
-
-    def faces(key_fmt: str) -> list[np.ndarray]:
-        return [periodic_linear(flat[key_fmt.format(d)], src.face_origin(d), src.dx,
-                                grid.face_origin(d), grid.dx, grid.face_shape(d))
-                for d in range(grid.dim)]
-
-    new = {k: v for k, v in flat.items() if k.startswith(("body", "frame_"))}
-    new.update(t=t0, step=0,
-               p=periodic_linear(flat["p"], src.cell_origin(), src.dx, grid.cell_origin(),
-                                 grid.dx, grid.n))
-    for d, c in enumerate(faces("u{}")):
-        new[f"u{d}"] = c
-    has_prev = int(np.asarray(flat.get("fluid/has_prev", 0)))
-    new["fluid/has_prev"] = has_prev
-    new["fluid/dt_prev"] = float(np.asarray(flat.get("fluid/dt_prev", 0.0)))
-    new["fluid/steps"] = int(np.asarray(flat.get("fluid/steps", 0)))
+    fl = state["fluid"]
+    has_prev = int(np.asarray(fl.get("has_prev", 0)))
+    dim = grid.dim
+    names = [f"u{d}" for d in range(dim)] + ["p"]
     if has_prev:
-        for d, c in enumerate(faces("fluid/n_prev_{}")):
-            new[f"fluid/n_prev_{d}"] = c
+        names += [f"n_prev_{d}" for d in range(dim)]
+    arrays = join_patches(src, fl["levels"][0]["patches"], names)
+    piece = {"lo": np.zeros(dim, dtype=np.int64), "hi": np.array(grid.n) - 1}
+    for name in names:
+        d = None if name == "p" else int(name[-1])
+        field = CellField(src, 1) if d is None else PatchArrays(src, d, 1)
+        field.scatter(arrays[name])
+        if d is None:
+            piece[name] = linear_resample(field, src.cell_origin(), src.dx, grid.cell_origin(),
+                                          grid.dx, grid.n)
+        else:
+            piece[name] = linear_resample(field, src.face_origin(d), src.dx,
+                                          grid.face_origin(d), grid.dx, grid.face_shape(d))
+    new = {"t": t0, "step": 0, "frame": state["frame"], "bodies": state["bodies"],
+           "fluid": {"has_prev": has_prev, "dt_prev": float(np.asarray(fl.get("dt_prev", 0.0))),
+                     "steps": int(np.asarray(fl.get("steps", 0))),
+                     "levels": [{"ratio": grid.ratio, "patches": [piece]}]}}
     sim.ib.load_state_dict(new)
     return {"path": str(path), "t": t0, "resolution": float(src_cfg["resolution"])}

@@ -1,19 +1,24 @@
 """A run of the immersed-body solver: build from a configuration, step, record, write.
 
-:class:`Simulation` owns the :class:`~ib_solver.integrator.IBIntegrator`, the
-diagnostics, the output writers and the checkpoints (the solver itself knows
-nothing of files).  The time step is
-``dt = min(fluid.stable_dt(u), cfl * h / max|U_body|, dt_max)``, except that
-the run lands on ``t_end`` without a short final step (the remaining time is
-divided into ``ceil(remaining / dt)`` equal steps, see :meth:`Simulation.choose_dt`); a
-function of the state only, so restarts are exact.
+:class:`Simulation` owns the :class:`~ib_solver.ib.integrator.IBIntegrator` (which owns the
+Lagrangian state and meets the fluid, :class:`~ib_solver.fluid.navier_stokes.INSSolver`,
+through its narrow interface), the recorded time series (:mod:`ib_solver.run.history`),
+the output writers (:mod:`ib_solver.run.outputs`) and the checkpoints
+(:mod:`ib_solver.run.checkpoint`); the solver itself knows nothing of files.  The time step is
 
-Outputs in ``outdir`` (each written as ``*.part`` and renamed when the run
-completes, so a run that blows up or is killed leaves nothing that looks
-complete): ``fields.vtkhdf`` (velocity, vorticity, pressure at cell centres),
-``points.vtkhdf`` (Lagrangian points and their velocities), ``diagnostics.h5``
-(time series and the summary), ``summary.json``, and ``checkpoint.h5``
-(the last checkpoint; removed when the run completes).
+    dt = min(fluid.stable_dt(), cfl * h / max|U_body|, time.dt_max)
+
+(the fluid's convective and viscous limits, :meth:`INSSolver.stable_dt`; the bodies' point
+speeds, :meth:`IBIntegrator.body_dt`; the cap), except that the run lands on ``t_end``
+without a short final step (the remaining time is divided into ``ceil(remaining / dt)`` equal
+steps, see :meth:`Simulation.choose_dt`); a function of the state only, so restarts are exact.
+
+Outputs in ``outdir`` (each written as ``*.part`` and renamed when the run completes, so a
+run that blows up or is killed leaves nothing that looks complete): ``fields.vtkhdf``
+(velocity, vorticity, pressure at cell centres), ``points.vtkhdf`` (Lagrangian points),
+``diagnostics.h5`` (time series and the summary), ``summary.json``, and ``checkpoint.h5``
+(the last checkpoint; removed when the run completes).  Summaries:
+:mod:`ib_solver.run.summaries`.
 """
 
 from __future__ import annotations
@@ -25,66 +30,20 @@ from pathlib import Path
 
 import numpy as np
 
-from ib_solver import checkpoint, io
-from ib_solver.bodies import EelBody, OscillatingCylinder, check_inside, cylinder, free_cylinder
-from ib_solver.bodies import sphere as make_sphere
-from ib_solver.config import record, state_file, validate
-from ib_solver.diagnostics import (
-    History,
-    force_coefficients,
-    mean_velocity,
-    oscillation_amplitude,
-    period_velocities,
-    recirculation_length,
-    strouhal,
+from ib_solver.fluid.measures import cell_velocity
+from ib_solver.fluid.operators import max_abs
+from ib_solver.run import checkpoint, io, outputs
+from ib_solver.run.build import (
+    build_body,
+    build_fluid,
+    build_hierarchy,
+    build_integrator,
+    initial_velocity,
 )
-from ib_solver.grid import Grid
-from ib_solver.integrator import FollowingFrame, Fringe, IBIntegrator
-from ib_solver.kernels import KERNEL_WIDTH
-from ib_solver.navier_stokes import INSSolver
-from ib_solver.operators import max_abs
-
-
-def build_grid(cfg: dict) -> Grid:
-    """The MAC grid of a validated configuration."""
-    dom = cfg["domain"]
-    return Grid(n=tuple(cfg["_n"]), lower=tuple(map(float, dom["lower"])),
-                upper=tuple(map(float, dom["upper"])), bc=tuple(dom["bc"]),
-                inflow=float(dom["inflow"]), inflow_profile=dom["inflow_profile"])
-
-
-def build_body(cfg: dict, h: float):
-    """The body described by ``cfg['body']`` on a lattice of spacing ``h`` (or None)."""
-    b = cfg["body"]
-    c = [float(x) for x in b["centre"]]
-    kind = b["type"]
-    if kind == "none":
-        return None
-    if kind == "cylinder":
-        return cylinder(c, b["diameter"], h)
-    if kind == "sphere":
-        return make_sphere(c, b["diameter"], h)
-    if kind == "free_cylinder":
-        return free_cylinder(c, b["diameter"], h)
-    if kind == "oscillating_cylinder":
-        return OscillatingCylinder(c, b["diameter"], h, b["amplitude"], b["frequency"])
-    from kinematics.curvature_law import CurvatureLaw, Gait, get_gait
-
-    if isinstance(b["gait"], list | tuple):
-        gait = Gait.from_params(b["gait"])
-    else:
-        gait = get_gait(b["gait"], results=b["gait_results"])
-    law = CurvatureLaw(gait, L=b["length"], f=b["tail_beat_frequency"], ramp=b["ramp"])
-    return EelBody(law, h, cfg["dim"], c, profile=b["profile"])
-
-
-def _next_multiple(t0: float, dt: float, after: bool) -> float:
-    """The first multiple of ``dt`` at or after ``t0`` (strictly after it if ``after``), to
-    round-off."""
-    k = math.ceil(t0 / dt - 1e-9)
-    if after and k * dt <= t0 + 1e-12:
-        k += 1
-    return k * dt
+from ib_solver.run.config import record, state_file, validate
+from ib_solver.run.history import History
+from ib_solver.run.outputs import next_multiple
+from ib_solver.run.summaries import recirculation_length, rigid_body_summary, swimmer_summary
 
 
 class Simulation:
@@ -92,44 +51,24 @@ class Simulation:
 
     Parameters
     ----------
-    config : nested mapping (validated here; see :mod:`ib_solver.config`).
+    config : nested mapping (validated here; see :mod:`ib_solver.run.config`).
     outdir : output folder, or None for no files at all (tests).
     restart : resume from ``outdir/checkpoint.h5`` if it exists.
     init_from : a checkpoint (or final state) of the same run at another resolution to
-        start from (:mod:`ib_solver.regrid`); ignored when resuming from ``outdir``'s own
-        checkpoint.
+        start from (:mod:`ib_solver.run.sequencing`); ignored when resuming from ``outdir``'s
+        own checkpoint.
     """
 
     def __init__(self, config: dict, outdir=None, restart: bool = False, init_from=None):
         self.cfg = cfg = validate(config)
         self.dim = cfg["dim"]
-        fl = cfg["fluid"]
-        self.grid = build_grid(cfg)
-        self.fluid = INSSolver(self.grid, fl["rho"], fl["mu"], advection=fl["advection"],
-                               cfl=fl["cfl"], workers=fl["workers"])
+        self.hierarchy = build_hierarchy(cfg)
+        self.grid = self.hierarchy.finest
+        self.fluid = build_fluid(cfg, self.hierarchy)
         body = build_body(cfg, self.grid.dx)
         self.bodies = [] if body is None else [body]
-        for b in self.bodies:
-            check_inside(b, self.grid, KERNEL_WIDTH[cfg["ib"]["kernel"]])
-        fr = cfg["fringe"]
-        fringe = (Fringe(float(fr["x0"]), float(fr["x1"]), float(fr["sigma_max"]),
-                         tuple(map(float, fl["U_inf"]))) if fr["enabled"] else None)
-        fm = cfg["frame"]
-        frame = (FollowingFrame(target=float(cfg["body"]["centre"][0]), tau=float(fm["tau"]))
-                 if fm["enabled"] else None)
-        self.ib = IBIntegrator(self.fluid, self.grid, self.bodies, fl["rho"],
-                               kernel=cfg["ib"]["kernel"], projection=cfg["ib"]["projection"],
-                               fringe=fringe, cfl_hard=cfg["time"]["cfl_hard"], frame=frame,
-                               deformation_velocity_time=cfg["ib"]["deformation_velocity_time"])
-        U = fl["U_inf"]
-        u0 = [np.full(self.grid.face_shape(d), float(U[d])) for d in range(self.dim)]
-        A = float(fl["perturbation"])
-        if A > 0:
-            # u_y depends on x only: discretely divergence-free.
-            o, L = self.grid.face_origin(1), self.grid.upper[0] - self.grid.lower[0]
-            x = o[0] + self.grid.dx * np.arange(u0[1].shape[0]) - self.grid.lower[0]
-            u0[1] += (A * np.sin(2 * np.pi * x / L)).reshape((-1,) + (1,) * (self.dim - 1))
-        self.ib.initialize(u0)
+        self.ib = build_integrator(cfg, self.fluid, self.bodies)
+        self.ib.initialize(initial_velocity(cfg, self.grid))
         self.init_from = None
         self.history = History()
         self.field_history = History()
@@ -150,7 +89,7 @@ class Simulation:
                 init_from = None
                 # output.checkpoint_interval is run control: a resumed run may change it
                 dt_ck = float(out["checkpoint_interval"])
-                self.next_ckpt = (_next_multiple(self.ib.t, dt_ck, after=True) if dt_ck > 0
+                self.next_ckpt = (next_multiple(self.ib.t, dt_ck, after=True) if dt_ck > 0
                                   else math.inf)
         if init_from is not None:
             self._init_from(init_from)
@@ -167,19 +106,14 @@ class Simulation:
                                    f"is missing from {self.outdir}, and the checkpoint is past "
                                    "it: it was removed while the run was stopped; remove "
                                    "checkpoint.h5 to run again from the start")
-        if self.outdir is not None:
-            if out["field_interval"] > 0:
-                h = self.grid.dx
-                origin = [self.grid.lower[a] + 0.5 * h for a in range(self.dim)]
-                self.fields = io.FieldSeriesWriter(
-                    self.outdir / "fields.vtkhdf", origin, [h] * self.dim, self.grid.n,
-                    {"velocity": self.dim, "vorticity": 1 if self.dim == 2 else 3,
-                     "pressure": 1}, resume_steps=n_frames)
+        if self.outdir is not None and out["field_interval"] > 0:
+            self.fields = outputs.field_writer(self.outdir / "fields.vtkhdf", self.grid,
+                                               resume_steps=n_frames)
 
     def _init_from(self, path) -> None:
-        from ib_solver import regrid
+        from ib_solver.run import sequencing
 
-        self.init_from = regrid.load_into(self, path)
+        self.init_from = sequencing.load_into(self, path)
         t0, out = self.ib.t, self.cfg["output"]
         # the output schedule continues from t0: frames from t0 on, checkpoints after it
         for name, key, after in (("next_field", "field_interval", False),
@@ -187,26 +121,21 @@ class Simulation:
                                  ("next_ckpt", "checkpoint_interval", True)):
             dt = float(out[key])
             if dt > 0:
-                setattr(self, name, _next_multiple(t0, dt, after))
+                setattr(self, name, next_multiple(t0, dt, after))
 
     def config_for_record(self) -> dict:
         """The validated configuration minus the run-control keys
-        (:data:`ib_solver.config.RUN_CONTROL_KEYS`), compared on restart
-        (:func:`ib_solver.config.record`)."""
+        (:data:`ib_solver.run.config.RUN_CONTROL_KEYS`), compared on restart
+        (:func:`ib_solver.run.config.record`)."""
         return record(self.cfg)
 
     # ------------------------------------------------------------------ stepping
     def choose_dt(self) -> float:
+        """The next step [s]: the fluid's and the bodies' limits and ``time.dt_max``, landing
+        on ``time.t_end`` in equal steps."""
         ib, tm = self.ib, self.cfg["time"]
         dt = min(ib.stable_dt(), float(tm["dt_max"]))
-        h, cfl = self.grid.dx, float(self.cfg["fluid"]["cfl"])
-        for b, st in zip(self.bodies, ib.states, strict=True):
-            q, q_t = b.shape(ib.t)
-            rmax = float(np.sqrt((q**2).sum(axis=1)).max())
-            umax = (float(np.abs(q_t).max()) + float(np.linalg.norm(st.V))
-                    + float(np.linalg.norm(st.omega)) * rmax)
-            if umax > 0:
-                dt = min(dt, cfl * h / umax)
+        dt = min(dt, ib.body_dt(float(self.cfg["fluid"]["cfl"])))
         # Land on t_end in equal steps: the constraint force -rho sum dU dV / dt
         # also removes the slip the previous correction left at the points (IB
         # leakage, made during the previous step), so a step shorter than the one
@@ -220,6 +149,10 @@ class Simulation:
         rem = float(tm["t_end"]) - ib.t
         n = max(1, math.ceil(rem / dt - 1e-9))
         return rem / n
+
+    def velocity(self) -> list[np.ndarray]:
+        """The current velocity in the level's owned layout [m/s] (frame-relative)."""
+        return self.fluid.velocity_arrays()
 
     def record(self) -> None:
         """Append the bodies' diagnostics, and every ``output.field_diag_every`` steps the
@@ -241,32 +174,20 @@ class Simulation:
 
     def field_diagnostics(self) -> dict:
         """``div_max`` [1/s], ``kinetic_energy`` and ``enstrophy`` of the current velocity
-        (after the constraint correction: see :mod:`ib_solver.diagnostics` for why
+        (after the constraint correction: see :mod:`ib_solver.run.summaries` for why
         ``div_max`` is O(1) unless ``ib.projection`` is on)."""
-        f, u = self.fluid, self.ib.u
-        return {"div_max": max_abs(f.divergence(u)),
-                "kinetic_energy": f.kinetic_energy(u), "enstrophy": f.enstrophy(u)}
+        f = self.fluid
+        return {"div_max": max_abs(f.divergence()),
+                "kinetic_energy": f.kinetic_energy(), "enstrophy": f.enstrophy()}
 
     def cell_velocity(self) -> np.ndarray:
         """Velocity averaged to cell centres, shape (*n, dim)."""
-        out = []
-        for d, c in enumerate(self.ib.u):
-            if self.grid.bc[d] == "periodic":
-                out.append(0.5 * (c + np.roll(c, -1, axis=d)))
-            else:
-                sl0 = [slice(None)] * self.dim
-                sl1 = [slice(None)] * self.dim
-                sl0[d], sl1[d] = slice(0, -1), slice(1, None)
-                out.append(0.5 * (c[tuple(sl0)] + c[tuple(sl1)]))
-        return np.stack(out, axis=-1)
+        return cell_velocity(self.fluid.velocity)
 
     def _outputs(self, force: bool = False) -> None:
         ib, out = self.ib, self.cfg["output"]
         if self.fields is not None and (ib.t >= self.next_field - 1e-12 or force):
-            w = self.fluid.vorticity(ib.u)
-            w = np.stack(w, axis=-1) if isinstance(w, tuple | list) else w
-            self.fields.append(ib.t, {"velocity": self.cell_velocity(), "vorticity": w,
-                                      "pressure": ib.p})
+            self.fields.append(ib.t, outputs.field_frame(self.fluid))
             while self.next_field <= ib.t + 1e-12:
                 self.next_field += out["field_interval"]
         if ib.t >= self.next_points - 1e-12 and self.bodies:
@@ -365,14 +286,18 @@ class Simulation:
 
     # ------------------------------------------------------------------ summary
     def summary(self) -> dict:
-        """Run summary (see :mod:`ib_solver.diagnostics`)."""
+        """Run summary (see :mod:`ib_solver.run.summaries`)."""
         cfg = self.cfg
         H = self.history.arrays()
         FH = self.field_history.arrays()
         t = H["t"]
+        hier = self.hierarchy
         s = {"case": cfg["case"], "t_end": float(self.ib.t), "steps": int(self.ib.step_index),
              "grid": list(self.grid.n), "h": self.grid.dx, "resolution": cfg["resolution"],
-             "kernel": cfg["ib"]["kernel"]}
+             "kernel": cfg["ib"]["kernel"], "levels": hier.n_levels,
+             "cells": int(sum(hier.cells_per_level())), "cells_per_level": hier.cells_per_level(),
+             "patches_per_level": hier.patches_per_level(), "finest_h": hier.finest.dx,
+             "max_divergence": max_abs(self.fluid.divergence())}
         if FH:
             s["div_max_final"] = float(FH["div_max"][-1])
             s["kinetic_energy_final"] = float(FH["kinetic_energy"][-1])
@@ -380,48 +305,17 @@ class Simulation:
         if not self.bodies:
             return s
         b = self.bodies[0]
-        rho, U = float(cfg["fluid"]["rho"]), float(cfg["analysis"]["U_ref"])
         s["n_points"] = b.n_points
         s["centre_final"] = H["b0_centre"][-1]
         s["velocity_final"] = H["b0_V"][-1]
         if b.kind == "eel":
-            f = float(cfg["body"]["tail_beat_frequency"])
-            L = float(cfg["body"]["length"])
-            d = np.zeros(self.dim)
-            d[0] = -1.0                          # the eel starts along +x, head toward -x
-            Vm = mean_velocity(t, H["b0_V"], 1.0 / f)
-            s["U_over_Uw"] = float(np.linalg.norm(Vm)) / (L * f)
-            s["U_axial_over_Uw"] = float(Vm @ d) / (L * f)
-            # per-period means: steady periodic swimming when they stop changing
-            rows = period_velocities(t, H["b0_V"], 1.0 / f)
-            s["U_over_Uw_periods"] = [r["speed"] / (L * f) for r in rows]
-            s["U_axial_over_Uw_periods"] = [float(np.dot(r["V"], d)) / (L * f) for r in rows]
-            if self.init_from is not None:
-                s["init_from"] = self.init_from
-                # the period U_over_Uw_periods[0] is (1-based); a run started from
-                # another's state skips the period it starts in
-                s["first_period"] = rows[0]["period"] if rows else None
-            s["V_mean_last_period"] = Vm
+            s.update(swimmer_summary(t, H["b0_V"], cfg["body"]["length"],
+                                     cfg["body"]["tail_beat_frequency"], self.dim,
+                                     init_from=self.init_from))
             s["angle_final"] = float(H["b0_angle"][-1])
             return s
-        m = t >= float(cfg["analysis"]["t_avg"])
-        C = force_coefficients(H["b0_F"], rho, U, b.length, self.dim)
-        if m.sum() < 2:
-            m = t >= t[len(t) // 2]
-        cd = C[m, 0]
-        s["Cd"] = float(cd.mean())
-        if self.dim == 2:
-            cl = C[m, 1]
-            s["Cl_amplitude"], s["Cl_cycles"] = oscillation_amplitude(t[m], cl)
-            s["Cl_mean"] = float(cl.mean())
-            unsteady = s["Cl_amplitude"] > 1e-2
-            if isinstance(b, OscillatingCylinder):
-                s.update(morison_fit(t[m], H["b0_V"][m, 0], H["b0_F"][m, 0], rho, b.length))
-                return s
-            if unsteady:
-                s["St"] = strouhal(t[m], cl, b.length, U)
-            else:
-                s["recirculation_length"] = self.recirculation_length()
+        s.update(rigid_body_summary(t, H["b0_F"], H["b0_V"], cfg, b, self.dim,
+                                    self.recirculation_length))
         return s
 
     def recirculation_length(self) -> float:
@@ -429,7 +323,7 @@ class Simulation:
         b, st = self.bodies[0], self.ib.states[0]
         g = self.grid
         o = g.face_origin(0)
-        ux = self.ib.u[0]
+        ux = self.fluid.velocity[0].gather()
         yc = float(st.centre[1])
         jf = (yc - o[1]) / g.dx
         j0 = int(math.floor(jf))
@@ -439,19 +333,8 @@ class Simulation:
         return recirculation_length(x, line, float(st.centre[0]) + 0.5 * b.length, b.length)
 
 
-def morison_fit(t, V, F, rho, D) -> dict:
-    """Least-squares Morison coefficients of the in-line force on a body moving with ``V(t)``.
-
-    ``F = -(rho pi D^2 / 4) C_i dV/dt - (rho D / 2) C_d V |V|`` (per unit span).
-    """
-    a = np.gradient(V, t)
-    A = np.stack([-(rho * math.pi * D * D / 4) * a, -(0.5 * rho * D) * V * np.abs(V)], axis=1)
-    coef, *_ = np.linalg.lstsq(A, F, rcond=None)
-    return {"Ci_morison": float(coef[0]), "Cd_morison": float(coef[1])}
-
-
 def _apply_overrides(cfg: dict, over: dict) -> dict:
-    from ib_solver.config import apply_set, merge
+    from ib_solver.run.config import apply_set, merge
 
     nested = {k: v for k, v in over.items() if "." not in k}
     cfg = merge(cfg, nested)
@@ -470,8 +353,8 @@ def run_case(case: str, overrides: dict, outdir, gait_results=None, progress=Tru
     ``outdir/checkpoint.h5`` if a previous attempt left one, else starts from
     ``init_from`` (a state of the same run at another resolution) if given.
     """
-    from ib_solver.cases import get_case
-    from ib_solver.config import DEFAULTS, merge
+    from ib_solver.run.cases import get_case
+    from ib_solver.run.config import DEFAULTS, merge
 
     cfg = merge(DEFAULTS, get_case(case))
     for part_ in ("common", "case"):

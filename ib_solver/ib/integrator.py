@@ -1,8 +1,13 @@
 """Time loop of the constraint-based immersed body method (IBAMR ``IBHierarchyIntegrator``-like).
 
 The Navier-Stokes solver and the Lagrangian coupling meet through one narrow
-interface: the fluid object's ``advance(u, p, dt, force) -> (u, p)``,
-``stable_dt(u, speeds=None)`` and ``project(u)``.  One step ``t^n -> t^{n+1}`` follows
+interface (IBAMR's split of ``INSHierarchyIntegrator`` and ``IBMethod``): the fluid
+(:class:`~ib_solver.fluid.navier_stokes.INSSolver`) owns the velocity, the pressure and the
+advection history, and the integrator only calls ``fluid.advance(dt, force)``,
+``fluid.project()``, ``fluid.stable_dt(speeds)`` and ``fluid.check_step(...)``, and reads
+and corrects ``fluid.velocity`` through :class:`~ib_solver.ib.transfer.Transfer`
+(interpolate, spread).  The integrator owns the Lagrangian state: the bodies' centres,
+rotations and velocities, the following frame and the time.  One step ``t^n -> t^{n+1}`` follows
 IBAMR's ``ConstraintIBMethod`` (Bhalla, Bale, Griffith & Patankar 2013, JCP
 250:446, Sec. 3.2; Shirgaonkar, MacIver & Patankar 2009, JCP 228:2366):
 
@@ -16,7 +21,7 @@ IBAMR's ``ConstraintIBMethod`` (Bhalla, Bale, Griffith & Patankar 2013, JCP
 4. rigid velocities from the momentum of ``U*`` (free DOFs) or prescribed
    (locked DOFs); the deformation velocity ``R q_t`` with its net linear and
    angular momentum removed; target ``U_b`` and ``dU = U_b - U*``
-   (:func:`ib_solver.constraint.solve_constraint`);
+   (:func:`ib_solver.ib.constraint.solve_constraint`);
 5. ``u^{n+1} = u* + S[X^{n+1/2}] dU``;
 6. optionally ``u^{n+1} <- P u^{n+1}`` (discrete divergence-free projection);
 7. positions by the midpoint rule on the rigid motion,
@@ -50,12 +55,8 @@ momentum balance ``rho d/dt int u_b dV = F_h + F_c`` gives::
 ("inertia minus constraint"; the momentum-free deformation carries no net
 momentum).  For a fixed body ``F_h = -F_c``.
 
-Fringe forcing (our choice for uniform flow past a body in a periodic box,
-Nordström, Nordin & Henningson 1999, SIAM J. Sci. Comput. 20:1365): in a
-band ``x in [x_0, x_1]`` the force density ``rho sigma(x) (U_inf - u)`` with
-``sigma = sigma_max sin^2(pi (x - x_0) / (x_1 - x_0))`` relaxes the wake back
-to the free stream before it re-enters the box.  It is evaluated from
-``u^n`` (explicit).
+Fringe forcing (:mod:`ib_solver.fluid.forcing`) relaxes the flow in a band to the free
+stream; in a following frame to ``U_inf - W``.
 
 Following frame (optional, our choice for self-propelled swimmers; see
 :class:`FollowingFrame`): the grid translates along x with the velocity
@@ -69,7 +70,7 @@ step (``a^n``, set at the end of the previous step by the controller below),
 so ``W^{n+1} = W^n + dt a^n`` and the frame origin's lab position advances by
 the same midpoint rule as a body centre, ``S^{n+1} = S^n + dt (W^n + W^{n+1}) / 2``.
 Lab-frame centres and velocities are ``X_c + S`` and ``V + W``
-(:meth:`IBIntegrator.lab_state`); the hydrodynamic force uses the lab-frame
+(:meth:`IBIntegrator.lab_state`; the frame is :mod:`ib_solver.ib.frame`); the hydrodynamic force uses the lab-frame
 acceleration, ``F_h = rho vol (V^{n+1} - V^n + dt a^n) / dt - rho sum dU dV / dt``.
 The continuum equations are exactly those of the lab frame for any ``W(t)``;
 the discrete ones differ by the advection scheme's lack of Galilean
@@ -79,15 +80,13 @@ against a lab-frame run of the same swimmer (see ``VALIDATION.md``).
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
-
 import numpy as np
 
-from ib_solver.bodies import Body
-from ib_solver.config import DEFORMATION_VELOCITY_TIMES
-from ib_solver.constraint import solve_constraint
-from ib_solver.lagrangian import (
+from ib_solver.fluid.forcing import Fringe, FringeForce
+from ib_solver.ib.bodies import Body
+from ib_solver.ib.constraint import solve_constraint
+from ib_solver.ib.frame import FollowingFrame, FrameState
+from ib_solver.ib.lagrangian import (
     angular_velocity,
     centre_of_mass,
     cross,
@@ -95,77 +94,11 @@ from ib_solver.lagrangian import (
     rodrigues,
     rotation_matrix,
 )
-from ib_solver.operators import max_abs, where_max_abs
-from ib_solver.transfer import Transfer
+from ib_solver.ib.state import BodyState
+from ib_solver.ib.transfer import Transfer
 from kinematics.validation import ParameterError, require_choice
 
-
-class SimulationBlowUp(RuntimeError):
-    """The run became unstable (NaN or CFL above the hard limit); the message says when/where."""
-
-
-@dataclass
-class BodyState:
-    """Mutable state of one body between steps (all lab frame, SI).
-
-    centre : (dim,) m; V : (dim,) m/s; angle : rad (2D rotation angle);
-    R : (dim, dim) rotation matrix; omega : (1,) or (3,) rad/s;
-    F : (dim,) hydrodynamic force (N, per unit span in 2D); T : (1,) or (3,) torque (N m).
-    """
-
-    centre: np.ndarray
-    V: np.ndarray
-    angle: float
-    R: np.ndarray
-    omega: np.ndarray
-    F: np.ndarray
-    T: np.ndarray
-
-    def as_dict(self) -> dict:
-        return {k: np.array(getattr(self, k), dtype=float) for k in
-                ("centre", "V", "angle", "R", "omega", "F", "T")}
-
-    @classmethod
-    def from_dict(cls, d) -> BodyState:
-        return cls(centre=np.array(d["centre"]), V=np.array(d["V"]), angle=float(d["angle"]),
-                   R=np.array(d["R"]), omega=np.array(d["omega"]), F=np.array(d["F"]),
-                   T=np.array(d["T"]))
-
-
-@dataclass(frozen=True)
-class Fringe:
-    """Fringe (sponge) band relaxing the flow to the free stream ``U_inf``.
-
-    x0, x1 : band limits along x (m); sigma_max : peak relaxation rate (1/s);
-    U_inf : (dim,) free-stream velocity (m/s).
-    """
-
-    x0: float
-    x1: float
-    sigma_max: float
-    U_inf: tuple
-
-
-@dataclass(frozen=True)
-class FollowingFrame:
-    """A frame translating along x that holds body 0's centre near ``target``.
-
-    The frame's acceleration after each step comes from a critically damped
-    controller of time scale ``tau`` (s) on body 0's frame-relative x-position
-    error ``e = X_c - target`` and velocity ``V`` (our choice)::
-
-        dW/dt = 2 V / tau + e / tau^2
-
-    so that with the body swimming steadily ``e`` and ``V`` decay like
-    ``(1 + t/tau) exp(-t/tau)`` and ``W`` settles on the swimming speed; a
-    steady lab-frame acceleration ``A`` of the body leaves a lag ``e = A tau^2``.
-    Any ``W(t)`` gives the same continuum flow; ``tau`` of about a tail-beat
-    period keeps ``W`` from following the within-period oscillation of the
-    swimming speed.
-    """
-
-    target: float
-    tau: float
+DEFORMATION_VELOCITY_TIMES = ("midpoint", "end")
 
 
 class IBIntegrator:
@@ -173,15 +106,16 @@ class IBIntegrator:
 
     Parameters
     ----------
-    fluid : solver with ``advance``, ``stable_dt``, ``project`` (e.g. ``INSSolver``).
-    grid : its :class:`~ib_solver.grid.Grid`.
-    bodies : list of :class:`~ib_solver.bodies.Body`.
-    rho : fluid (and body) density (kg/m^dim).
+    fluid : :class:`~ib_solver.fluid.navier_stokes.INSSolver`
+        Owns the velocity; its level is where the bodies live.
+    bodies : list of :class:`~ib_solver.ib.bodies.Body`.
     kernel : delta kernel name.
     projection : apply the optional divergence-free projection after the correction.
-    fringe : optional :class:`Fringe`.
-    frame : optional :class:`FollowingFrame` (body 0 must be free to translate along x).
-    cfl_hard : hard CFL limit; above it (or on a NaN) the step raises :class:`SimulationBlowUp`.
+    fringe : optional :class:`~ib_solver.fluid.forcing.Fringe`.
+    frame : optional :class:`~ib_solver.ib.frame.FollowingFrame` (body 0 must be free to
+        translate along x).
+    cfl_hard : hard CFL limit; above it (or on a NaN) the step raises
+        :class:`~ib_solver.fluid.timestep.SimulationBlowUp`.
     deformation_velocity_time : ``"midpoint"`` (default): the deformation velocity imposed in
         step 4 is ``R q_t(t^{n+1/2})``, at the time of the points ``X^{n+1/2}``; ``"end"``:
         ``R q_t(t^{n+1})`` at the same points, the time level of ``u^{n+1}``, as IBAMR's
@@ -190,17 +124,18 @@ class IBIntegrator:
         per L (``VALIDATION.md``).  The position update (step 7) is the same for both.
     """
 
-    def __init__(self, fluid, grid, bodies: list[Body], rho: float, kernel: str = "IB_4",
+    def __init__(self, fluid, bodies: list[Body], kernel: str = "IB_4",
                  projection: bool = False, fringe: Fringe | None = None, cfl_hard: float = 1.0,
                  frame: FollowingFrame | None = None,
                  deformation_velocity_time: str = "midpoint"):
         self.deformation_velocity_time = require_choice(
             "deformation_velocity_time", deformation_velocity_time, DEFORMATION_VELOCITY_TIMES)
         self.fluid = fluid
-        self.grid = grid
+        self.level = fluid.level
+        self.dim = self.level.dim
         self.bodies = list(bodies)
-        self.rho = float(rho)
-        self.transfer = Transfer(grid, kernel)
+        self.rho = float(fluid.rho)
+        self.transfer = Transfer(self.level, kernel)
         self.projection = bool(projection)
         self.fringe = fringe
         self.cfl_hard = float(cfl_hard)
@@ -210,64 +145,50 @@ class IBIntegrator:
                 raise ParameterError("frame.enabled: a following frame needs body 0 free to "
                                      f"translate along x (a self-propelled or free body), got "
                                      f"{kind!r}")
-            if not grid.all_periodic:
+            if not self.level.all_periodic:
                 raise ParameterError("frame.enabled: a following frame needs domain.bc periodic "
                                      f"on every axis (walls and inflow are lab-frame "
-                                     f"conditions), got {list(grid.bc)!r}")
+                                     f"conditions), got {list(self.level.bc)!r}")
         self.frame = frame
-        # frame velocity W, its lab position S and the acceleration a for the next step
-        self.W = np.zeros(grid.dim)
-        self.S = np.zeros(grid.dim)
-        self.a = np.zeros(grid.dim)
-        self._sigma = self._fringe_rates() if fringe is not None else None
+        self.frame_state = FrameState.at_rest(self.dim)
+        self._fringe = FringeForce(self.level, fringe, self.rho) if fringe is not None else None
         self.t = 0.0
         self.step_index = 0
-        self.u = None
-        self._p = None
-        # (u, max|u_d| per component) found by the last step's blow-up check: the
-        # next stable_dt reuses them while self.u is still that list
+        # (fluid.version, max|u_d| per component) found by the last step's blow-up check: the
+        # next stable_dt reuses them while the fluid's velocity has not changed since
         self._speeds = None
-        # periodic fluids skip the pressure's inverse transform until it is asked for
-        self._lazy_p = bool(getattr(fluid, "grid", None) is not None and fluid.grid.all_periodic
-                            and hasattr(fluid, "last_pressure"))
+        #: leave a periodic step's pressure in Fourier space until it is read (bit-identical;
+        #: False transforms it back every step, the baseline of ``benchmarks/bench_ib_step.py``)
+        self.lazy_pressure = True
         self.states: list[BodyState] = []
 
+    # frame velocity W, its lab position S and the acceleration a of the next step
     @property
-    def p(self):
-        """Pressure ``p^{n-1/2}`` (Pa), transformed back from Fourier space on first use."""
-        if self._p is None and self._lazy_p and self.step_index > 0:
-            self._p = self.fluid.last_pressure()
-        return self._p
+    def W(self) -> np.ndarray:
+        return self.frame_state.W
 
-    @p.setter
-    def p(self, value):
-        self._p = value
+    @property
+    def S(self) -> np.ndarray:
+        return self.frame_state.S
+
+    @property
+    def a(self) -> np.ndarray:
+        return self.frame_state.a
 
     # ------------------------------------------------------------------ set-up
-    def _fringe_rates(self):
-        fr = self.fringe
-        out = []
-        for d in range(self.grid.dim):
-            o = self.grid.face_origin(d)
-            mx = self.grid.face_shape(d)[0]
-            x = o[0] + self.grid.dx * np.arange(mx)
-            xi = (x - fr.x0) / (fr.x1 - fr.x0)
-            s = np.where((xi >= 0) & (xi <= 1), fr.sigma_max * np.sin(np.pi * xi) ** 2, 0.0)
-            out.append(s.reshape((mx,) + (1,) * (self.grid.dim - 1)))
-        return out
-
     def initialize(self, u0, t0: float = 0.0) -> None:
-        """Set the initial velocity ``u0`` (list of face arrays), zero pressure, and body states.
+        """Set the initial velocity ``u0`` (owned-layout face arrays), zero pressure, and the
+        body states.
 
         Free DOFs start with the rigid motion carried by ``u0`` at the body's
         points (so a neutrally buoyant body starts with the flow); locked DOFs
         with their prescribed values.
         """
-        self.u = [np.array(c, dtype=float) for c in u0]
-        self.p = np.zeros(self.grid.n)
+        self.fluid.set_velocity(u0)
+        self.fluid.set_pressure(self.level.zeros_cell())
         self.t = float(t0)
         self.step_index = 0
-        self.W, self.S, self.a = (np.zeros(self.grid.dim) for _ in range(3))
+        self.frame_state = FrameState.at_rest(self.dim)
         self.states = []
         for b in self.bodies:
             c, v, ang, w = b.prescribed(self.t)
@@ -275,7 +196,7 @@ class IBIntegrator:
             st = BodyState(centre=c, V=v, angle=ang, R=R, omega=w, F=np.zeros(b.dim),
                            T=np.zeros(1 if b.dim == 2 else 3))
             X = self.points(b, st, self.t)
-            U = self.transfer.interpolate(self.u, X)
+            U = self.transfer.interpolate(self.fluid.velocity, X)
             res = solve_constraint(X, b.dV, U, None, b.free_translation, b.free_rotation, v, w)
             st.V = np.where(b.free_translation, res.V, v)
             st.omega = np.where(b.free_rotation, res.omega, w)
@@ -320,52 +241,58 @@ class IBIntegrator:
         return angular_velocity(r, U, body.dV, inertia(r, body.dV))
 
     # ------------------------------------------------------------------ step
-    def external_force(self, u):
-        """Fringe and frame force densities (list of face arrays, N/m^3) from ``u``, or None.
+    def external_force(self):
+        """Fringe and frame force densities (owned-layout face arrays, N/m^3) from the
+        fluid's current velocity, or None.
 
         The fringe relaxes ``u`` to ``U_inf - W``; a following frame adds ``-rho a``.
         """
         f = None
-        if self._sigma is not None:
-            U = np.asarray(self.fringe.U_inf, float) - self.W
-            f = [self.rho * self._sigma[d] * (U[d] - u[d]) for d in range(self.grid.dim)]
-        if self.frame is not None and np.any(self.a != 0.0):
+        fs = self.frame_state
+        if self._fringe is not None:
+            U = np.asarray(self.fringe.U_inf, float) - fs.W
+            f = self._fringe.force(self.fluid.velocity, U)
+        if self.frame is not None and np.any(fs.a != 0.0):
             if f is None:
-                f = [np.zeros_like(c) for c in u]
-            for d in range(self.grid.dim):
-                if self.a[d] != 0.0:
-                    f[d] -= self.rho * self.a[d]
+                f = [np.zeros(self.level.face_shape(d)) for d in range(self.dim)]
+            for d in range(self.dim):
+                if fs.a[d] != 0.0:
+                    f[d] -= self.rho * fs.a[d]
         return f
 
     def lab_state(self, i: int = 0) -> tuple[np.ndarray, np.ndarray]:
         """Body ``i``'s lab-frame centre (m) and velocity (m/s): ``X_c + S``, ``V + W``."""
         st = self.states[i]
-        return st.centre + self.S, st.V + self.W
-
-    def _steer(self, dt: float) -> None:
-        """Advance the frame by the step just taken and set its next acceleration."""
-        W_new = self.W + dt * self.a
-        self.S = self.S + 0.5 * dt * (self.W + W_new)
-        self.W = W_new
-        if self.frame is not None:
-            st, fr = self.states[0], self.frame
-            e = float(st.centre[0]) - fr.target
-            self.a = np.zeros(self.grid.dim)
-            self.a[0] = 2.0 * float(st.V[0]) / fr.tau + e / fr.tau**2
+        return st.centre + self.frame_state.S, st.V + self.frame_state.W
 
     def stable_dt(self) -> float:
         """The fluid solver's stable time step for the current velocity (s).
 
-        The component maxima ``max|u_d|`` found by the last step's blow-up check are
-        reused while ``self.u`` is still the list that step produced (assigning a new
-        list, as a restart does, makes them be recomputed); the result is the same.
+        The component maxima ``max|u_d|`` found by the last step's blow-up check are reused
+        while the fluid's velocity is unchanged since (``fluid.version``); the result is the
+        same as recomputing them.
         """
         sp = self._speeds
-        speeds = sp[1] if sp is not None and sp[0] is self.u else None
-        return float(self.fluid.stable_dt(self.u, speeds=speeds))
+        speeds = sp[1] if sp is not None and sp[0] == self.fluid.version else None
+        return float(self.fluid.stable_dt(speeds=speeds))
+
+    def body_dt(self, cfl: float) -> float:
+        """``cfl * h / max|U_body|`` over the bodies' points (s; inf when they are at rest):
+        the deformation, translation and rotation speeds of every body."""
+        dt = np.inf
+        h = self.level.dx
+        for b, st in zip(self.bodies, self.states, strict=True):
+            q, q_t = b.shape(self.t)
+            rmax = float(np.sqrt((q**2).sum(axis=1)).max())
+            umax = (float(np.abs(q_t).max()) + float(np.linalg.norm(st.V))
+                    + float(np.linalg.norm(st.omega)) * rmax)
+            if umax > 0:
+                dt = min(dt, cfl * h / umax)
+        return dt
 
     def step(self, dt: float) -> None:
         """Advance the coupled system by ``dt`` (s)."""
+        fluid = self.fluid
         t_half = self.t + 0.5 * dt
         t_new = self.t + dt
         mids = []
@@ -377,13 +304,14 @@ class IBIntegrator:
             if at_end:
                 q_t = b.shape(t_new)[1]
             mids.append((c + q @ R.T, q_t @ R.T, R))
-        force = self.external_force(self.u)
-        if self._lazy_p:  # the periodic solve does not read p
-            u_star, p_new = self.fluid.advance(self.u, None, dt, force=force, pressure=False)
-        else:
-            u_star, p_new = self.fluid.advance(self.u, self.p, dt, force=force)
-        # u* is read by every body's interpolation: spread into a copy when there are several
-        u_new = [np.array(c) for c in u_star] if len(self.bodies) > 1 else list(u_star)
+        force = self.external_force()
+        # u*: the body treated as fluid
+        fluid.advance(dt, force=force, pressure=not self.lazy_pressure)
+        u_star = fluid.velocity
+        # u* is read by every body's interpolation: spread into it only after the last one
+        # reads it when there are several bodies (corrections of all bodies added at the end)
+        several = len(self.bodies) > 1
+        target = u_star.copy() if several else u_star
         results = []
         for b, (X, Udef, _) in zip(self.bodies, mids, strict=True):
             U_star = self.transfer.interpolate(u_star, X)
@@ -391,11 +319,15 @@ class IBIntegrator:
             has_def = b.kind == "eel"
             res = solve_constraint(X, b.dV, U_star, Udef if has_def else None,
                                    b.free_translation, b.free_rotation, v_p, w_p)
-            self.transfer.spread(res.dU, X, b.dV, out=u_new)
+            self.transfer.spread(res.dU, X, b.dV, out=target)
             results.append((X, res))
+        if several:
+            u_star.assign(target)
+        fluid.touch()
         self.last_constraint = results  # [(X^{n+1/2}, ConstraintResult)] per body
         if self.projection:
-            u_new, _ = self.fluid.project(u_new)
+            fluid.project()
+        fs = self.frame_state
         # Positions (midpoint rule on the rigid motion) and forces.
         for b, st, (X, res), mid in zip(self.bodies, self.states, results, mids, strict=True):
             R_half = mid[2]
@@ -418,69 +350,35 @@ class IBIntegrator:
             I_new = self._inertia(b, st_new, t_new)
             L_old = I_old * st.omega if b.dim == 2 else I_old @ st.omega
             L_new = I_new * W_new if b.dim == 2 else I_new @ W_new
-            st_new.F = self.rho * (vol * (V_new - st.V + dt * self.a) - Fc) / dt
+            st_new.F = self.rho * (vol * (V_new - st.V + dt * fs.a) - Fc) / dt
             st_new.T = self.rho * ((L_new - L_old) - Tc) / dt
             st.__dict__.update(st_new.__dict__)
-        self.u, self.p = u_new, p_new
         self.t = t_new
         self.step_index += 1
-        self._steer(dt)
-        self._check(dt)
+        self.frame_state = fs.steered(dt, self.frame, self.states[0] if self.states else None)
+        speeds = fluid.check_step(dt, self.cfl_hard, self.step_index, self.t)
+        self._speeds = (fluid.version, tuple(speeds))
 
     def _inertia(self, b: Body, st: BodyState, t: float | None = None):
         X = self.points(b, st, self.t if t is None else t)
         return inertia(X - centre_of_mass(X, b.dV), b.dV)
 
-    def _check(self, dt: float) -> None:
-        h = self.grid.dx
-        worst, d = 0.0, 0
-        speeds = []
-        self._speeds = None
-        for k, c in enumerate(self.u):
-            v = max_abs(c)
-            speeds.append(v)
-            if v * dt / h > worst:
-                worst, d = v * dt / h, k
-            if not math.isfinite(v):
-                break
-        if not worst <= self.cfl_hard:
-            idx = where_max_abs(self.u[d])
-            o = self.grid.face_origin(d)
-            x = tuple(round(o[a] + h * idx[a], 6) for a in range(self.grid.dim))
-            raise SimulationBlowUp(
-                f"blow-up at step {self.step_index}, t = {self.t:.6g} s: "
-                f"{'NaN velocity' if math.isinf(worst) else f'CFL {worst:.3g} > {self.cfl_hard}'}"
-                f" in u[{d}] at x = {x} m")
-        self._speeds = (self.u, tuple(speeds))
-
     # ------------------------------------------------------------------ state
     def state_dict(self) -> dict:
-        """Everything the next step uses (for a bit-for-bit restart)."""
-        d = {"t": self.t, "step": self.step_index, "p": self.p,
-             "frame_W": self.W, "frame_S": self.S, "frame_a": self.a}
-        for k, c in enumerate(self.u):
-            d[f"u{k}"] = c
-        for i, st in enumerate(self.states):
-            for k, v in st.as_dict().items():
-                d[f"body{i}/{k}"] = v
-        fs = self.fluid.state_dict() if hasattr(self.fluid, "state_dict") else {}
-        for k, v in (fs or {}).items():
-            d[f"fluid/{k}"] = v
-        return d
+        """Everything the next step uses (for a bit-for-bit restart): the time, the step,
+        the frame, every body's state and the fluid's (per level and patch)."""
+        return {"t": self.t, "step": self.step_index, "frame": self.frame_state.as_dict(),
+                "bodies": [st.as_dict() for st in self.states],
+                "fluid": self.fluid.state_dict()}
 
     def load_state_dict(self, d: dict) -> None:
         """Restore :meth:`state_dict` output exactly."""
         self.t = float(d["t"])
         self.step_index = int(d["step"])
-        self.p = np.array(d["p"])
-        zero = np.zeros(self.grid.dim)
-        self.W, self.S, self.a = (np.array(d.get(f"frame_{k}", zero), dtype=float)
-                                  for k in ("W", "S", "a"))
-        self.u = [np.array(d[f"u{k}"]) for k in range(self.grid.dim)]
-        self.states = []
-        for i in range(len(self.bodies)):
-            sub = {k.split("/", 1)[1]: v for k, v in d.items() if k.startswith(f"body{i}/")}
-            self.states.append(BodyState.from_dict(sub))
-        fs = {k.split("/", 1)[1]: v for k, v in d.items() if k.startswith("fluid/")}
-        if fs and hasattr(self.fluid, "from_state_dict"):
-            self.fluid.from_state_dict(fs)
+        self.frame_state = FrameState.from_dict(d["frame"], self.dim)
+        if len(d["bodies"]) != len(self.bodies):
+            raise ParameterError(f"state: {len(d['bodies'])} bodies stored, the run has "
+                                 f"{len(self.bodies)}")
+        self.states = [BodyState.from_dict(b) for b in d["bodies"]]
+        self.fluid.load_state_dict(d["fluid"])
+        self._speeds = None

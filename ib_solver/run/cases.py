@@ -22,7 +22,8 @@ can be changed again with ``--set``.  Set-ups (our choices, see the report):
 * ``sphere-re100`` -- fixed sphere ``D = 1`` at ``(4, 4, 4)`` in a periodic box
   ``16 x 8 x 8`` with a fringe ``x in [13, 16]`` (reference Cd ~= 1.09).
 * ``eel3d`` -- the same eel in 3D, ``8L x 4L x L`` (runs; not validated).
-* ``eel2d`` (gait G0), ``eel2d-G1``, ``eel2d-G2``, ``eel2d-Gglobal`` -- IBAMR's
+* ``eel2d`` (gait G0), ``eel2d-G1``, ``eel2d-G2``, ``eel2d-Gglobal`` (one per named gait of
+  :mod:`kinematics.gaits`, named by :func:`eel_case_name`) -- IBAMR's
   eel2d: ``L = 1``, ``rho = 1``, ``mu = 0.785 / 5609``, periodic ``8L x 4L``,
   ``f = 1``, tanh ramp, fluid at rest, no fringe.
 * ``eel2d-frame`` -- the same eel (gait G0; ``--set body.gait=G1`` etc.) in a
@@ -40,6 +41,7 @@ from __future__ import annotations
 import copy
 from typing import NamedTuple
 
+from kinematics.gaits import NAMED_GAITS
 from kinematics.validation import require_choice
 
 
@@ -57,9 +59,15 @@ def _cylinder(re: float, t_end: float, t_avg: float) -> dict:
     }
 
 
+def eel_case_name(gait: str) -> str:
+    """The shipped 2D eel case of a named gait (:mod:`kinematics.gaits`): ``eel2d`` for the
+    first (G0), ``eel2d-<gait>`` for the others."""
+    return "eel2d" if gait == NAMED_GAITS[0] else f"eel2d-{gait}"
+
+
 def _eel(gait: str) -> dict:
     return {
-        "case": "eel2d" if gait == "G0" else f"eel2d-{gait}",
+        "case": eel_case_name(gait),
         "domain": {"lower": [0.0, 0.0], "upper": [8.0, 4.0], "bc": ["periodic", "periodic"]},
         "resolution": 64.0,
         "fluid": {"rho": 1.0, "mu": 0.785 / 5609.0, "U_inf": [0.0, 0.0]},
@@ -126,10 +134,7 @@ CASES: dict[str, dict] = {
         "time": {"t_end": 6.0, "dt_max": 0.01},
         "analysis": {"U_ref": 1.0, "t_avg": 5.0},
     },
-    "eel2d": _eel("G0"),
-    "eel2d-G1": _eel("G1"),
-    "eel2d-G2": _eel("G2"),
-    "eel2d-Gglobal": _eel("Gglobal"),
+    **{eel_case_name(g): _eel(g) for g in NAMED_GAITS},
     "eel2d-frame": {
         **_eel("G0"),
         "case": "eel2d-frame",
@@ -248,7 +253,7 @@ def compare(summary: dict) -> list[dict]:
 
 def validation_table(summary_paths, csv_path, json_path) -> list[dict]:
     """Tabulate run summaries against :data:`REFERENCE` (CSV and JSON)."""
-    from ib_solver import io
+    from ib_solver.run import io
 
     rows = [row for p in summary_paths for row in compare(io.read_json(p))]
     io.write_csv(csv_path, rows, ["case", "quantity", "value", "reference", "rel_error",

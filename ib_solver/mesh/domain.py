@@ -1,31 +1,31 @@
-"""Uniform staggered (MAC) Cartesian grid in 2D or 3D.
+"""The physical domain: extent, periodicity and per-side boundary conditions.
+
+A :class:`Domain` is geometry and physics only.  Its index space is the cell box of the
+coarsest level (``n`` cells per axis, isotropic spacing ``dx``); levels and patches on it are
+:mod:`ib_solver.mesh.hierarchy`, and data on them :mod:`ib_solver.fields`.
 
 Conventions
 -----------
-* Index order is ``[x, y, (z)]``, arrays are float64 in C order.
-* Cell ``i`` along axis ``a`` spans ``[lower[a] + i*dx, lower[a] + (i+1)*dx]``; the cell
-  centre is at ``lower[a] + (i+1/2)*dx``. Pressure and other scalars live at cell centres,
-  shape ``n``.
-* Velocity component ``u[d]`` lives on the faces normal to axis ``d`` (MAC staggering):
-  entry ``i`` along axis ``d`` is the *lower* face of cell ``i``, at ``lower[d] + i*dx``;
-  along the other axes it is cell-centred.  Along a periodic axis ``d`` the array has ``n[d]``
-  entries (the face at ``upper[d]`` is the face at ``lower[d]``); along a non-periodic axis it
-  has ``n[d] + 1`` entries, the two boundary faces included.
-* The discrete divergence at cell ``i`` is ``(u[i+1] - u[i]) / dx`` and the gradient of a cell
-  scalar at face ``i`` is ``(p[i] - p[i-1]) / dx`` (Harlow & Welch 1965 MAC scheme).
+* Index order is ``[x, y, (z)]``.  Cell ``i`` of a level of spacing ``h`` along axis ``a``
+  spans ``[lower[a] + i h, lower[a] + (i + 1) h]``; scalars (pressure) live at cell centres.
+* Velocity component ``u[d]`` lives on the faces normal to axis ``d`` (MAC staggering): face
+  ``i`` along ``d`` is the *lower* face of cell ``i``, at ``lower[d] + i h``; along the other
+  axes it is cell-centred.
+* The discrete divergence at cell ``i`` is ``(u[i+1] - u[i]) / h`` and the gradient of a cell
+  scalar at face ``i`` is ``(p[i] - p[i-1]) / h`` (Harlow & Welch 1965 MAC scheme).
 
-Boundary kinds per axis (``Grid.bc``)
--------------------------------------
+Boundary kinds per axis (``Domain.bc``) and per side (:meth:`Domain.side`)
+--------------------------------------------------------------------------
 ``"periodic"``
-    both ends periodic.
+    both ends periodic (sides ``"periodic"``).
 ``"wall"``
-    no-slip, no-penetration walls at both ends (velocity zero).
+    no-slip, no-penetration walls at both ends (velocity zero; sides ``"wall"``).
 ``"slip"``
     free-slip walls at both ends: zero normal velocity, zero tangential stress.
 ``"inflow-outflow"``
-    x only: inflow ``u = (U(y, z), 0, 0)`` at ``lower[0]`` with mean speed
-    ``Grid.inflow``, uniform or parabolic (``Grid.inflow_profile``), and a convective
-    outflow at ``upper[0]``.
+    x only: inflow ``u = (U(y, z), 0, 0)`` at ``lower[0]`` (side ``"inflow"``) with mean
+    speed ``Domain.inflow``, uniform or parabolic (``Domain.inflow_profile``), and a
+    convective outflow at ``upper[0]`` (side ``"outflow"``).
 
 Spacing must be isotropic (one ``dx`` on all axes), which keeps the Lagrangian marker spacing of
 the immersed-boundary method and the regularised delta kernels simple.
@@ -37,6 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ib_solver.mesh.box import Box
 from kinematics.validation import ParameterError, require_choice, require_finite, require_int
 
 BC_KINDS = ("periodic", "wall", "slip", "inflow-outflow")
@@ -44,13 +45,13 @@ INFLOW_PROFILES = ("uniform", "parabolic")
 
 
 @dataclass(frozen=True)
-class Grid:
-    """A uniform MAC grid on the box ``[lower, upper]``.
+class Domain:
+    """The physical box ``[lower, upper]``, its boundary conditions and its coarsest cells.
 
     Parameters
     ----------
     n : tuple of int
-        Cells per axis, 2 or 3 entries, each >= 4.
+        Cells per axis of the coarsest level (level 0), 2 or 3 entries, each >= 4.
     lower, upper : tuple of float
         Box corners [m]; ``upper > lower`` on every axis.
     bc : tuple of str
@@ -122,13 +123,8 @@ class Grid:
 
     @property
     def dx(self) -> float:
-        """Grid spacing [m] (same on every axis)."""
+        """Spacing [m] of the coarsest level (the same on every axis)."""
         return (self.upper[0] - self.lower[0]) / self.n[0]
-
-    @property
-    def cell_volume(self) -> float:
-        """Cell volume ``dx**dim`` [m^dim]."""
-        return self.dx**self.dim
 
     @property
     def periodic(self) -> tuple[bool, ...]:
@@ -137,8 +133,26 @@ class Grid:
 
     @property
     def all_periodic(self) -> bool:
-        """True when every axis is periodic (FFT path)."""
+        """True when every axis is periodic."""
         return all(self.periodic)
+
+    @property
+    def index_box(self) -> Box:
+        """The cells of the coarsest level, ``0 <= i < n``."""
+        return Box.from_shape(self.n)
+
+    @property
+    def period(self) -> tuple[int, ...]:
+        """Cells of the coarsest level per periodic axis (0 on a bounded axis)."""
+        return tuple(m if p else 0 for m, p in zip(self.n, self.periodic, strict=True))
+
+    def side(self, axis: int, upper: bool) -> str:
+        """Boundary kind of one side: ``"periodic"``, ``"wall"``, ``"slip"``, ``"inflow"``
+        (the lower x side of ``"inflow-outflow"``) or ``"outflow"`` (its upper side)."""
+        kind = self.bc[axis]
+        if kind == "inflow-outflow":
+            return "outflow" if upper else "inflow"
+        return kind
 
     @property
     def inflow_peak(self) -> float:
@@ -147,71 +161,22 @@ class Grid:
             return self.inflow
         return self.inflow * 1.5 ** (self.dim - 1)
 
-    def inflow_values(self, g: int = 0):
-        """Normal velocity on the inflow faces (``x = lower[0]``) [m/s].
+    def inflow_values(self, n=None, start=None, count=None):
+        """Normal velocity on inflow faces (``x = lower[0]``) [m/s].
 
-        A float for a uniform profile; otherwise an array over the transverse cell
-        centres, with ``g`` ghost layers on each side (shape ``n[a] + 2 g`` per transverse
-        axis), matching a face slab of the (padded) x-velocity.
+        A float for a uniform profile; otherwise an array over transverse cell centres: on a
+        level with ``n`` cells per axis (default the coarsest), the cells ``start[a]`` to
+        ``start[a] + count[a] - 1`` of each transverse axis ``a >= 1`` (defaults: the whole
+        side; ``start`` may be negative to cover ghost cells).  ``start[0]``, ``count[0]``
+        are ignored.
         """
         if self.inflow_profile == "uniform":
             return self.inflow
+        n = self.n if n is None else tuple(n)
+        start = (0,) * self.dim if start is None else tuple(start)
+        count = n if count is None else tuple(count)
         prof = np.ones(())
         for a in range(1, self.dim):
-            eta = (np.arange(-g, self.n[a] + g) + 0.5) / self.n[a]
+            eta = (np.arange(start[a], start[a] + count[a]) + 0.5) / n[a]
             prof = np.multiply.outer(prof, 6.0 * eta * (1.0 - eta))
         return self.inflow * prof
-
-    # ------------------------------------------------------------------ layout
-    def face_shape(self, d: int) -> tuple[int, ...]:
-        """Shape of the velocity component ``d`` array (boundary faces included)."""
-        self._check_axis(d, "d")
-        return tuple(
-            self.n[a] + (1 if (a == d and self.bc[a] != "periodic") else 0)
-            for a in range(self.dim)
-        )
-
-    def face_origin(self, d: int) -> tuple[float, ...]:
-        """Physical coordinates [m] of entry ``[0, 0, (0)]`` of component ``d``."""
-        self._check_axis(d, "d")
-        h = self.dx
-        return tuple(self.lower[a] + (0.0 if a == d else 0.5 * h) for a in range(self.dim))
-
-    def cell_origin(self) -> tuple[float, ...]:
-        """Physical coordinates [m] of the centre of cell ``[0, 0, (0)]``."""
-        return tuple(lo + 0.5 * self.dx for lo in self.lower)
-
-    def cell_centres(self, axis: int) -> np.ndarray:
-        """Cell-centre coordinates [m] along ``axis``, shape ``(n[axis],)``."""
-        self._check_axis(axis, "axis")
-        return self.lower[axis] + (np.arange(self.n[axis]) + 0.5) * self.dx
-
-    def face_coords(self, d: int, axis: int) -> np.ndarray:
-        """Coordinates [m] along ``axis`` of the entries of component ``d``.
-
-        Shape ``(face_shape(d)[axis],)``.
-        """
-        self._check_axis(d, "d")
-        self._check_axis(axis, "axis")
-        m = self.face_shape(d)[axis]
-        return self.face_origin(d)[axis] + np.arange(m) * self.dx
-
-    def zeros_velocity(self) -> list[np.ndarray]:
-        """A zero velocity field: list of ``dim`` face arrays."""
-        return [np.zeros(self.face_shape(d)) for d in range(self.dim)]
-
-    def zeros_cell(self) -> np.ndarray:
-        """A zero cell-centred array, shape ``n``."""
-        return np.zeros(self.n)
-
-    def face_mesh(self, d: int) -> tuple[np.ndarray, ...]:
-        """Coordinate arrays (``indexing="ij"``) of the component-``d`` positions [m]."""
-        return np.meshgrid(*[self.face_coords(d, a) for a in range(self.dim)], indexing="ij")
-
-    def cell_mesh(self) -> tuple[np.ndarray, ...]:
-        """Coordinate arrays (``indexing="ij"``) of the cell centres [m]."""
-        return np.meshgrid(*[self.cell_centres(a) for a in range(self.dim)], indexing="ij")
-
-    def _check_axis(self, a, name):
-        if not isinstance(a, int | np.integer) or not 0 <= a < self.dim:
-            raise ParameterError(f"{name} must be an axis index in [0, {self.dim - 1}], got {a!r}")

@@ -2,12 +2,13 @@
 
 Every kernel works on 3-D arrays; a 2-D field of shape ``(nx, ny)`` is passed as the view
 ``(1, nx, ny)`` (see :func:`as3d`), whose axis 0 is inactive (no ghosts, no stencil terms).
-Fields that a stencil reads beyond the box are *padded* with ``G = 2`` ghost layers on every
-axis of the field (:func:`padded_shape`); interior entry ``i`` sits at padded index ``i + G``.  Filling the
-ghosts is the job of :mod:`ib_solver.boundary`.
+Kernels read *padded* patch arrays (:mod:`ib_solver.fields.data`): ``g`` ghost layers on
+every axis, filled beforehand by the ghost fill (:mod:`ib_solver.fields.ghosts`).  They know
+nothing of periodicity or boundary conditions: output entry ``i`` (relative to the patch's
+first cell) reads padded entries ``i + g + offset``.
 
-Staggering (see :mod:`ib_solver.grid`): ``u[d][i]`` is on the lower face of cell ``i`` along
-``d``.  Hence
+Staggering (see :mod:`ib_solver.mesh.domain`): ``u[d][i]`` is on the lower face of cell ``i``
+along ``d``.  Hence
 
 * divergence, faces -> cells: ``(D u)_c = sum_d (u_d[c + e_d] - u_d[c]) / h``;
 * gradient, cells -> faces: ``(G p)_f = (p[f] - p[f - e_d]) / h``;
@@ -24,8 +25,6 @@ import math
 import numba
 import numpy as np
 
-G = 2  # ghost layers of padded velocity arrays (enough for the upwind-biased advection stencil)
-
 
 def as3d(a: np.ndarray) -> np.ndarray:
     """3-D view of a 2-D or 3-D array: a 2-D ``(nx, ny)`` array becomes ``(1, nx, ny)``.
@@ -41,105 +40,54 @@ def axis3(a: int, dim: int) -> int:
     return a + 3 - dim
 
 
-def padded_shape(shape: tuple[int, ...], g: int = G) -> tuple[int, ...]:
-    """Shape of ``shape`` with ``g`` ghost layers on each side of every axis."""
-    return tuple(m + 2 * g for m in shape)
-
-
-def interior(a: np.ndarray, g: int = G) -> np.ndarray:
-    """View of the interior (non-ghost) part of a padded array."""
-    return a[tuple(slice(g, m - g) for m in a.shape)]
-
-
-def ghost_offsets(dim: int, g: int = G) -> tuple[int, int]:
+def ghost_offsets(dim: int, g: int) -> tuple[int, int]:
     """``(g0, g)``: ghost offset of axis 0 of the 3-D view (0 in 2-D) and of axes 1, 2."""
     return (g if dim == 3 else 0), g
 
 
 @numba.njit(cache=True)
-def divergence_kernel(ua, ub, uc, out, h, active0):
-    """MAC divergence of an *unpadded* face field into the cell array ``out`` (3-D views).
+def divergence_kernel(ua, ub, uc, out, h, g0, g, active0):
+    """MAC divergence of a padded face field into the cell array ``out`` (3-D views).
 
-    ``ua, ub, uc`` are the components along axes 0, 1, 2 of the 3-D view (``ua`` is ignored
-    when ``active0`` is False, i.e. in 2-D where the view is ``(1, nx, ny)``).  Along a
-    periodic axis the face array has ``n`` entries and ``c + 1 == n`` wraps to 0; along a
-    non-periodic axis it has ``n + 1`` entries, boundary faces included.  ``out`` [1/s].
+    ``ua, ub, uc`` are the padded components along axes 0, 1, 2 of the 3-D view (``ua`` is
+    ignored when ``active0`` is False, i.e. in 2-D where the view is ``(1, nx, ny)``); cell
+    ``i`` of ``out`` reads faces ``i`` and ``i + 1`` at padded index ``i + g`` (``+ g0`` on
+    axis 0).  ``out`` [1/s].
     """
     n0, n1, n2 = out.shape
-    m0 = ua.shape[0]
-    m1 = ub.shape[1]
-    m2 = uc.shape[2]
     inv = 1.0 / h
     for i in range(n0):
-        ip = i + 1
-        if ip == m0:
-            ip = 0
+        I = i + g0
         for j in range(n1):
-            jp = j + 1
-            if jp == m1:
-                jp = 0
+            J = j + g
             for k in range(n2):
-                kp = k + 1
-                if kp == m2:
-                    kp = 0
-                s = (ub[i, jp, k] - ub[i, j, k]) + (uc[i, j, kp] - uc[i, j, k])
+                K = k + g
+                s = (ub[I, J + 1, K] - ub[I, J, K]) + (uc[I, J, K + 1] - uc[I, J, K])
                 if active0:
-                    s += ua[ip, j, k] - ua[i, j, k]
+                    s += ua[I + 1, J, K] - ua[I, J, K]
                 out[i, j, k] = s * inv
 
 
 @numba.njit(cache=True)
-def gradient_kernel(p, d, out, h, bc_lo, bc_hi):
-    """Component along axis ``d`` (of the 3-D view) of the MAC gradient of cell field ``p``.
+def gradient_kernel(p, d, out, h, g0, g):
+    """Component along axis ``d`` (of the 3-D view) of the MAC gradient of a padded cell field.
 
-    Parameters
-    ----------
-    p : ndarray, 3-D view, shape ``n``
-        Cell-centred scalar.
-    d : int
-        Axis of the component in the 3-D view (see :func:`axis3`).
-    out : ndarray, 3-D view
-        Face array of that component (``n[d]`` entries along ``d`` if periodic, else
-        ``n[d] + 1``), overwritten.
-    h : float
-        Grid spacing [m].
-    bc_lo, bc_hi : int
-        Treatment of the boundary faces when axis ``d`` is not periodic: 0 = homogeneous
-        Neumann (gradient 0), 1 = homogeneous Dirichlet ``p = 0`` at the face
-        (ghost ``= -p``), -1 = periodic (wrap).
+    Face ``f`` of ``out`` is ``(p[f] - p[f - e_d]) / h`` with ``p`` read at padded index
+    ``f + g`` (``+ g0`` on axis 0): the boundary rules are in ``p``'s ghosts (a zero-Neumann
+    ghost gives a zero boundary gradient, a zero-Dirichlet one ``2 p / h``).
     """
     n0, n1, n2 = out.shape
-    n = p.shape[d]
     inv = 1.0 / h
+    e0 = 1 if d == 0 else 0
+    e1 = 1 if d == 1 else 0
+    e2 = 1 if d == 2 else 0
     for i in range(n0):
+        I = i + g0
         for j in range(n1):
+            J = j + g
             for k in range(n2):
-                if d == 0:
-                    f = i
-                elif d == 1:
-                    f = j
-                else:
-                    f = k
-                if f == 0 and bc_lo >= 0:
-                    if bc_lo == 0:
-                        out[i, j, k] = 0.0
-                    else:
-                        out[i, j, k] = 2.0 * p[i, j, k] * inv
-                    continue
-                if d == 0:
-                    pm = p[i - 1, j, k]
-                elif d == 1:
-                    pm = p[i, j - 1, k]
-                else:
-                    pm = p[i, j, k - 1]
-                if f == n and bc_hi >= 0:
-                    if bc_hi == 0:
-                        out[i, j, k] = 0.0
-                    else:
-                        out[i, j, k] = -2.0 * pm * inv
-                    continue
-                # interior (or periodic: index -1 wraps as in NumPy)
-                out[i, j, k] = (p[i, j, k] - pm) * inv
+                K = k + g
+                out[i, j, k] = (p[I, J, K] - p[I - e0, J - e1, K - e2]) * inv
 
 
 @numba.njit(cache=True, inline="always")
@@ -234,9 +182,10 @@ def cell_average_kernel(E, a, b, out):
                                                + E[i + a0 + b0, j + a1 + b1, k + a2 + b2]))
 
 
-def curl_cell_reference(up, a: int, b: int, n, h: float) -> np.ndarray:
+def curl_cell_reference(up, a: int, b: int, n, h: float, g: int = 2) -> np.ndarray:
     """Cell-centred MAC curl ``d u_b/d x_a - d u_a/d x_b`` by NumPy slicing of the padded
-    velocity ``up`` (list of ``dim`` arrays, ghost width :data:`G`), cell counts ``n``.
+    velocity ``up`` (list of ``dim`` arrays, ghost width ``g``, first interior entry the
+    first cell), cell counts ``n``.
 
     The reference that :func:`edge_curl_kernel` + :func:`cell_average_kernel` are tested
     against (bit for bit) and the baseline of ``benchmarks/bench_ib_step.py``: edge values
@@ -249,11 +198,11 @@ def curl_cell_reference(up, a: int, b: int, n, h: float) -> np.ndarray:
         idx = []
         for ax in range(dim):
             if ax == a:
-                idx.append(slice(G - 1 + sa, G + n[ax] + sa))
+                idx.append(slice(g - 1 + sa, g + n[ax] + sa))
             elif ax == b:
-                idx.append(slice(G - 1 + sb, G + n[ax] + sb))
+                idx.append(slice(g - 1 + sb, g + n[ax] + sb))
             else:
-                idx.append(slice(G, G + n[ax]))
+                idx.append(slice(g, g + n[ax]))
         return up[comp][tuple(idx)]
 
     w = (sl(b, 1, 1) - sl(b, 0, 1) - sl(a, 1, 1) + sl(a, 1, 0)) / h
@@ -284,18 +233,3 @@ def where_max_abs(a: np.ndarray) -> tuple[int, ...]:
     nonfinite = ~np.isfinite(a)
     k = int(np.argmax(nonfinite)) if nonfinite.any() else int(np.argmax(np.abs(a)))
     return tuple(int(i) for i in np.unravel_index(k, a.shape))
-
-
-def divergence(u, h: float) -> np.ndarray:
-    """MAC divergence [1/s] of an unpadded face field ``u`` (list of 2 or 3 arrays).
-
-    Returns a cell array of shape ``n``.
-    """
-    dim = len(u)
-    n = tuple(u[(a + 1) % dim].shape[a] for a in range(dim))
-    out = np.empty(n)
-    v = [as3d(a) for a in u]
-    if dim == 2:
-        v.insert(0, v[0])
-    divergence_kernel(v[0], v[1], v[2], as3d(out), h, dim == 3)
-    return out

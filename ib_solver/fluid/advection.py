@@ -33,8 +33,10 @@ second-order accurate overall for all three schemes on smooth fields; the upwind
 reconstructions add third-order (fourth-derivative) dissipation that damps grid-scale modes,
 which is what keeps Re ~ 5600 runs free of grid-scale oscillation.
 
-Inputs are velocity components padded with ``G = 2`` ghost layers (see
-:mod:`ib_solver.operators`), the ghosts filled by :mod:`ib_solver.boundary`.
+Inputs are one patch's velocity components padded with ``G = 2`` ghost layers
+(:mod:`ib_solver.fields.data`), the ghosts filled by :mod:`ib_solver.fields.ghosts`; the
+output may be any region of the patch's faces that starts at its first cell (its owned faces
+in a level-wide array, say).
 """
 
 from __future__ import annotations
@@ -42,7 +44,8 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from ib_solver.operators import G, as3d, ghost_offsets
+from ib_solver.fields.data import G
+from ib_solver.fluid.operators import as3d, ghost_offsets
 
 SCHEMES = {"centered": 0, "upwind3": 1, "koren": 2}
 
@@ -175,13 +178,14 @@ def advection_term(u_padded, scheme: str = "koren", h: float = 1.0, out=None,
     Parameters
     ----------
     u_padded : list of ndarray
-        Velocity components with ``G`` ghost layers filled [m/s].
+        One patch's velocity components with ``G`` ghost layers filled [m/s].
     scheme : str
         Key of :data:`SCHEMES`.
     h : float
         Grid spacing [m].
     out : list of ndarray, optional
-        Unpadded output buffers (interior shapes).
+        Output arrays (views allowed), entry 0 at the patch's first cell (default: the
+        patch's data box, both end faces included).
     parallel : bool
         Use the threaded kernel builds.
     work : ndarray, optional
@@ -196,7 +200,7 @@ def advection_term(u_padded, scheme: str = "koren", h: float = 1.0, out=None,
         ``N_d`` [m/s^2], unpadded.
     """
     dim = len(u_padded)
-    g0, g = ghost_offsets(dim)
+    g0, g = ghost_offsets(dim, G)
     sc = SCHEMES[scheme]
     if out is None:
         out = [np.empty(tuple(m - 2 * G for m in a.shape)) for a in u_padded]

@@ -20,28 +20,37 @@ Units are SI throughout.
     and the fringe's target), ``perturbation`` (m/s: amplitude ``A`` of the
     divergence-free initial cross-flow ``u_y += A sin(2 pi (x - x_lo) / L_x)``
     that breaks the mirror symmetry so that vortex shedding starts early), ``workers``
-    (threads for the FFT transforms, 1-64; set 1 when runs share the cores).
+    (threads for the FFT transforms, 1-64; set 1 when runs share the cores),
+    ``viscous_number`` (> 0, or null: the viscous time-step limit
+    ``dt <= viscous_number rho h^2 / (2 dim mu)``; Crank–Nicolson is stable without it, and
+    at the default 1 it damps the grid-scale mode completely instead of letting it alternate
+    in sign -- see :mod:`ib_solver.fluid.timestep`; null drops the limit).
+``mesh``
+    ``patches`` (null, or patches per axis of the single level: the domain's cells cut into
+    that many nearly equal boxes; the answer does not depend on it beyond round-off, see
+    :mod:`ib_solver.mesh.hierarchy`).
 ``ib``
     ``kernel`` (``IB_4``, ``IB_3``), ``projection`` (bool: the optional projection),
     ``deformation_velocity_time`` (``midpoint``: the eel's deformation velocity imposed on
     ``u^{n+1}`` is taken at ``t^{n+1/2}``, where its points are placed, the default; ``end``: at
     ``t^{n+1}``, as IBAMR's ``ConstraintIBMethod``, with the same half-step points; see
-    :class:`ib_solver.integrator.IBIntegrator`).
+    :class:`ib_solver.ib.integrator.IBIntegrator`).
 ``fringe``
     ``enabled``, ``x0``, ``x1`` (m), ``sigma_max`` (1/s).
 ``frame``
     ``enabled`` (bool: solve in a frame that translates along x with body 0, for
     self-propelled or free bodies in a periodic box, see
-    :class:`ib_solver.integrator.FollowingFrame`), ``tau`` (s, > 0: the frame
+    :class:`ib_solver.ib.frame.FollowingFrame`), ``tau`` (s, > 0: the frame
     controller's time scale, about a tail-beat period).  Recorded centres and
     velocities are lab-frame; fields, points and the kinetic energy are in the moving
     frame (vorticity and enstrophy are the same in both).
 ``body``
     ``type`` (``cylinder``, ``sphere``, ``oscillating_cylinder``, ``free_cylinder``,
     ``eel``, ``none``), ``centre`` (m), ``diameter`` (m), ``amplitude`` (m),
-    ``frequency`` (Hz), and for the eel ``gait`` (``G0``, ``G1``, ``G2``,
-    ``Gglobal``, or five numbers ``[K0, K1, K2, K3, tau_tail]`` of the
-    curvature law, curvatures in 1/L), ``gait_results`` (optimiser JSON for G2/Gglobal), ``length`` (m),
+    ``frequency`` (Hz), and for the eel ``gait`` (a named gait of :mod:`kinematics.gaits`:
+    ``G0``, ``G1``, ``G2``, ``Gglobal``; or five numbers ``[K0, K1, K2, K3, tau_tail]`` of the
+    curvature law, curvatures in 1/L), ``gait_results`` (optimiser JSON for the optimised
+    gaits G2/Gglobal), ``length`` (m),
     ``tail_beat_frequency`` (Hz), ``ramp`` (bool), ``profile``.
 ``time``
     ``t_end`` (s), ``dt_max`` (s), ``cfl_hard`` (hard CFL limit: the run stops above it).
@@ -63,7 +72,8 @@ import copy
 import json
 from typing import Any
 
-from ib_solver.kernels import KERNEL_WIDTH
+from ib_solver.ib.integrator import DEFORMATION_VELOCITY_TIMES
+from ib_solver.ib.kernels import KERNEL_WIDTH
 from kinematics.validation import (
     ParameterError,
     parse_assignment,
@@ -76,7 +86,6 @@ from kinematics.validation import (
     require_range,
 )
 
-DEFORMATION_VELOCITY_TIMES = ("midpoint", "end")
 # run-control keys: not part of the configuration a checkpoint records (a run may change them
 # on resume). fluid.workers (FFT threads) does not change a bit of the result: scipy.fft splits
 # whole 1-D transforms among its threads (tested).
@@ -92,7 +101,8 @@ DEFAULTS: dict[str, Any] = {
                "inflow": 0.0, "inflow_profile": "uniform"},
     "resolution": 8.0,
     "fluid": {"rho": 1.0, "mu": 0.025, "advection": "koren", "cfl": 0.3, "U_inf": [1.0, 0.0],
-              "perturbation": 0.0, "workers": 2},
+              "perturbation": 0.0, "workers": 2, "viscous_number": 1.0},
+    "mesh": {"patches": None},
     "ib": {"kernel": "IB_4", "projection": False, "deformation_velocity_time": "midpoint"},
     "fringe": {"enabled": True, "x0": 20.0, "x1": 24.0, "sigma_max": 5.0},
     "frame": {"enabled": False, "tau": 1.0},
@@ -218,6 +228,15 @@ def validate(cfg: dict) -> dict:
     _vec("fluid.U_inf", fl["U_inf"], dim)
     require_nonnegative("fluid.perturbation", fl["perturbation"])
     require_int("fluid.workers", fl["workers"], 1, 64)
+    if fl["viscous_number"] is not None:
+        require_positive("fluid.viscous_number", fl["viscous_number"])
+    pt = cfg["mesh"]["patches"]
+    if pt is not None:
+        if not isinstance(pt, list | tuple) or len(pt) != dim:
+            raise ParameterError(f"mesh.patches must be null or a list of {dim} integers, got "
+                                 f"{pt!r}")
+        cfg["mesh"]["patches"] = [require_int(f"mesh.patches[{a}]", pt[a], 1, n[a])
+                                  for a in range(dim)]
     ib = cfg["ib"]
     require_choice("ib.kernel", ib["kernel"], KERNEL_WIDTH)
     if not isinstance(ib["projection"], bool):
@@ -258,7 +277,9 @@ def validate(cfg: dict) -> dict:
         b["gait"] = [require_finite(f"body.gait[{i}]", x) for i, x in enumerate(b["gait"])]
         Gait.from_params(b["gait"])          # its own range checks, named
     else:
-        require_choice("body.gait", b["gait"], ("G0", "G1", "G2", "Gglobal"))
+        from kinematics.gaits import NAMED_GAITS
+
+        require_choice("body.gait", b["gait"], NAMED_GAITS)
     require_choice("body.profile", b["profile"], ("ibamr", "kk"))
     if not isinstance(b["ramp"], bool):
         raise ParameterError(f"body.ramp must be true or false, got {b['ramp']!r}")

@@ -11,29 +11,40 @@ One step (Brown, Cortez & Minion 2001, J. Comput. Phys. 168, "method II" pressur
    corrected and ``D u^{n+1} = 0`` to the multigrid tolerance);
 4. ``p^{n+1/2} = p^{n-1/2} + phi - (mu dt / (2 rho)) L phi = p^{n-1/2} + phi - (mu/2) D u*``.
 
-Velocity unknowns per component and axis (see :mod:`ib_solver.multigrid`): along its own
+Velocity unknowns per component and axis (see :mod:`ib_solver.fluid.multigrid`): along its own
 non-periodic axis a component is node-centred with the boundary faces prescribed (walls and
-slip walls: 0; inflow: ``Grid.inflow``; outflow: the convective condition
+slip walls: 0; inflow: ``Domain.inflow``; outflow: the convective condition
 ``du/dt + U du/dx = 0`` with ``U = Grid.inflow``, first-order upwind in space, explicit —
 our choice); tangentially it is cell-centred with Dirichlet (wall, inflow: tangential velocity
 0) or Neumann (slip wall, outflow: zero gradient) conditions.  Inhomogeneous boundary values
 enter through defect correction: the residual of the guess ``u^n`` (boundary values at
-``t^{n+1}``) is computed with the ghost rules of :mod:`ib_solver.boundary`, and multigrid
-solves for the correction with homogeneous conditions.
+``t^{n+1}``) is computed with the ghost rules of :mod:`ib_solver.fields.boundary`, and
+multigrid solves for the correction with homogeneous conditions.
+
+This is a *level solver*: it works on the owned layout of a level that covers the domain
+(:mod:`ib_solver.mesh.hierarchy`), whatever the level's patches; its operators run on one
+padded patch covering the domain, ghost-filled by :mod:`ib_solver.fields` (the pressure with
+the zero-Neumann / zero-Dirichlet rules of the potential).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ib_solver.boundary import pad_velocity
-from ib_solver.grid import Grid
-from ib_solver.multigrid import Multigrid
-from ib_solver.operators import as3d, axis3, ghost_offsets, gradient_kernel, laplacian_kernel
-from ib_solver.operators import divergence as mac_divergence
+from ib_solver.fields import CellField, FaceField, G, ScalarBC, VelocityBC
+from ib_solver.fluid.multigrid import Multigrid
+from ib_solver.fluid.operators import (
+    as3d,
+    axis3,
+    divergence_kernel,
+    ghost_offsets,
+    gradient_kernel,
+    laplacian_kernel,
+)
+from ib_solver.mesh import Domain, Level
 
 
-def _velocity_bcs(grid: Grid, d: int):
+def _velocity_bcs(grid: Domain, d: int):
     cen, lo, hi = [], [], []
     for a, kind in enumerate(grid.bc):
         if kind == "periodic":
@@ -58,7 +69,7 @@ def _velocity_bcs(grid: Grid, d: int):
     return tuple(cen), tuple(lo), tuple(hi)
 
 
-def _pressure_bcs(grid: Grid):
+def _pressure_bcs(grid: Domain):
     lo, hi = [], []
     for kind in grid.bc:
         if kind == "periodic":
@@ -74,30 +85,33 @@ def _pressure_bcs(grid: Grid):
 
 
 class BoundedStokes:
-    """Helmholtz + projection solves of one time step on a non-periodic grid.
+    """Helmholtz + projection solves of one time step on a non-periodic domain.
 
     Parameters
     ----------
-    grid : Grid
-        Grid with at least one non-periodic axis.
+    level : Level
+        The level solved on (it must cover the domain; at least one axis non-periodic).
     tol : float
         Relative residual tolerance of every multigrid solve.
     """
 
-    def __init__(self, grid: Grid, tol: float = 1e-10):
-        self.grid = grid
+    def __init__(self, level: Level, tol: float = 1e-10):
+        dom = level.domain
+        self.domain = dom
+        # one patch covering the domain at the level's spacing: the owned layout itself
+        self.grid = Level(dom, ratio=level.ratio)
+        grid = self.grid
         self.tol = tol
         self.dim = grid.dim
         self.h = grid.dx
         self._vel_mg = [None] * self.dim
         self._vel_coef = [None] * self.dim
-        plo, phi_hi = _pressure_bcs(grid)
+        plo, phi_hi = _pressure_bcs(dom)
         self._plo, self._phi_hi = plo, phi_hi
         self.p_mg = Multigrid(grid.n, self.h, ("cell",) * self.dim, plo, phi_hi, 0.0, 1.0,
                               tol=tol, max_cycles=100)
-        # gradient_kernel boundary codes per axis: -1 periodic, 0 Neumann, 1 Dirichlet
-        code = {"periodic": -1, "neumann": 0, "dirichlet": 1}
-        self._gcode = [(code[plo[a]], code[phi_hi[a]]) for a in range(self.dim)]
+        self._u = FaceField(grid, G, VelocityBC(dom))
+        self._p = CellField(grid, 1, ScalarBC(dom, plo, phi_hi))
         self._unk = []
         for d in range(self.dim):
             sl = []
@@ -120,21 +134,36 @@ class BoundedStokes:
         self._vel_coef[d] = (alpha, beta)
         return self._vel_mg[d]
 
-    def gradient(self, p, d, out=None):
-        """MAC gradient component ``d`` of cell field ``p`` with the pressure boundary rules."""
+    def gradient(self, p, d, out=None, fill: bool = True):
+        """MAC gradient component ``d`` of cell field ``p`` (owned layout) with the pressure
+        boundary rules (zero Neumann at walls and the inflow, zero Dirichlet at the outflow)
+        in its ghosts; ``fill=False`` reuses the ``p`` of the last call."""
         if out is None:
             out = np.empty(self.grid.face_shape(d))
-        lo, hi = self._gcode[d]
-        gradient_kernel(as3d(p), axis3(d, self.dim), as3d(out), self.h, lo, hi)
+        if fill:
+            self._p.scatter(p)
+        g0, g = ghost_offsets(self.dim, self._p.ghosts)
+        gradient_kernel(as3d(self._p.arrays[0]), axis3(d, self.dim), as3d(out), self.h, g0, g)
+        return out
+
+    def divergence(self, u) -> np.ndarray:
+        """MAC divergence [1/s] of the owned-layout face field ``u`` (velocity ghost rules)."""
+        self._u.scatter(u)
+        out = np.empty(self.grid.n)
+        v = [as3d(a) for a in self._u.patch(0)]
+        if self.dim == 2:
+            v.insert(0, v[0])
+        g0, g = ghost_offsets(self.dim, self._u.ghosts)
+        divergence_kernel(v[0], v[1], v[2], as3d(out), self.h, g0, g, self.dim == 3)
         return out
 
     def boundary_values(self, u_old, dt):
         """Velocity at ``t^{n+1}`` on the prescribed boundary faces, written into a copy.
 
-        Walls and slip walls: normal velocity 0; inflow face: ``Grid.inflow_values()``; outflow face:
+        Walls and slip walls: normal velocity 0; inflow face: ``Domain.inflow_values()``; outflow face:
         explicit first-order convective update ``u_b - dt U (u_b - u_{b-1}) / h``.
         """
-        g = self.grid
+        g = self.domain
         u = [np.array(a, copy=True) for a in u_old]
         for a, kind in enumerate(g.bc):
             if kind == "periodic":
@@ -146,7 +175,7 @@ class BoundedStokes:
                 u[a][tuple(lo)] = 0.0
                 u[a][tuple(hi)] = 0.0
             else:
-                u[a][tuple(lo)] = g.inflow_values()
+                u[a][tuple(lo)] = g.inflow_values(self.grid.n)
                 hm = [slice(None)] * self.dim
                 hm[a] = -2
                 c = max(g.inflow, 0.0) * dt / self.h
@@ -160,8 +189,9 @@ class BoundedStokes:
         ``u_guess`` carries the boundary values (kept); returns the new face arrays.
         """
         dim = self.dim
-        up = pad_velocity(self.grid, u_guess)
-        g0, g = ghost_offsets(dim)
+        self._u.scatter(u_guess)
+        up = self._u.patch(0)
+        g0, g = ghost_offsets(dim, self._u.ghosts)
         out = []
         cycles = []
         for d in range(dim):
@@ -188,12 +218,12 @@ class BoundedStokes:
 
     def project(self, u, scale=1.0):
         """``L phi = scale * D u``; returns ``(u - G phi / scale, phi)``."""
-        div = mac_divergence(u, self.h)
+        div = self.divergence(u)
         phi, info = self.p_mg.solve(-scale * div)
         self.last_info["poisson_cycles"] = info["cycles"]
         out = []
         for d in range(self.dim):
-            gd = self.gradient(phi, d)
+            gd = self.gradient(phi, d, fill=(d == 0))
             out.append(u[d] - gd / scale)
         return out, phi, div
 
@@ -203,7 +233,7 @@ class BoundedStokes:
         b = []
         pp = np.zeros(self.grid.n) if p is None else p
         for d in range(self.dim):
-            b.append(rhs[d] - self.gradient(pp, d))
+            b.append(rhs[d] - self.gradient(pp, d, fill=(d == 0)))
         guess = self.boundary_values(u_old, dt)
         ustar = self.helmholtz(b, guess, rho / dt, 0.5 * mu)
         u_new, phi, div = self.project(ustar, rho / dt)
