@@ -95,6 +95,10 @@ class BoundedStokes:
         Relative residual tolerance of every multigrid solve.
     """
 
+    #: the step's result is checked for NaN by the caller (no spectral shortcut)
+    checks_finite = False
+    finite = False
+
     def __init__(self, level: Level, tol: float = 1e-10):
         dom = level.domain
         self.domain = dom
@@ -217,7 +221,7 @@ class BoundedStokes:
         return out
 
     def project(self, u, scale=1.0):
-        """``L phi = scale * D u``; returns ``(u - G phi / scale, phi)``."""
+        """``L phi = scale * D u``; returns ``(u - G phi / scale, phi, D u)``."""
         div = self.divergence(u)
         phi, info = self.p_mg.solve(-scale * div)
         self.last_info["poisson_cycles"] = info["cycles"]
@@ -228,8 +232,16 @@ class BoundedStokes:
         return out, phi, div
 
     # ------------------------------------------------------------------ step
-    def solve_step(self, rhs, p, u_old, dt, rho, mu):
-        """One projection step; see the module docstring.  Returns ``(u_new, p_new)``."""
+    def pending_pressure(self):
+        """None: the pressure is always computed by :meth:`solve_step`."""
+        return None
+
+    def discard_pressure(self) -> None:
+        """Nothing to forget (see :meth:`pending_pressure`)."""
+
+    def solve_step(self, rhs, p, u_old, dt, rho, mu, pressure: bool = True):
+        """One projection step; see the module docstring.  Returns ``(u_new, p_new)``
+        (``pressure`` is ignored: the increment scheme always needs the pressure)."""
         b = []
         pp = np.zeros(self.grid.n) if p is None else p
         for d in range(self.dim):

@@ -55,16 +55,16 @@ second order in the maximum norm) is the choice for smooth flows.
 from __future__ import annotations
 
 import numpy as np
-import scipy.fft
 
 from ib_solver.fields import FaceField, G, VelocityBC
+from ib_solver.fields.layout import join_patches, split_patches
 from ib_solver.fluid import measures
 from ib_solver.fluid.advection import SCHEMES, advection_term
 from ib_solver.fluid.bounded import BoundedStokes
 from ib_solver.fluid.operators import as3d, ghost_offsets, momentum_rhs_kernel, where_max_abs
-from ib_solver.fluid.poisson_fft import FourierSymbols
+from ib_solver.fluid.poisson_fft import PeriodicStokes
 from ib_solver.fluid.timestep import SimulationBlowUp, ab2_weights, convective_dt, viscous_dt
-from ib_solver.mesh import Box, Hierarchy, Level, Patch
+from ib_solver.mesh import Hierarchy, Level
 from kinematics.validation import (
     ParameterError,
     require_choice,
@@ -134,15 +134,13 @@ class INSSolver:
         self.cfl = require_range("cfl", cfl, 0.0, 1.0, lo_open=True)
         self.viscous_number = (None if viscous_number is None
                                else require_positive("viscous_number", viscous_number))
-        self.workers = require_int("workers", workers, 1, None)
+        workers = require_int("workers", workers, 1, None)
         self.mg_tol = require_range("mg_tol", mg_tol, 0.0, 1.0, lo_open=True, hi_open=True)
         self.parallel = bool(parallel)
         self.dim = level.dim
         self.h = level.dx
         self.velocity = FaceField(level, G, VelocityBC(level.domain))
         self._p = level.zeros_cell()      # p^{n-1/2}, owned layout
-        self._ph_last = None              # Fourier pressure not yet transformed back
-        self._spectral_finite = False
         self._slices = [[self.velocity[d].global_slices(k) for d in range(self.dim)]
                         for k in range(len(level.patches))]
         self._work = np.empty(max(int(np.prod([m + 1 for m in p.box.faces(d).shape]))
@@ -157,10 +155,21 @@ class INSSolver:
         #: bumped whenever the solver changes its velocity (callers that change it in place,
         #: e.g. by spreading, call :meth:`touch`): lets a caller reuse :meth:`speeds`
         self.version = 0
-        if level.all_periodic:
-            self._sym = FourierSymbols(level)
-        else:
-            self._mg = BoundedStokes(level, tol=self.mg_tol)
+        # the level solver: exact Fourier solve (periodic) or multigrid projection (bounded)
+        self.stokes = (PeriodicStokes(level, workers) if level.all_periodic
+                       else BoundedStokes(level, tol=self.mg_tol))
+        self._workers = workers
+
+    @property
+    def workers(self) -> int:
+        """Threads of the FFTs (run control: may change between steps)."""
+        return self._workers
+
+    @workers.setter
+    def workers(self, value: int) -> None:
+        self._workers = require_int("workers", value, 1, None)
+        if isinstance(self.stokes, PeriodicStokes):
+            self.stokes.workers = self._workers
 
     # ------------------------------------------------------------------ velocity, pressure
     def set_velocity(self, u) -> None:
@@ -185,9 +194,9 @@ class INSSolver:
     def pressure(self) -> np.ndarray:
         """Pressure ``p^{n+1/2}`` [Pa] of the last step (owned cell layout; transformed back
         from Fourier space on first use after a periodic step run with ``pressure=False``)."""
-        if self._ph_last is not None:
-            ph, self._ph_last = self._ph_last, None
-            self._p = scipy.fft.irfftn(ph, s=self._sym.shape, workers=self.workers)
+        p = self.stokes.pending_pressure()
+        if p is not None:
+            self._p = p
         return self._p
 
     def set_pressure(self, p) -> None:
@@ -195,7 +204,7 @@ class INSSolver:
         p = np.array(p, dtype=float)
         if p.shape != self.level.cell_shape():
             raise ParameterError(f"p must have shape {self.level.cell_shape()}, got {p.shape}")
-        self._ph_last = None
+        self.stokes.discard_pressure()
         self._p = p
 
     # ------------------------------------------------------------------ state
@@ -208,19 +217,14 @@ class INSSolver:
         mapping of ``"lo"``, ``"hi"`` (its box), ``"u<d>"`` (velocity, m/s), ``"p"`` (Pa) and,
         when ``has_prev``, ``"n_prev_<d>"`` (the advection term ``N^n``, m/s^2).
         """
-        lev = self.level
-        p = self.pressure
-        patches = []
-        for k, patch in enumerate(lev.patches):
-            d_ = {"lo": np.array(patch.box.lo), "hi": np.array(patch.box.hi),
-                  "p": p[patch.box.slices((0,) * self.dim)].copy()}
-            for d in range(self.dim):
-                d_[f"u{d}"] = self.velocity[d].owned(k).copy()
-                if self._n_prev is not None:
-                    d_[f"n_prev_{d}"] = self._n_prev[d][self._slices[k][d]].copy()
-            patches.append(d_)
+        arrays = {f"u{d}": a for d, a in enumerate(self.velocity.gather())}
+        arrays["p"] = self.pressure
+        if self._n_prev is not None:
+            arrays.update({f"n_prev_{d}": a for d, a in enumerate(self._n_prev)})
         return {"has_prev": int(self._n_prev is not None), "dt_prev": float(self._dt_prev),
-                "steps": int(self.steps), "levels": [{"ratio": lev.ratio, "patches": patches}]}
+                "steps": int(self.steps),
+                "levels": [{"ratio": self.level.ratio,
+                            "patches": split_patches(self.level, arrays)}]}
 
     def load_state_dict(self, state: dict) -> INSSolver:
         """Restore :meth:`state_dict` output in place (any patch layout of the same level);
@@ -327,12 +331,10 @@ class INSSolver:
                 momentum_rhs_kernel(as3d(up[d]), as3d(rhs[d][sl[d]]), h, g0, g, rho / dt,
                                     0.5 * mu, as3d(n_now[d]), c_now, nold, c_old, fd,
                                     fc is not None)
-        if self.level.all_periodic:
-            u_new, p_new = self._solve_periodic(rhs, dt, pressure)
-        else:
-            u_new, p_new = self._mg.solve_step(rhs, self.pressure, self.velocity.gather(), dt,
-                                               rho, mu)
-        if not (self.level.all_periodic and self._spectral_finite):
+        u_old = None if self.stokes.checks_finite else self.velocity.gather()
+        p_old = None if self.stokes.checks_finite else self.pressure
+        u_new, p_new = self.stokes.solve_step(rhs, p_old, u_old, dt, rho, mu, pressure)
+        if not (self.stokes.checks_finite and self.stokes.finite):
             self._check_finite(u_new, p_new, dt)
         self.velocity.scatter(u_new)
         self.version += 1
@@ -364,24 +366,6 @@ class INSSolver:
         raise FloatingPointError(  # pragma: no cover - overflow of the sum only
             f"Navier–Stokes step {self.steps + 1}: velocity sum overflowed")
 
-    def _solve_periodic(self, rhs, dt, pressure=True):
-        sym = self._sym
-        w = self.workers
-        rh = [scipy.fft.rfftn(r, workers=w) for r in rhs]
-        ph = sym.solve_stokes(rh, self.rho / dt, 0.5 * self.mu)
-        # the zero modes are sums over all points: finite iff every value is (NaN/inf spread)
-        self._spectral_finite = bool(np.isfinite(ph.flat[0])
-                                     and all(np.isfinite(r.flat[0]) for r in rh))
-        # no overwrite_x: on this machine it made irfftn slower (1.06-1.39x in 7 of the 8
-        # cases of benchmarks/bench_irfftn.py)
-        u_new = [scipy.fft.irfftn(r, s=sym.shape, workers=w) for r in rh]
-        if not pressure:
-            self._ph_last = ph
-            return u_new, None
-        self._ph_last = None
-        p_new = scipy.fft.irfftn(ph, s=sym.shape, workers=w)
-        return u_new, p_new
-
     # ------------------------------------------------------------------ projection
     def project(self):
         """Project the velocity onto discretely divergence-free fields, in place.
@@ -391,16 +375,7 @@ class INSSolver:
         [m^2/s] (multiply by ``rho/dt`` for a pressure).  Boundary velocities are kept on
         walls/inflow.
         """
-        u = self.velocity.gather()
-        if self.level.all_periodic:
-            sym = self._sym
-            w = self.workers
-            uh = [scipy.fft.rfftn(a, workers=w) for a in u]
-            ph = sym.solve_stokes(uh, 1.0, 0.0)
-            out = [scipy.fft.irfftn(r, s=sym.shape, workers=w) for r in uh]
-            phi = scipy.fft.irfftn(ph, s=sym.shape, workers=w)
-        else:
-            out, phi, _ = self._mg.project(u)
+        out, phi = self.stokes.project(self.velocity.gather())[:2]
         self.velocity.scatter(out)
         self.version += 1
         return phi
@@ -451,30 +426,3 @@ class INSSolver:
     def enstrophy(self, u=None) -> float:
         """Enstrophy ``(1/2) sum |omega|^2 dV`` [m^dim / s^2] of :meth:`vorticity`."""
         return measures.enstrophy(self.vorticity(u), self.level)
-
-
-def join_patches(level: Level, patches, names) -> dict[str, np.ndarray]:
-    """Owned-layout arrays of ``names`` from per-patch pieces (``lo``, ``hi`` and the owned
-    entries of each name), as stored by :meth:`INSSolver.state_dict`; the stored patches
-    may be cut differently from ``level``'s but must cover it."""
-    out = {}
-    dim = level.dim
-    for name in names:
-        d = None if name == "p" else int(name[-1])
-        shape = level.cell_shape() if d is None else level.face_shape(d)
-        a = np.zeros(shape)
-        seen = np.zeros(shape, dtype=bool)
-        for piece in patches:
-            box = Box(tuple(np.asarray(piece["lo"]).tolist()),
-                      tuple(np.asarray(piece["hi"]).tolist()))
-            own = level.owned_box(Patch(box, 0), d)
-            v = np.asarray(piece[name], dtype=float)
-            if v.shape != own.shape:
-                raise ParameterError(f"state: {name} of patch {box} has shape {v.shape}, "
-                                     f"expected {own.shape}")
-            a[own.slices((0,) * dim)] = v
-            seen[own.slices((0,) * dim)] = True
-        if not seen.all():
-            raise ParameterError(f"state: the stored patches do not cover the level ({name})")
-        out[name] = a
-    return out

@@ -10,8 +10,10 @@ are diagonal in the discrete Fourier basis.  With ``theta_a = 2 pi m_a / n_a``:
 
 and their product is ``lambda`` exactly.  :class:`FFTPoisson` solves the Helmholtz problem
 ``(alpha - beta L) q = f`` (``alpha >= 0``, ``beta > 0``; ``alpha = 0``: Poisson, whose
-zero-mean solution is returned) in ``O(N log N)``.  Transforms use ``scipy.fft.rfftn`` with
-``workers`` threads over the whole array.
+zero-mean solution is returned) in ``O(N log N)``; :class:`PeriodicStokes` is the level
+solver of the Navier–Stokes step on a periodic domain (the coupled Stokes system solved
+exactly, mode by mode).  Transforms use ``scipy.fft.rfftn`` with ``workers`` threads over
+the whole array.
 """
 
 from __future__ import annotations
@@ -171,3 +173,65 @@ class FFTPoisson:
     def solve_poisson(self, f: np.ndarray) -> np.ndarray:
         """Return the zero-mean ``q`` with ``L q = f`` (mean of ``f`` removed)."""
         return -self.solve(f, 0.0, 1.0)
+
+
+class PeriodicStokes:
+    """The level solver of :class:`~ib_solver.fluid.navier_stokes.INSSolver` on a fully
+    periodic level: the coupled Stokes system of one step solved exactly in Fourier space
+    (``dim`` forward and ``dim + 1`` inverse real transforms, the last one -- the pressure's
+    -- only when asked for).
+
+    Parameters
+    ----------
+    level : Level
+        A level of a fully periodic domain (its owned layout is solved for).
+    workers : int
+        Threads for scipy.fft (:attr:`workers` may be changed between steps).
+    """
+
+    #: whether :meth:`solve_step` knows the result is finite (the spectral zero modes are
+    #: sums over all points, finite iff every value is)
+    checks_finite = True
+
+    def __init__(self, level: Level, workers: int = 2):
+        self.sym = FourierSymbols(level)
+        self.workers = int(workers)
+        self._ph = None
+        self.finite = False
+
+    def solve_step(self, rhs, p, u_old, dt, rho, mu, pressure: bool = True):
+        """``u^{n+1}`` and ``p^{n+1/2}`` from the explicit right-hand side ``rhs`` (owned
+        layout); ``p`` and ``u_old`` are not needed.  With ``pressure=False`` the pressure is
+        left in Fourier space (None returned; :meth:`pending_pressure` gives it, bit-identical)."""
+        sym, w = self.sym, self.workers
+        rh = [scipy.fft.rfftn(r, workers=w) for r in rhs]
+        ph = sym.solve_stokes(rh, rho / dt, 0.5 * mu)
+        self.finite = bool(np.isfinite(ph.flat[0]) and all(np.isfinite(r.flat[0]) for r in rh))
+        # no overwrite_x: on this machine it made irfftn slower (1.06-1.39x in 7 of the 8
+        # cases of benchmarks/bench_irfftn.py)
+        u_new = [scipy.fft.irfftn(r, s=sym.shape, workers=w) for r in rh]
+        if not pressure:
+            self._ph = ph
+            return u_new, None
+        self._ph = None
+        return u_new, scipy.fft.irfftn(ph, s=sym.shape, workers=w)
+
+    def pending_pressure(self):
+        """The pressure of the last step run with ``pressure=False`` (None if there is none
+        pending); transformed back once."""
+        if self._ph is None:
+            return None
+        ph, self._ph = self._ph, None
+        return scipy.fft.irfftn(ph, s=self.sym.shape, workers=self.workers)
+
+    def discard_pressure(self) -> None:
+        """Forget a pending pressure (the pressure was set from outside)."""
+        self._ph = None
+
+    def project(self, u):
+        """``(u - G phi, phi)`` with ``L phi = D u`` (zero mean)."""
+        sym, w = self.sym, self.workers
+        uh = [scipy.fft.rfftn(a, workers=w) for a in u]
+        ph = sym.solve_stokes(uh, 1.0, 0.0)
+        out = [scipy.fft.irfftn(r, s=sym.shape, workers=w) for r in uh]
+        return out, scipy.fft.irfftn(ph, s=sym.shape, workers=w)

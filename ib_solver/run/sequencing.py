@@ -105,7 +105,7 @@ def load_into(sim, path) -> dict:
     (naming ``init_from``) when the domain is not periodic, the configurations differ
     in more than :data:`FREE_KEYS`, or the source is not before ``time.t_end``.
     """
-    from ib_solver.fluid.navier_stokes import join_patches
+    from ib_solver.fields.layout import join_patches
     from ib_solver.run.build import build_domain
     from ib_solver.run.checkpoint import integrator_state
     from ib_solver.run.config import DEFAULTS, merge, recorded, validate

@@ -7,7 +7,7 @@ import pytest
 
 from ib_solver.__main__ import main
 from ib_solver.fields import PatchArrays
-from ib_solver.fluid.navier_stokes import join_patches
+from ib_solver.fields.layout import join_patches
 from ib_solver.mesh import uniform_level
 from ib_solver.run import checkpoint, io
 from ib_solver.run.sequencing import linear_resample
