@@ -9,8 +9,8 @@ from ib_solver.mesh import uniform_level
 from .helpers import plain_field
 
 
-def _grid(n, L, bc):
-    return uniform_level(tuple(n), (0.0,) * len(n), tuple(L), tuple(bc))
+def _grid(n, L, bc, patches=None):
+    return uniform_level(tuple(n), (0.0,) * len(n), tuple(L), tuple(bc), patches=patches)
 
 
 CASES = [
@@ -72,3 +72,31 @@ def test_spread_conserves_total_force_periodic():
     f = T.spread(F, X, dV).gather()
     for d in range(3):
         assert abs(f[d].sum() * g.dx**3 - (F[:, d] * dV).sum()) < 1e-12
+
+
+@pytest.mark.parametrize("n,L,bc", CASES)
+@pytest.mark.parametrize("kernel", ["IB_4", "IB_3"])
+def test_patches_interpolate_and_spread_as_one_patch(n, L, bc, kernel):
+    """On a level cut into patches (points on every cut and on periodic images):
+    interpolation is bit for bit that of one patch, spreading equal to round-off (what lands
+    on a neighbour's copy is added to its owner afterwards), and still adjoint."""
+    rng = np.random.default_rng(6)
+    dim = len(n)
+    one, cut = _grid(n, L, bc), _grid(n, L, bc, patches=(3, 2, 2)[:dim])
+    X = rng.uniform(-0.5, 1.2, size=(80, dim)) * np.asarray(L)
+    for a in range(dim):
+        if bc[a] != "periodic":
+            X[:, a] = rng.uniform(0.0, L[a], 80)
+    dV = np.full(80, one.dx**dim)
+    u = [rng.standard_normal(one.face_shape(d)) for d in range(dim)]
+    U = rng.standard_normal((80, dim))
+    J1 = Transfer(one, kernel).interpolate(plain_field(one, u), X)
+    Jc = Transfer(cut, kernel).interpolate(plain_field(cut, u), X)
+    assert np.array_equal(J1, Jc)
+    S1 = Transfer(one, kernel).spread(U, X, dV).gather()
+    Sc = Transfer(cut, kernel).spread(U, X, dV).gather()
+    for a, b in zip(S1, Sc, strict=True):
+        np.testing.assert_allclose(b, a, rtol=0, atol=1e-13 * np.abs(a).max())
+    lhs = float((Jc * U * dV[:, None]).sum())
+    rhs = cut.dx**dim * sum(float((u[d] * Sc[d]).sum()) for d in range(dim))
+    assert abs(lhs - rhs) <= 1e-13 * (abs(lhs) + abs(rhs) + 1.0)
