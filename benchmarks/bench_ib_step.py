@@ -20,7 +20,7 @@ repeats, after a warm-up that compiles the Numba kernels) and the ratio is
 printed, together with the split of the IB step into its fluid solve and its
 Lagrangian part (interpolation, constraint, spreading, body kinematics), the
 step that transforms the pressure back every step (the baseline of the
-on-demand pressure, :meth:`ib_solver.fluid.navier_stokes.INSSolver.last_pressure`), the
+on-demand pressure, :attr:`ib_solver.fluid.navier_stokes.INSSolver.pressure`), the
 step with one FFT thread (the baseline of ``--workers``), the
 step with the indexed, branching advection kernels kept in
 ``bench_advection_kernel.py`` (the baseline of the row-wise ones), the

@@ -24,7 +24,7 @@ def main(argv=None) -> int:
     sub = ap.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="run a case")
     src = r.add_mutually_exclusive_group(required=True)
-    src.add_argument("--config", help="YAML case file (sections of ib_solver.config)")
+    src.add_argument("--config", help="YAML case file (sections of ib_solver.run.config)")
     src.add_argument("--case", help="a shipped case name (see `cases`)")
     r.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                    help="override a (dotted) key, e.g. resolution=32 or time.t_end=5")

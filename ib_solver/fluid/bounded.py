@@ -4,7 +4,7 @@ One step (Brown, Cortez & Minion 2001, J. Comput. Phys. 168, "method II" pressur
 
 1. Helmholtz, per component ``d``:
    ``(rho/dt - (mu/2) L) u*_d = r_d - G_d p^{n-1/2}`` with ``r_d`` the explicit right-hand side
-   of :mod:`ib_solver.navier_stokes` and the velocity boundary values at ``t^{n+1}``;
+   of :mod:`ib_solver.fluid.navier_stokes` and the velocity boundary values at ``t^{n+1}``;
 2. Poisson: ``L phi = (rho/dt) D u*`` with homogeneous Neumann conditions at walls, slip walls
    and the inflow, ``phi = 0`` on the outflow face, periodic where periodic;
 3. ``u^{n+1} = u* - (dt/rho) G phi`` (boundary faces included, so the outflow flux is

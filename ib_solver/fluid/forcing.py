@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ib_solver.fields import FaceField
+
 
 @dataclass(frozen=True)
 class Fringe:
@@ -49,19 +51,19 @@ class FringeForce:
             s = np.where((xi >= 0) & (xi <= 1), fringe.sigma_max * np.sin(np.pi * xi) ** 2, 0.0)
             self.sigma.append(s.reshape((x.size,) + (1,) * (dim - 1)))
 
-    def force(self, u, target) -> list[np.ndarray]:
-        """``rho sigma(x) (target_d - u_d)`` [N/m^3] per component, owned layout.
+    def force(self, u, target, out: FaceField | None = None) -> FaceField:
+        """``rho sigma(x) (target_d - u_d)`` [N/m^3] on the owned faces of every patch.
 
-        ``u`` is the ghost-filled velocity FaceField, ``target`` the (dim,) velocity the band
-        relaxes to (m/s).
+        ``u`` is the velocity FaceField, ``target`` the (dim,) velocity the band relaxes to
+        (m/s); ``out`` a FaceField without ghosts to overwrite (default a new one).
         """
         lev = self.level
-        out = []
+        if out is None:
+            out = FaceField(lev, 0)
         for d in range(lev.dim):
             comp = u[d]
-            f = np.empty(lev.face_shape(d))
             for k in range(len(lev.patches)):
                 sl = comp.global_slices(k)
-                f[sl] = self.rho * self.sigma[d][sl[0]] * (target[d] - comp.owned(k))
-            out.append(f)
+                out[d].owned(k)[...] = self.rho * self.sigma[d][sl[0]] * (target[d]
+                                                                          - comp.owned(k))
         return out

@@ -237,14 +237,23 @@ class INSSolver:
         if has_prev:
             names += [f"n_prev_{d}" for d in range(self.dim)]
         arrays = join_patches(self.level, levels[0]["patches"], names)
-        self.version += 1
-        self.velocity.scatter([arrays[f"u{d}"] for d in range(self.dim)])
-        self.set_pressure(arrays["p"])
-        self._n_prev = ([arrays[f"n_prev_{d}"] for d in range(self.dim)] if has_prev
-                        else None)
-        self._dt_prev = float(np.asarray(state["dt_prev"]))
-        self.steps = int(np.asarray(state["steps"]))
+        self.set_state([arrays[f"u{d}"] for d in range(self.dim)], arrays["p"],
+                       [arrays[f"n_prev_{d}"] for d in range(self.dim)] if has_prev else None,
+                       float(np.asarray(state["dt_prev"])), int(np.asarray(state["steps"])))
         return self
+
+    def set_state(self, u, p, n_prev=None, dt_prev: float = 0.0, steps: int = 0) -> None:
+        """Set the whole state from owned-layout arrays: the velocity ``u`` [m/s], the
+        pressure ``p`` [Pa], the advection history ``n_prev`` (``N^n`` per component [m/s^2],
+        or None before the first step), the last step ``dt_prev`` [s] and the step count."""
+        self.set_velocity(u)
+        self.set_pressure(p)
+        if n_prev is not None:
+            self._check_velocity(n_prev, "n_prev")
+            n_prev = [np.array(a, dtype=float) for a in n_prev]
+        self._n_prev = n_prev
+        self._dt_prev = float(dt_prev)
+        self.steps = int(steps)
 
     from_state_dict = load_state_dict
 
@@ -303,22 +312,23 @@ class INSSolver:
         ----------
         dt : float
             Time step [s], > 0.
-        force : sequence of ndarray or None
-            Body-force density [N/m^3] in the owned layout, one array per component.
+        force : FaceField, sequence of ndarray or None
+            Body-force density [N/m^3]: a FaceField on the solver's level (its owned
+            entries are read), or owned-layout arrays, one per component.
         pressure : bool
             False: on a periodic domain leave the pressure in Fourier space until
             :attr:`pressure` is read (one of the step's ``2 dim + 1`` transforms saved when
             it is not); the value is bit-identical.  Non-periodic domains always compute it.
         """
         dt = require_positive("dt", dt)
-        if force is not None:
+        if force is not None and not isinstance(force, FaceField):
             self._check_velocity(force, "force")
+            force = force_field(self.level, force)
         dim, rho, mu, h = self.dim, self.rho, self.mu, self.h
         w_now, w_old = ab2_weights(dt, self._dt_prev, self._n_prev is not None)
         c_now, c_old = -rho * w_now, -rho * w_old
         g0, g = ghost_offsets(dim, G)
         rhs = self._rhs
-        fc = None if force is None else [np.asarray(f, dtype=float) for f in force]
         for k in range(len(self.level.patches)):
             sl = self._slices[k]
             up = self.velocity.patch(k)
@@ -327,10 +337,10 @@ class INSSolver:
                            work=self._work)
             for d in range(dim):
                 nold = _DUMMY if self._n_prev is None else as3d(self._n_prev[d][sl[d]])
-                fd = _DUMMY if fc is None else as3d(fc[d][sl[d]])
+                fd = _DUMMY if force is None else as3d(force[d].owned(k))
                 momentum_rhs_kernel(as3d(up[d]), as3d(rhs[d][sl[d]]), h, g0, g, rho / dt,
                                     0.5 * mu, as3d(n_now[d]), c_now, nold, c_old, fd,
-                                    fc is not None)
+                                    force is not None)
         u_old = None if self.stokes.checks_finite else self.velocity.gather()
         p_old = None if self.stokes.checks_finite else self.pressure
         u_new, p_new = self.stokes.solve_step(rhs, p_old, u_old, dt, rho, mu, pressure)
@@ -426,3 +436,10 @@ class INSSolver:
     def enstrophy(self, u=None) -> float:
         """Enstrophy ``(1/2) sum |omega|^2 dV`` [m^dim / s^2] of :meth:`vorticity`."""
         return measures.enstrophy(self.vorticity(u), self.level)
+
+
+def force_field(level, force) -> FaceField:
+    """Owned-layout force arrays (one per component) as a FaceField without ghosts."""
+    f = FaceField(level, 0)
+    f.scatter(force, fill=False)
+    return f

@@ -6,7 +6,7 @@ Following IBAMR's ``ConstraintIBMethod`` (Shirgaonkar, MacIver & Patankar
 the unconstrained fluid solution at the body's midpoint positions ``X``,
 
 1. centre ``X_c = sum X dV / sum dV`` and ``r = X - X_c``; inertia ``I``
-   (:mod:`ib_solver.lagrangian`);
+   (:mod:`ib_solver.ib.lagrangian`);
 2. the rigid translational and rotational velocities carried by the fluid,
    ``V = sum U* dV / sum dV`` and ``omega = I^{-1} sum r x U* dV``
    (conservation of linear and angular momentum; the body density equals the

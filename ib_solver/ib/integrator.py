@@ -82,6 +82,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ib_solver.fields import FaceField
 from ib_solver.fluid.forcing import Fringe, FringeForce
 from ib_solver.ib.bodies import Body
 from ib_solver.ib.constraint import solve_constraint
@@ -242,7 +243,7 @@ class IBIntegrator:
 
     # ------------------------------------------------------------------ step
     def external_force(self):
-        """Fringe and frame force densities (owned-layout face arrays, N/m^3) from the
+        """Fringe and frame force densities (a FaceField without ghosts, N/m^3) from the
         fluid's current velocity, or None.
 
         The fringe relaxes ``u`` to ``U_inf - W``; a following frame adds ``-rho a``.
@@ -254,10 +255,11 @@ class IBIntegrator:
             f = self._fringe.force(self.fluid.velocity, U)
         if self.frame is not None and np.any(fs.a != 0.0):
             if f is None:
-                f = [np.zeros(self.level.face_shape(d)) for d in range(self.dim)]
+                f = FaceField(self.level, 0)
             for d in range(self.dim):
                 if fs.a[d] != 0.0:
-                    f[d] -= self.rho * fs.a[d]
+                    for a in f[d].arrays:
+                        a -= self.rho * fs.a[d]
         return f
 
     def lab_state(self, i: int = 0) -> tuple[np.ndarray, np.ndarray]:
@@ -373,12 +375,18 @@ class IBIntegrator:
 
     def load_state_dict(self, d: dict) -> None:
         """Restore :meth:`state_dict` output exactly."""
+        self.load_lagrangian_state(d)
+        self.fluid.load_state_dict(d["fluid"])
+        self._speeds = None
+
+    def load_lagrangian_state(self, d: dict, step: int | None = None) -> None:
+        """Restore only the time, the step (``step`` if given), the frame and the bodies of
+        :meth:`state_dict` output (a state of the same run on another grid)."""
         self.t = float(d["t"])
-        self.step_index = int(d["step"])
+        self.step_index = int(d["step"]) if step is None else int(step)
         self.frame_state = FrameState.from_dict(d["frame"], self.dim)
         if len(d["bodies"]) != len(self.bodies):
             raise ParameterError(f"state: {len(d['bodies'])} bodies stored, the run has "
                                  f"{len(self.bodies)}")
         self.states = [BodyState.from_dict(b) for b in d["bodies"]]
-        self.fluid.load_state_dict(d["fluid"])
         self._speeds = None

@@ -1,6 +1,6 @@
 """Validation cases shipped by name (``python -m ib_solver run --case NAME``).
 
-Each case is a set of overrides of :data:`ib_solver.config.DEFAULTS`; any value
+Each case is a set of overrides of :data:`ib_solver.run.config.DEFAULTS`; any value
 can be changed again with ``--set``.  Set-ups (our choices, see the report):
 
 * ``cylinder-re20/40/100/200`` -- fixed cylinder ``D = 1`` at ``(16, 16)`` in a
@@ -28,7 +28,7 @@ can be changed again with ``--set``.  Set-ups (our choices, see the report):
   ``f = 1``, tanh ramp, fluid at rest, no fringe.
 * ``eel2d-frame`` -- the same eel (gait G0; ``--set body.gait=G1`` etc.) in a
   periodic ``5L x 2L`` box that follows it (``frame.enabled``,
-  :class:`ib_solver.integrator.FollowingFrame`): the eel is held near
+  :class:`ib_solver.ib.frame.FollowingFrame`): the eel is held near
   ``x = 1.5 L``, the flow enters from the fringe ``x in [4L, 5L]`` (relaxed to
   the lab-frame fluid at rest) and its wake leaves through it.  A quarter of
   the cells of ``eel2d``; the speed differs from ``eel2d``'s by the box and the

@@ -183,6 +183,17 @@ def apply_set(cfg: dict, assignment: str) -> dict:
     return merge(cfg, over)
 
 
+def apply_overrides(cfg: dict, over: dict) -> dict:
+    """``cfg`` with the overrides ``over`` (nested mappings, or dotted keys such as
+    ``"time.t_end": 5``, values as JSON) applied: nested first, then the dotted ones."""
+    nested = {k: v for k, v in over.items() if "." not in k}
+    cfg = merge(cfg, nested)
+    for k, v in over.items():
+        if "." in k:
+            cfg = apply_set(cfg, f"{k}={json.dumps(v)}")
+    return cfg
+
+
 def _vec(name, v, dim, finite=True):
     if not isinstance(v, list | tuple) or len(v) != dim:
         raise ParameterError(f"{name} must be a list of {dim} numbers, got {v!r}")

@@ -17,7 +17,7 @@ over:
 
 The interpolated velocity is not made discretely solenoidal here: a
 checkpointed velocity is not either (it is taken after the constraint
-correction, see :mod:`ib_solver.diagnostics`), and the first step's fluid
+correction, see :mod:`ib_solver.run.summaries`), and the first step's fluid
 solve projects it.  The Lagrangian points are rebuilt at the new spacing from
 the body's kinematics.  The diagnostics history starts again at ``t0``, so the
 run's per-period speeds are those of the new grid only.
@@ -143,20 +143,20 @@ def load_into(sim, path) -> dict:
     if has_prev:
         names += [f"n_prev_{d}" for d in range(dim)]
     arrays = join_patches(src, fl["levels"][0]["patches"], names)
-    piece = {"lo": np.zeros(dim, dtype=np.int64), "hi": np.array(grid.n) - 1}
+    new = {}
     for name in names:
         d = None if name == "p" else int(name[-1])
         field = CellField(src, 1) if d is None else PatchArrays(src, d, 1)
         field.scatter(arrays[name])
         if d is None:
-            piece[name] = linear_resample(field, src.cell_origin(), src.dx, grid.cell_origin(),
-                                          grid.dx, grid.n)
+            new[name] = linear_resample(field, src.cell_origin(), src.dx, grid.cell_origin(),
+                                        grid.dx, grid.n)
         else:
-            piece[name] = linear_resample(field, src.face_origin(d), src.dx,
-                                          grid.face_origin(d), grid.dx, grid.face_shape(d))
-    new = {"t": t0, "step": 0, "frame": state["frame"], "bodies": state["bodies"],
-           "fluid": {"has_prev": has_prev, "dt_prev": float(np.asarray(fl.get("dt_prev", 0.0))),
-                     "steps": int(np.asarray(fl.get("steps", 0))),
-                     "levels": [{"ratio": grid.ratio, "patches": [piece]}]}}
-    sim.ib.load_state_dict(new)
+            new[name] = linear_resample(field, src.face_origin(d), src.dx, grid.face_origin(d),
+                                        grid.dx, grid.face_shape(d))
+    sim.ib.load_lagrangian_state(state, step=0)
+    sim.fluid.set_state([new[f"u{d}"] for d in range(dim)], new["p"],
+                        [new[f"n_prev_{d}"] for d in range(dim)] if has_prev else None,
+                        float(np.asarray(fl.get("dt_prev", 0.0))),
+                        int(np.asarray(fl.get("steps", 0))))
     return {"path": str(path), "t": t0, "resolution": float(src_cfg["resolution"])}

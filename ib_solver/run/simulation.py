@@ -23,7 +23,6 @@ run that blows up or is killed leaves nothing that looks complete): ``fields.vtk
 
 from __future__ import annotations
 
-import json
 import math
 import sys
 from pathlib import Path
@@ -43,7 +42,7 @@ from ib_solver.run.build import (
 from ib_solver.run.config import record, state_file, validate
 from ib_solver.run.history import History
 from ib_solver.run.outputs import next_multiple
-from ib_solver.run.summaries import recirculation_length, rigid_body_summary, swimmer_summary
+from ib_solver.run.summaries import rigid_body_summary, swimmer_summary, wake_length
 
 
 class Simulation:
@@ -319,29 +318,8 @@ class Simulation:
         return s
 
     def recirculation_length(self) -> float:
-        """``L_r / D`` behind the first body from the centre-line u_x (linear in y)."""
-        b, st = self.bodies[0], self.ib.states[0]
-        g = self.grid
-        o = g.face_origin(0)
-        ux = self.fluid.velocity[0].gather()
-        yc = float(st.centre[1])
-        jf = (yc - o[1]) / g.dx
-        j0 = int(math.floor(jf))
-        w = jf - j0
-        line = (1 - w) * ux[:, j0 % ux.shape[1]] + w * ux[:, (j0 + 1) % ux.shape[1]]
-        x = o[0] + g.dx * np.arange(ux.shape[0])
-        return recirculation_length(x, line, float(st.centre[0]) + 0.5 * b.length, b.length)
-
-
-def _apply_overrides(cfg: dict, over: dict) -> dict:
-    from ib_solver.run.config import apply_set, merge
-
-    nested = {k: v for k, v in over.items() if "." not in k}
-    cfg = merge(cfg, nested)
-    for k, v in over.items():
-        if "." in k:
-            cfg = apply_set(cfg, f"{k}={json.dumps(v)}")
-    return cfg
+        """``L_r / D`` behind the first body (:func:`ib_solver.run.summaries.wake_length`)."""
+        return wake_length(self.fluid.velocity, self.ib.states[0].centre, self.bodies[0].length)
 
 
 def run_case(case: str, overrides: dict, outdir, gait_results=None, progress=True,
@@ -354,11 +332,11 @@ def run_case(case: str, overrides: dict, outdir, gait_results=None, progress=Tru
     ``init_from`` (a state of the same run at another resolution) if given.
     """
     from ib_solver.run.cases import get_case
-    from ib_solver.run.config import DEFAULTS, merge
+    from ib_solver.run.config import DEFAULTS, apply_overrides, merge
 
     cfg = merge(DEFAULTS, get_case(case))
     for part_ in ("common", "case"):
-        cfg = _apply_overrides(cfg, dict((overrides or {}).get(part_, {}) or {}))
+        cfg = apply_overrides(cfg, dict((overrides or {}).get(part_, {}) or {}))
     if gait_results is not None:
         cfg["body"]["gait_results"] = str(gait_results)
     t_end = float(cfg["time"]["t_end"])

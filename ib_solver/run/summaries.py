@@ -70,7 +70,7 @@ def oscillation_amplitude(t: np.ndarray, c: np.ndarray, floor: float = 1e-10) ->
     literature's lift amplitude for a periodic wake).  With
     fewer than one complete cycle it is the half peak-to-peak of the whole
     signal (0 cycles).  Averaging over cycles keeps one outlying sample (a
-    step where ``dt`` changed, see :meth:`ib_solver.simulation.Simulation.choose_dt`)
+    step where ``dt`` changed, see :meth:`ib_solver.run.simulation.Simulation.choose_dt`)
     from setting the amplitude.
 
     A signal whose fluctuation r.m.s. is at most ``floor`` (absolute; the
@@ -135,6 +135,21 @@ def recirculation_length(x: np.ndarray, ux: np.ndarray, x_rear: float, D: float)
         return float("nan")
     xz = xs[i] - us[i] * (xs[i + 1] - xs[i]) / (us[i + 1] - us[i])
     return float((xz - x_rear) / D)
+
+
+def wake_length(u, centre, D: float) -> float:
+    """``L_r / D`` behind a body of size ``D`` at ``centre`` from the velocity FaceField
+    ``u``: the streamwise velocity on the line ``y = centre[1]`` (linear in y between the two
+    nearest rows, periodic in y), then :func:`recirculation_length` from the body's rear."""
+    lev = u.level
+    o = lev.face_origin(0)
+    ux = u[0].gather()
+    jf = (float(centre[1]) - o[1]) / lev.dx
+    j0 = int(math.floor(jf))
+    w = jf - j0
+    line = (1 - w) * ux[:, j0 % ux.shape[1]] + w * ux[:, (j0 + 1) % ux.shape[1]]
+    x = o[0] + lev.dx * np.arange(ux.shape[0])
+    return recirculation_length(x, line, float(centre[0]) + 0.5 * D, D)
 
 
 def period_velocities(t: np.ndarray, V: np.ndarray, period: float) -> list[dict]:

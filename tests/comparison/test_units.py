@@ -101,16 +101,17 @@ def test_gait_rows_ratio_and_ranks():
 def test_extra_gait_reaches_the_solver_as_its_five_parameters(monkeypatch, tmp_path):
     import ib_solver.run.simulation as sim
     from comparison.config import ResolvedSettings
+    from ib_solver.run.build import build_body
     from ib_solver.run.cases import get_case
-    from ib_solver.run.config import DEFAULTS, merge
+    from ib_solver.run.config import DEFAULTS, apply_overrides, merge
     from kinematics.curvature_law import Gait
 
     g = Gait(1.0, 2.0, 3.0, 4.0, 1.5)
     seen = {}
 
     def fake_run_case(case, over, outdir, progress=True, **kw):
-        cfg = sim._apply_overrides(merge(DEFAULTS, get_case(case)), over["case"])
-        seen["body"] = sim.build_body(cfg, 1.0 / 16)
+        cfg = apply_overrides(merge(DEFAULTS, get_case(case)), over["case"])
+        seen["body"] = build_body(cfg, 1.0 / 16)
         seen["case"] = cfg["case"]
         seen["frame"] = cfg["frame"]["enabled"]
         seen["upper"] = cfg["domain"]["upper"]
@@ -407,13 +408,12 @@ def test_common_and_eel_solver_overrides_are_layered_key_by_key():
     mixed = {"common": {"fluid.cfl": 0.25}, "eel": {"fluid": {"cfl": 0.2}}}
     assert resolved.run_key(ResolvedSettings(), mixed, {}, "G0", 64)["ib_solver"] == {
         "fluid.cfl": 0.25}
-    import ib_solver.run.simulation as sim
     from ib_solver.run.cases import get_case
-    from ib_solver.run.config import DEFAULTS, merge
+    from ib_solver.run.config import DEFAULTS, apply_overrides, merge
 
     for cfg_in, cfl in ((ib, 0.2), (mixed, 0.25)):
-        run = sim._apply_overrides(merge(DEFAULTS, get_case("eel2d")),
-                                   resolved.overrides(cfg_in, ResolvedSettings(), 64)["common"])
+        run = apply_overrides(merge(DEFAULTS, get_case("eel2d")),
+                              resolved.overrides(cfg_in, ResolvedSettings(), 64)["common"])
         assert run["fluid"]["cfl"] == cfl
 
 

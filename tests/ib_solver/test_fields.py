@@ -6,7 +6,7 @@ import itertools
 import numpy as np
 import pytest
 
-from ib_solver.fields import G, CellField, FaceField, PatchArrays, VelocityBC
+from ib_solver.fields import CellField, FaceField, G, PatchArrays, VelocityBC
 from ib_solver.fields.layout import join_patches, split_patches
 from ib_solver.mesh import uniform_level
 
