@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ib_solver.run.summaries import full_periods, interval_mean
+from ib_solver.run.history import full_periods, interval_mean
 from kinematics.curvature_law import Gait
 from kinematics.gaits import is_named
 

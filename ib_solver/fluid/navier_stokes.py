@@ -127,7 +127,7 @@ class INSSolver:
                                  f"{type(level).__name__}")
         if not level.covers_domain:
             raise ParameterError("INSSolver needs a level that covers the domain")
-        self.level = self.grid = level
+        self.level = level
         self.rho = require_positive("rho", rho)
         self.mu = require_nonnegative("mu", mu)
         self.advection = require_choice("advection", advection, tuple(SCHEMES))

@@ -212,7 +212,7 @@ class Transfer:
     """
 
     def __init__(self, level, kernel: str = "IB_4"):
-        self.level = self.grid = level
+        self.level = level
         self.kernel = kernel
         self.kind = kernel_id(kernel)
         self.width = KERNEL_WIDTH[kernel]

@@ -50,6 +50,13 @@ CASES = {
         lambda: merge(merge(DEFAULTS, get_case("sphere-re100")),
                       {"resolution": 4.0, "time": {"t_end": 0.6}, "fluid": {"workers": 1},
                        "domain": {"bc": ["periodic", "wall", "slip"]}}), [2, 2, 2]),
+    # inflow at x = 0, outflow at x = 16, free-slip y, no-slip z (multigrid in 3D)
+    "sphere-3d-inflow-outflow": (
+        lambda: merge(merge(DEFAULTS, get_case("sphere-re100")),
+                      {"resolution": 4.0, "time": {"t_end": 0.3}, "fluid": {"workers": 1},
+                       "fringe": {"enabled": False},
+                       "domain": {"bc": ["inflow-outflow", "slip", "wall"], "inflow": 1.0}}),
+        [4, 2, 1]),
 }
 
 
