@@ -1,8 +1,10 @@
 """Index space and geometry: boxes, the domain, patches, levels and the hierarchy.
 
 ``box`` (integer boxes and box lists), ``domain`` (physical extent, periodicity, per-side
-boundary conditions), ``hierarchy`` (patches, levels, the hierarchy of levels).  Nothing here
-holds field data: that is :mod:`ib_solver.fields`.
+boundary conditions), ``hierarchy`` (patches, levels, the hierarchy of levels), ``cluster``
+(tag buffering, Berger–Rigoutsos clustering of tagged cells into boxes, proper nesting; import
+it from :mod:`ib_solver.mesh.cluster`).  Nothing here holds field data: that is
+:mod:`ib_solver.fields`.
 """
 
 from ib_solver.mesh.box import Box, BoxList

@@ -98,11 +98,13 @@ def _periodic(periodic, dim: int) -> tuple[bool, ...]:
 
 
 def _boxes(name: str, boxes: Iterable[Box], inside: Box) -> list[Box]:
-    """``boxes`` checked to be boxes of ``inside``'s dimension lying in ``inside``."""
+    """``boxes`` checked to be non-empty boxes of ``inside``'s dimension lying in ``inside``."""
     out = list(boxes)
     for k, b in enumerate(out):
-        if not isinstance(b, Box) or b.dim != inside.dim or not inside.contains(b):
-            raise ParameterError(f"{name}[{k}] must be a Box inside {inside}, got {b!r}")
+        if (not isinstance(b, Box) or b.dim != inside.dim or b.empty
+                or not inside.contains(b)):
+            raise ParameterError(f"{name}[{k}] must be a non-empty Box inside {inside}, "
+                                 f"got {b!r}")
     return out
 
 

@@ -379,9 +379,11 @@ def test_nesting_in_3d_with_ratio_per_axis():
 
 
 def test_nesting_checks_its_boxes():
-    with pytest.raises(ParameterError, match=r"fine_boxes\[0\] must be a Box inside"):
+    with pytest.raises(ParameterError, match=r"fine_boxes\[0\] must be a non-empty Box inside"):
         nested_boxes([Box((0, 0), (32, 3))], [DOMAIN], 2, 1, DOMAIN)
-    with pytest.raises(ParameterError, match=r"coarse_boxes\[1\] must be a Box inside"):
+    with pytest.raises(ParameterError, match=r"fine_boxes\[1\] must be a non-empty Box"):
+        nested_boxes([Box((0, 0), (3, 3)), Box((5, 0), (4, 3))], [DOMAIN], 2, 1, DOMAIN)
+    with pytest.raises(ParameterError, match=r"coarse_boxes\[1\] must be a non-empty Box inside"):
         nesting_region([DOMAIN, Box((-1, 0), (3, 3))], 1, DOMAIN)
     with pytest.raises(ParameterError, match=r"ratio must be an integer in \[2, inf\]"):
         nested_boxes([Box((0, 0), (3, 3))], [DOMAIN], 1, 1, DOMAIN)
