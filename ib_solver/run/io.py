@@ -176,7 +176,8 @@ class AMRSeriesWriter:
         2 or 3.
     resume_steps : int, optional
         When not None, reopen an existing ``path.part`` and keep its first ``resume_steps``
-        steps (a restart from a checkpoint); with 0 and no ``path.part``, start a new file.
+        steps (a restart from a checkpoint); with 0 and no ``path.part``, start a new file
+        (a positive ``resume_steps`` without ``path.part`` raises FileNotFoundError).
 
     Notes
     -----
@@ -195,6 +196,11 @@ class AMRSeriesWriter:
       ``Level<l>/NumberOfAMRBoxes``, ``Level<l>/AMRBoxOffsets`` (counted in boxes, rows of
       ``AMRBox``) and ``Level<l>/CellDataOffsets/<name>`` (counted in cells, rows of
       ``CellData/<name>``), one entry per step.
+    * ``/undulate_amr`` (outside ``/VTKHDF``, which the specification leaves to writers):
+      attributes ``dim`` and ``ratios``, checked when a series is resumed.
+
+    The plural names of ``Steps/Level<l>`` are those of VTKHDF 2.3; VTK readers before
+    ParaView 5.13.2 (VTK merge request 11701) looked for the singular names of 2.2.
 
     Every level group exists from the first step on, since VTK's reader stops at the first
     missing ``Steps/Level<l>``: a step with fewer levels writes the levels it lacks with
