@@ -1,6 +1,6 @@
 """What a run writes while it steps: the field frames and the output schedule.
 
-* :func:`field_writer`: the VTKHDF ImageData series of a level (:class:`ib_solver.run.io.FieldSeriesWriter`),
+* :func:`field_writer`: the VTKHDF ImageData series of a level (:class:`ib_solver.run.vtkhdf.FieldSeriesWriter`),
   at the cell centres of the level's owned layout;
 * :func:`field_frame`: one frame -- the velocity averaged to cell centres, the vorticity and
   the pressure -- from the fluid solver;
@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from ib_solver.fluid.measures import cell_velocity
-from ib_solver.run import io
+from ib_solver.run import vtkhdf
 
 
 def next_multiple(t0: float, dt: float, after: bool) -> float:
@@ -27,11 +27,11 @@ def next_multiple(t0: float, dt: float, after: bool) -> float:
     return k * dt
 
 
-def field_writer(path, level, resume_steps=None) -> io.FieldSeriesWriter:
+def field_writer(path, level, resume_steps=None) -> vtkhdf.FieldSeriesWriter:
     """The field series of ``level`` (velocity, vorticity, pressure at its cell centres)."""
     h = level.dx
     origin = [level.lower[a] + 0.5 * h for a in range(level.dim)]
-    return io.FieldSeriesWriter(path, origin, [h] * level.dim, level.n,
+    return vtkhdf.FieldSeriesWriter(path, origin, [h] * level.dim, level.n,
                                 {"velocity": level.dim,
                                  "vorticity": 1 if level.dim == 2 else 3, "pressure": 1},
                                 resume_steps=resume_steps)

@@ -31,7 +31,7 @@ import numpy as np
 
 from ib_solver.fluid.measures import cell_velocity
 from ib_solver.fluid.operators import max_abs
-from ib_solver.run import checkpoint, io, outputs
+from ib_solver.run import checkpoint, io, outputs, vtkhdf
 from ib_solver.run.build import (
     build_body,
     build_fluid,
@@ -267,7 +267,7 @@ class Simulation:
             self.fields = None
         if self.points_X:
             pX = np.array(self.points_X)
-            io.write_points(self.outdir / "points.vtkhdf", self.points_t, pX)
+            vtkhdf.write_points(self.outdir / "points.vtkhdf", self.points_t, pX)
         series = {k: v for k, v in self.history.arrays().items()}
         series.update({f"field_{k}": v for k, v in self.field_history.arrays().items()})
         io.write_diagnostics(self.outdir / "diagnostics.h5", series, summary,

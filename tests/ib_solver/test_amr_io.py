@@ -1,4 +1,4 @@
-"""The VTKHDF OverlappingAMR series of a patch hierarchy (ib_solver.run.io.AMRSeriesWriter),
+"""The VTKHDF OverlappingAMR series of a patch hierarchy (ib_solver.run.vtkhdf.AMRSeriesWriter),
 read back step by step with VTK's own reader (vtkHDFReader, SetStep): levels, blocks, their
 boxes, origins, spacings and dimensions, every cell value, the covered cells VTK blanks, the
 times; the unfinished ``.part``, a resume that truncates, and refused arguments."""
@@ -7,7 +7,8 @@ import h5py
 import numpy as np
 import pytest
 
-from ib_solver.run.io import AMRSeriesWriter, part
+from ib_solver.run.io import part
+from ib_solver.run.vtkhdf import AMRSeriesWriter
 from kinematics.validation import ParameterError
 
 vtk = pytest.importorskip("vtk")
@@ -76,7 +77,7 @@ def _check_step(amr, k, t, boxes_k, names, dim, origin, h0, ratios):
         level = boxes_k[l] if l < len(boxes_k) else []
         assert amr.GetNumberOfBlocks(l) == len(level), (k, l)
         h = h0 / factor[l]
-        reps = int(factor[l]) if dim == 2 else 1  # 2D: the extrusion over one level-0 cell
+        reps = (1 if l == 0 else 2) if dim == 2 else 1  # 2D: a thin 3D hierarchy
         for p, (lo, hi) in enumerate(level):
             lo3 = list(lo) + [0] * (3 - dim)
             hi3 = list(hi) + [reps - 1] * (3 - dim)
@@ -115,6 +116,8 @@ def _check_step(amr, k, t, boxes_k, names, dim, origin, h0, ratios):
                     inside = np.ones(cid.size, dtype=bool)
                     for a in range(dim):
                         inside &= (ijz[a] >= flo[a] // r) & (ijz[a] <= fhi[a] // r)
+                    if dim == 2:  # the child's two z layers cover the parent's z cells 0..1//r
+                        inside &= ijz[2] <= 1 // r
                     covered |= inside
             assert np.array_equal((ghost & REFINED) != 0, covered), (k, l, p)
 
@@ -164,6 +167,27 @@ def test_2d_two_level_series_reads_back_every_step(tmp_path, vtk_messages):
         _check_step(amr, k, t, BOXES_2D[k], NAMES_2D, 2, origin, h0, [2])
     # back to an earlier step: nothing of the later steps leaks into it
     _check_step(_read_step(r, 1), 1, TIMES_2D[1], BOXES_2D[1], NAMES_2D, 2, origin, h0, [2])
+    assert vtk_messages.GetOutput() == ""
+
+
+# 2D, three levels with ratio 4 (IBAMR's eel2d hierarchy has four): the finer levels are
+# two z layers thick in the file whatever their ratio
+BOXES_2D_DEEP = [
+    [[((0, 0), (15, 7))], [((8, 8), (31, 23))], [((40, 40), (79, 71))]],
+    [[((0, 0), (15, 7))], [((4, 4), (27, 19)), ((36, 0), (47, 11))], [((24, 24), (63, 55))]],
+]
+
+
+def test_2d_three_level_ratio_4_series_reads_back_every_step(tmp_path, vtk_messages):
+    path = tmp_path / "amr2d_deep.vtkhdf"
+    origin, h0, ratios = (0.0, 0.0), 0.5, [4, 4]
+    _write(path, BOXES_2D_DEEP, TIMES_2D[:2], NAMES_2D, 2, origin, h0, ratios)
+    r = _reader(path)
+    for k in (1, 0):
+        _check_step(_read_step(r, k), k, TIMES_2D[k], BOXES_2D_DEEP[k], NAMES_2D, 2, origin, h0,
+                    ratios)
+    with h5py.File(path) as f:   # 2 layers on level 2, not 16
+        assert f["VTKHDF/Level2/CellData/pressure"].shape == ((40 * 32 + 40 * 32) * 2,)
     assert vtk_messages.GetOutput() == ""
 
 

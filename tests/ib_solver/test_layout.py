@@ -1,5 +1,5 @@
 """The package's architecture, checked from its sources: folders are layers, no import
-loops, one module opens files."""
+loops, two I/O modules open files."""
 
 import ast
 from pathlib import Path
@@ -61,9 +61,9 @@ def test_no_import_loops():
     assert not loops, loops
 
 
-def test_only_the_io_module_opens_files():
+def test_only_the_io_modules_open_files():
     for f in ROOT.rglob("*.py"):
-        if f.relative_to(ROOT).as_posix() == "run/io.py":
+        if f.relative_to(ROOT).as_posix() in ("run/io.py", "run/vtkhdf.py"):
             continue
         text = f.read_text()
         for call in ("open(", "h5py", ".write_text(", ".read_text(", "np.save", "np.load"):
