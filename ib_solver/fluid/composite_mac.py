@@ -1,0 +1,141 @@
+"""The MAC projection on a composite (multi-level) grid.
+
+Face-centred velocity lives on every level's patches (:class:`~ib_solver.fields.data.FaceField`
+per level).  On the composite grid
+
+* a coarse face that a finer level covers -- inside the fine region or on the coarse–fine
+  interface -- carries the mean of the ``r^(dim-1)`` fine faces on it (*synchronisation*,
+  :func:`synchronise`: the conservative restriction of face data, IBAMR's coarsening of
+  face data after each step);
+* the composite divergence ``D^c u`` of a valid cell is the level's MAC divergence of the
+  synchronised faces, so the flux out of the fine region is the flux into the coarse one;
+* the composite gradient ``G^c phi`` is each level's MAC gradient of ``phi`` with its
+  coarse–fine ghosts (:class:`~ib_solver.fields.coarse_fine.CellCoarseFine`), synchronised.
+
+``D^c G^c`` is then exactly the composite operator of :mod:`ib_solver.fluid.composite`
+(its refluxing is this synchronisation), so :meth:`CompositeProjection.project` --
+``L^c phi = D^c u``, ``u <- u - G^c phi`` -- leaves ``D^c u`` zero to the solver's tolerance,
+and a second projection changes nothing to that tolerance.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+from ib_solver.fields import CellField
+from ib_solver.fields.coarse_fine import refinement_ratio
+from ib_solver.fields.ghosts import data_box
+from ib_solver.fluid.composite import CompositeSolver
+from ib_solver.fluid.operators import as3d, divergence_kernel, ghost_offsets, gradient_kernel
+
+
+def synchronise(fine, coarse) -> None:
+    """Set every coarse face covered by the fine level (FaceFields of two consecutive
+    levels) to the mean of the fine faces on it; then refill the coarse ghosts."""
+    lf, lc = fine.level, coarse.level
+    r = refinement_ratio(lf, lc)
+    dim = lf.dim
+    for d in range(dim):
+        fcomp, ccomp = fine[d], coarse[d]
+        for k, p in enumerate(lf.patches):
+            fb = data_box(p, d)                        # fine faces lo..hi+1 along d
+            arr = fcomp.arrays[k][fb.slices(fcomp.origins[k])]
+            # the fine faces on coarse faces: every r-th along d, blocks of r across
+            take = [slice(None)] * dim
+            take[d] = slice(0, None, r)
+            on = arr[tuple(take)]
+            shape = []
+            for a in range(dim):
+                shape += [on.shape[a], 1] if a == d else [on.shape[a] // r, r]
+            mean = on.reshape(shape).mean(axis=tuple(2 * a + 1 for a in range(dim)))
+            cb = p.box.coarsen(r).faces(d)             # coarse faces covered, both ends
+            _write(lc, ccomp, cb, mean)
+        ccomp.fill_ghosts()
+
+
+def _write(level, comp, box, values) -> None:
+    """Write ``values`` (over ``box``, global face indices of ``level``, possibly beyond the
+    domain along periodic axes) into every patch array entry of ``comp`` at those faces."""
+    per = [(-m, 0, m) if m else (0,) for m in level.period]
+    for s in itertools.product(*per):
+        img = box.shift(s)
+        for k, p in enumerate(level.patches):
+            inter = data_box(p, comp.d).intersection(img)
+            if inter.empty:
+                continue
+            comp.arrays[k][inter.slices(comp.origins[k])] = values[
+                inter.shift(tuple(-v for v in s)).slices(box.lo)]
+
+
+class CompositeProjection:
+    """``u <- u - G^c phi`` with ``L^c phi = D^c u`` on the composite grid of a hierarchy.
+
+    Parameters
+    ----------
+    hierarchy : Hierarchy
+    bc_lo, bc_hi : per axis ``"neumann"`` (walls, inflow) or ``"dirichlet"`` (outflow) for
+        ``phi``; ignored on periodic axes.
+    tol : float
+        Relative residual of the composite solve.
+    """
+
+    def __init__(self, hierarchy, bc_lo=None, bc_hi=None, tol: float = 1e-12):
+        self.hierarchy = hierarchy
+        self.solver = CompositeSolver(hierarchy, bc_lo, bc_hi, alpha=0.0, beta=1.0, tol=tol)
+        self.dim = hierarchy.domain.dim
+
+    def synchronise(self, u) -> None:
+        """Synchronise the per-level FaceFields ``u`` from the finest level down."""
+        for l in range(len(u) - 1, 0, -1):
+            synchronise(u[l], u[l - 1])
+
+    def divergence(self, u) -> list[CellField]:
+        """``D^c u`` per level (valid cells meaningful); ``u`` is synchronised first."""
+        self.synchronise(u)
+        out = []
+        for lev, f in zip(self.hierarchy.levels, u, strict=True):
+            c = CellField(lev, 1)
+            g0, g = ghost_offsets(self.dim, f.ghosts)
+            for k, p in enumerate(lev.patches):
+                v = [as3d(a) for a in f.patch(k)]
+                if self.dim == 2:
+                    v.insert(0, v[0])
+                o = c.arrays[k][p.box.slices(c.origins[k])]
+                divergence_kernel(v[0], v[1], v[2], as3d(o), lev.dx, g0, g, self.dim == 3)
+            out.append(c)
+        return out
+
+    def max_divergence(self, u) -> float:
+        """``max |D^c u|`` over the valid cells."""
+        div = self.divergence(u)
+        return float(np.abs(self.solver.to_vector(div)).max())
+
+    def gradient(self, phi, u) -> None:
+        """Subtract ``G^c phi`` (``phi`` per-level CellFields, ghost-filled by the composite
+        solver) from the per-level FaceFields ``u`` on every face of their patches."""
+        for lev, q, f in zip(self.hierarchy.levels, phi, u, strict=True):
+            g0q, gq = ghost_offsets(self.dim, q.ghosts)
+            for d in range(self.dim):
+                comp = f[d]
+                for k, p in enumerate(lev.patches):
+                    fb = data_box(p, d)
+                    grad = np.empty(fb.shape)
+                    gradient_kernel(as3d(q.arrays[k]), d + 3 - self.dim, as3d(grad), lev.dx,
+                                    g0q, gq)
+                    comp.arrays[k][fb.slices(comp.origins[k])] -= grad
+        for f in u:
+            f.fill_ghosts()
+
+    def project(self, u):
+        """Project the per-level FaceFields ``u`` in place; returns ``phi`` (per level) and
+        the solver's ``{"iterations", "rel_residual"}``."""
+        div = self.divergence(u)
+        for c in div:           # (0 - 1 L^c) phi = -D^c u
+            for a in c.arrays:
+                a *= -1.0
+        phi, info = self.solver.solve(div)
+        self.gradient(phi, u)
+        self.synchronise(u)
+        return phi, info
