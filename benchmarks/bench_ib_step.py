@@ -147,10 +147,13 @@ def bench(dim, n, repeats, workers, base_pkg=None, patches=None):
     # The step with the indexed, branching advection kernels (bench_advection_kernel.py)
     # is the baseline of the row-wise ones.
     tp, ts, tf, te, ta, tc, tu, td, tn, t1, tb = [], [], [], [], [], [], [], [], [], [], []
-    a, b = sim.field_diagnostics(), field_diagnostics_numpy(sim)
-    for k in a:  # the kernels sum in another order: equal to round-off
-        if not np.isclose(a[k], b[k], rtol=1e-12, atol=0.0):
-            raise AssertionError(f"field diagnostics differ from the NumPy baseline: {k} {a[k]} {b[k]}")
+    one_patch = len(sim.grid.patches) == 1   # the NumPy baseline reads one patch
+    if one_patch:
+        a, b = sim.field_diagnostics(), field_diagnostics_numpy(sim)
+        for k in a:  # the kernels sum in another order: equal to round-off
+            if not np.isclose(a[k], b[k], rtol=1e-12, atol=0.0):
+                raise AssertionError(f"field diagnostics differ from the NumPy baseline: {k} "
+                                     f"{a[k]} {b[k]}")
     def eager():
         ib.lazy_pressure = False
         ib.step(dt)
@@ -190,11 +193,14 @@ def bench(dim, n, repeats, workers, base_pkg=None, patches=None):
         tc.append(_time(sim.choose_dt))
         ib._speeds = None
         tu.append(_time(sim.choose_dt))
-        diag = [(td, sim.field_diagnostics), (tn, lambda: field_diagnostics_numpy(sim))]
+        diag = [(td, sim.field_diagnostics)]
+        if one_patch:
+            diag.append((tn, lambda: field_diagnostics_numpy(sim)))
         for store, fn in (diag if k % 2 else diag[::-1]):
             store.append(_time(fn))
     t_poisson, t_step, t_fluid, t_eager, t_indexed, t_dt, t_dt_unc, t_diag, t_diag_np, t_one = (
-        float(np.median(x)) for x in (tp, ts, tf, te, ta, tc, tu, td, tn, t1))
+        float(np.median(x)) if x else float("nan") for x in (tp, ts, tf, te, ta, tc, tu, td, tn,
+                                                              t1))
     t_base = float(np.median(tb)) if tb else None
     every = int(sim.cfg["output"]["field_diag_every"])
     t_run = t_step + t_dt + t_diag / every
