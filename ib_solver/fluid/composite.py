@@ -37,7 +37,7 @@ import scipy.sparse.linalg as spla
 from ib_solver.fields import CellField, ScalarBC
 from ib_solver.fields.coarse_fine import CellCoarseFine, gather_box
 from ib_solver.fluid.multigrid import Multigrid
-from ib_solver.fluid.operators import as3d, ghost_offsets
+from ib_solver.fluid.operators import as3d, ghost_offsets, laplacian_sum
 from ib_solver.fluid.poisson_fft import FFTPoisson
 from ib_solver.mesh import Box
 from kinematics.validation import require_nonnegative, require_positive
@@ -55,11 +55,7 @@ def flux_divergence_kernel(q, out, alpha, beta, h, g0, g):
             J = j + g
             for k in range(n2):
                 K = k + g
-                c = q[I, J, K]
-                s = q[I, J + 1, K] + q[I, J - 1, K] + q[I, J, K + 1] + q[I, J, K - 1] - 4.0 * c
-                if g0 > 0:
-                    s += q[I + 1, J, K] + q[I - 1, J, K] - 2.0 * c
-                out[i, j, k] = alpha * c - inv * s
+                out[i, j, k] = alpha * q[I, J, K] - inv * laplacian_sum(q, I, J, K, g0)
 
 
 @numba.njit(cache=True)

@@ -91,7 +91,7 @@ def gradient_kernel(p, d, out, h, g0, g):
 
 
 @numba.njit(cache=True, inline="always")
-def _laplacian_sum(q, I, J, K, g0):
+def laplacian_sum(q, I, J, K, g0):
     """Unscaled five/seven-point Laplacian of ``q`` at padded index (I, J, K); axis 0 only if g0 > 0."""
     c = q[I, J, K]
     s = q[I, J + 1, K] + q[I, J - 1, K] + q[I, J, K + 1] + q[I, J, K - 1] - 4.0 * c
@@ -115,7 +115,7 @@ def laplacian_kernel(q, out, h, g0, g):
             J = j + g
             for k in range(n2):
                 K = k + g
-                out[i, j, k] = _laplacian_sum(q, I, J, K, g0) * inv
+                out[i, j, k] = laplacian_sum(q, I, J, K, g0) * inv
 
 
 @numba.njit(cache=True)
@@ -136,7 +136,7 @@ def momentum_rhs_kernel(q, out, h, g0, g, c_u, c_l, n_now, c_now, n_old, c_old,
             for k in range(n2):
                 K = k + g
                 c = q[I, J, K]
-                s = _laplacian_sum(q, I, J, K, g0)
+                s = laplacian_sum(q, I, J, K, g0)
                 r = c_u * c + c_l * s * inv + c_now * n_now[i, j, k]
                 if c_old != 0.0:
                     r += c_old * n_old[i, j, k]
