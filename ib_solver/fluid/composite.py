@@ -141,6 +141,8 @@ class CompositeSolver:
         self._q = [CellField(lev, 1, self.bc) for lev in self.levels]
         self._r = [CellField(lev, 1) for lev in self.levels]
         self._e = [CellField(lev, 1, self.bc) for lev in self.levels]
+        self._rr = [CellField(lev, 1) for lev in self.levels]       # V-cycle scratch
+        self._ax = [[np.empty(p.box.shape) for p in lev.patches] for lev in self.levels]
         lev0 = self.levels[0]
         if dom.all_periodic:
             self._bottom = FFTPoisson(lev0, workers=1)
@@ -284,39 +286,28 @@ class CompositeSolver:
     def precondition(self, rvec) -> np.ndarray:
         """One FAC V-cycle for the residual vector ``rvec``; returns the correction."""
         L = len(self.levels)
-        # residual per level and patch on every cell (covered cells: from the finer level)
+        # the residual per level on every cell (covered cells: from the finer level, below)
         self.from_vector(rvec, self._r)
-        res = [[self._r[l].arrays[k][p.box.slices(self._r[l].origins[k])].copy()
-                for k, p in enumerate(self.levels[l].patches)] for l in range(L)]
+        res = [[r.arrays[k][p.box.slices(r.origins[k])] for k, p in enumerate(lev.patches)]
+               for lev, r in zip(self.levels, self._r, strict=True)]
         for e in self._e:
             for a in e.arrays:
                 a[...] = 0.0
         for l in range(L - 1, 0, -1):
             self._smooth_level(l, self._e[l], res[l], self.smooth)
-            # level residual, averaged onto the coarse cells this level covers
-            ax = [np.empty(p.box.shape) for p in self.levels[l].patches]
-            self.level_apply(l, self._e[l], ax)
-            rr = CellField(self.levels[l], 1)
+            # the level's residual, averaged onto the coarse cells it covers
+            rr = self._rr[l]
+            self.level_apply(l, self._e[l], self._ax[l])
             for k, p in enumerate(self.levels[l].patches):
-                rr.arrays[k][p.box.slices(rr.origins[k])] = res[l][k] - ax[k]
-            tmp = CellField(self.levels[l - 1], 1)
-            for k, p in enumerate(self.levels[l - 1].patches):
-                tmp.arrays[k][p.box.slices(tmp.origins[k])] = res[l - 1][k]
-            self.cf[l].average_down(rr, tmp)
-            for k, p in enumerate(self.levels[l - 1].patches):
-                res[l - 1][k] = tmp.arrays[k][p.box.slices(tmp.origins[k])].copy()
+                rr.arrays[k][p.box.slices(rr.origins[k])] = res[l][k] - self._ax[l][k]
+            self.cf[l].average_down(rr, self._r[l - 1])
         # exact solve on level 0 (it covers the domain: one patch array in the owned layout)
-        lev0 = self.levels[0]
-        f0 = np.empty(lev0.cell_shape())
-        for k, p in enumerate(lev0.patches):
-            f0[p.box.slices((0,) * self.dim)] = res[0][k]
+        f0 = self._r[0].gather()
+        if self.singular:
+            f0 -= f0.mean()
         if isinstance(self._bottom, FFTPoisson):
-            if self.singular:
-                f0 -= f0.mean()
             e0 = self._bottom.solve(f0, self.alpha, self.beta)
         else:
-            if self.singular:
-                f0 -= f0.mean()
             e0 = self._bottom.solve(f0)[0]
         self._e[0].scatter(e0)
         for l in range(1, L):
