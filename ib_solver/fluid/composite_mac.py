@@ -28,7 +28,8 @@ from ib_solver.fields import CellField
 from ib_solver.fields.coarse_fine import refinement_ratio
 from ib_solver.fields.ghosts import data_box
 from ib_solver.fluid.composite import CompositeSolver
-from ib_solver.fluid.operators import as3d, divergence_kernel, ghost_offsets, gradient_kernel
+from ib_solver.fluid.measures import patch_divergence
+from ib_solver.fluid.operators import as3d, ghost_offsets, gradient_kernel
 
 
 def synchronise(fine, coarse) -> None:
@@ -97,13 +98,8 @@ class CompositeProjection:
         out = []
         for lev, f in zip(self.hierarchy.levels, u, strict=True):
             c = CellField(lev, 1)
-            g0, g = ghost_offsets(self.dim, f.ghosts)
             for k, p in enumerate(lev.patches):
-                v = [as3d(a) for a in f.patch(k)]
-                if self.dim == 2:
-                    v.insert(0, v[0])
-                o = c.arrays[k][p.box.slices(c.origins[k])]
-                divergence_kernel(v[0], v[1], v[2], as3d(o), lev.dx, g0, g, self.dim == 3)
+                patch_divergence(f, k, c.arrays[k][p.box.slices(c.origins[k])])
             out.append(c)
         return out
 

@@ -28,19 +28,24 @@ from ib_solver.fluid.operators import (
 )
 
 
+def patch_divergence(u, k: int, out: np.ndarray) -> None:
+    """MAC divergence [1/s] of patch ``k`` of the face field ``u`` into ``out`` (the patch's
+    cells; a view is fine).  Reads the faces of the patch's data box only."""
+    lev = u.level
+    g0, g = ghost_offsets(lev.dim, u.ghosts)
+    v = [as3d(a) for a in u.patch(k)]
+    if lev.dim == 2:
+        v.insert(0, v[0])
+    divergence_kernel(v[0], v[1], v[2], as3d(out), lev.dx, g0, g, lev.dim == 3)
+
+
 def divergence(u, out=None) -> np.ndarray:
     """MAC divergence [1/s] of the ghost-filled face field ``u``, owned cell layout."""
     lev = u.level
-    dim = lev.dim
     if out is None:
         out = np.empty(lev.cell_shape())
-    g0, g = ghost_offsets(dim, u.ghosts)
     for k, p in enumerate(lev.patches):
-        v = [as3d(a) for a in u.patch(k)]
-        if dim == 2:
-            v.insert(0, v[0])
-        o = out[p.box.slices((0,) * dim)]
-        divergence_kernel(v[0], v[1], v[2], as3d(o), lev.dx, g0, g, dim == 3)
+        patch_divergence(u, k, out[p.box.slices((0,) * lev.dim)])
     return out
 
 
