@@ -98,6 +98,8 @@ class BoundedStokes:
     #: the step's result is checked for NaN by the caller (no spectral shortcut)
     checks_finite = False
     finite = False
+    #: the increment scheme needs ``u^n`` (boundary values, guess) and ``p^{n-1/2}``
+    needs_previous_state = True
 
     def __init__(self, level: Level, tol: float = 1e-10):
         dom = level.domain

@@ -341,8 +341,9 @@ class INSSolver:
                 momentum_rhs_kernel(as3d(up[d]), as3d(rhs[d][sl[d]]), h, g0, g, rho / dt,
                                     0.5 * mu, as3d(n_now[d]), c_now, nold, c_old, fd,
                                     force is not None)
-        u_old = None if self.stokes.checks_finite else self.velocity.gather()
-        p_old = None if self.stokes.checks_finite else self.pressure
+        needs = self.stokes.needs_previous_state
+        u_old = self.velocity.gather() if needs else None
+        p_old = self.pressure if needs else None
         u_new, p_new = self.stokes.solve_step(rhs, p_old, u_old, dt, rho, mu, pressure)
         if not (self.stokes.checks_finite and self.stokes.finite):
             self._check_finite(u_new, p_new, dt)

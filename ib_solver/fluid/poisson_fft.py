@@ -192,6 +192,8 @@ class PeriodicStokes:
     #: whether :meth:`solve_step` knows the result is finite (the spectral zero modes are
     #: sums over all points, finite iff every value is)
     checks_finite = True
+    #: the coupled solve needs neither ``u^n`` nor ``p^{n-1/2}`` (only the right-hand side)
+    needs_previous_state = False
 
     def __init__(self, level: Level, workers: int = 2):
         self.sym = FourierSymbols(level)
