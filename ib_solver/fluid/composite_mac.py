@@ -35,25 +35,30 @@ from ib_solver.fluid.operators import as3d, ghost_offsets, gradient_kernel
 def synchronise(fine, coarse) -> None:
     """Set every coarse face covered by the fine level (FaceFields of two consecutive
     levels) to the mean of the fine faces on it; then refill the coarse ghosts."""
-    lf, lc = fine.level, coarse.level
+    for d in range(fine.level.dim):
+        synchronise_component(fine[d], coarse[d])
+        coarse[d].fill_ghosts()
+
+
+def synchronise_component(fcomp, ccomp) -> None:
+    """:func:`synchronise` for one face component (``PatchArrays`` of the same component on
+    two consecutive levels), without the ghost fill."""
+    lf, lc, d = fcomp.level, ccomp.level, fcomp.d
     r = refinement_ratio(lf, lc)
     dim = lf.dim
-    for d in range(dim):
-        fcomp, ccomp = fine[d], coarse[d]
-        for k, p in enumerate(lf.patches):
-            fb = data_box(p, d)                        # fine faces lo..hi+1 along d
-            arr = fcomp.arrays[k][fb.slices(fcomp.origins[k])]
-            # the fine faces on coarse faces: every r-th along d, blocks of r across
-            take = [slice(None)] * dim
-            take[d] = slice(0, None, r)
-            on = arr[tuple(take)]
-            shape = []
-            for a in range(dim):
-                shape += [on.shape[a], 1] if a == d else [on.shape[a] // r, r]
-            mean = on.reshape(shape).mean(axis=tuple(2 * a + 1 for a in range(dim)))
-            cb = p.box.coarsen(r).faces(d)             # coarse faces covered, both ends
-            _write(lc, ccomp, cb, mean)
-        ccomp.fill_ghosts()
+    for k, p in enumerate(lf.patches):
+        fb = data_box(p, d)                        # fine faces lo..hi+1 along d
+        arr = fcomp.arrays[k][fb.slices(fcomp.origins[k])]
+        # the fine faces on coarse faces: every r-th along d, blocks of r across
+        take = [slice(None)] * dim
+        take[d] = slice(0, None, r)
+        on = arr[tuple(take)]
+        shape = []
+        for a in range(dim):
+            shape += [on.shape[a], 1] if a == d else [on.shape[a] // r, r]
+        mean = on.reshape(shape).mean(axis=tuple(2 * a + 1 for a in range(dim)))
+        cb = p.box.coarsen(r).faces(d)             # coarse faces covered, both ends
+        _write(lc, ccomp, cb, mean)
 
 
 def _write(level, comp, box, values) -> None:

@@ -1,0 +1,218 @@
+"""Helmholtz solves for face-centred (MAC) data on a composite grid: the viscous solves.
+
+For one velocity component ``d``, ``(alpha - beta L^c) u = f`` on the *valid faces* of the
+hierarchy:
+
+* on a fine level, every face a patch holds (``lo..hi+1`` along ``d``, its end faces on the
+  coarse–fine interface included) except those that are copies of another patch's owned
+  faces (:mod:`ib_solver.fields.ghosts`);
+* on a coarser level, the same, minus every face the next finer level covers (inside it or
+  on its boundary): those carry the mean of the fine faces on them (synchronisation,
+  :func:`~ib_solver.fluid.composite_mac.synchronise_component`).
+
+``L^c`` is each level's five/seven-point Laplacian on its padded patch arrays, the ghosts
+filled by, in order: synchronisation (finest level down), then for each level (coarsest
+first) the coarse–fine interpolation of :class:`~ib_solver.fields.face_coarse_fine.FaceCoarseFine`
+and the same-level copies.  A coarse valid face next to the fine region thus sees the
+synchronised faces, a fine face at the interface the interpolated ghosts.  The operator is not
+conservative across the interface (there is no flux to reflux for a face unknown) and is
+second order: the ghosts are third-order accurate.
+
+Solver: restarted GMRES (``scipy.sparse.linalg.gmres``; the operator is not symmetric at the
+interfaces) with a point-Jacobi preconditioner.  For the Crank–Nicolson viscous step
+``alpha = rho/dt``, ``beta = mu/2``, the operator is ``alpha (I - (beta/alpha) L)``, whose
+spectrum on the finest level lies in ``[1, 1 + 2 dim * mu dt / (rho h^2)]``: with the viscous
+limit of :meth:`ib_solver.fluid.navier_stokes.INSSolver.stable_dt` (``mu dt/(rho h^2) <=
+1/(2 dim)``) its condition number is at most 2, and Jacobi-GMRES converges in a few
+iterations, which a multigrid V-cycle would not improve; without that limit the iterations
+grow with ``mu dt / (rho h^2)`` (reported in ``last_info``).
+
+Periodic domains only, for now: a bounded domain raises :class:`ParameterError`.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import scipy.sparse.linalg as spla
+
+from ib_solver.fields.coarse_fine import refinement_ratio
+from ib_solver.fields.data import PatchArrays
+from ib_solver.fields.face_coarse_fine import FaceCoarseFine
+from ib_solver.fields.ghosts import data_box
+from ib_solver.fluid.composite import flux_divergence_kernel
+from ib_solver.fluid.composite_mac import synchronise_component
+from ib_solver.fluid.operators import as3d, ghost_offsets
+from kinematics.validation import ParameterError, require_nonnegative, require_positive
+
+
+def valid_face_masks(hierarchy, d: int) -> list[list[np.ndarray]]:
+    """Per level and patch, a boolean array over the patch's faces of component ``d`` (its
+    data box): True on the faces that are unknowns of the composite grid (module doc)."""
+    levels = hierarchy.levels
+    out = []
+    for l, lev in enumerate(levels):
+        probe = PatchArrays(lev, d, 0)
+        ms = []
+        for p in lev.patches:
+            ms.append(np.ones(data_box(p, d).shape, dtype=bool))
+        for (dp, _dst, _sp, _src), (dbox, _) in zip(probe.schedule.ops, probe.schedule.boxes,
+                                                     strict=True):
+            fb = data_box(lev.patches[dp], d)
+            inter = fb.intersection(dbox)
+            if not inter.empty:
+                ms[dp][inter.slices(fb.lo)] = False
+        if l + 1 < len(levels):
+            fine = levels[l + 1]
+            r = refinement_ratio(fine, lev)
+            per = [(-m, 0, m) if m else (0,) for m in lev.period]
+            for fp in fine.patches:
+                cov = fp.box.coarsen(r).faces(d)
+                for s in itertools.product(*per):
+                    img = cov.shift(s)
+                    for k, p in enumerate(lev.patches):
+                        fb = data_box(p, d)
+                        inter = fb.intersection(img)
+                        if not inter.empty:
+                            ms[k][inter.slices(fb.lo)] = False
+        out.append(ms)
+    return out
+
+
+def fill_composite_face(fields, cf) -> None:
+    """Fill one face component on every level of a hierarchy (per-level PatchArrays,
+    coarsest first; ``cf[l]`` the :class:`FaceCoarseFine` of level ``l``, ``cf[0]`` unused):
+    synchronise (finest level down), then per level, coarsest first, the same-level copies,
+    the coarse–fine interpolation (it reads the fine faces next to each side) and the copies
+    again (fine ghosts another patch owns)."""
+    for l in range(len(fields) - 1, 0, -1):
+        synchronise_component(fields[l], fields[l - 1])
+    for l, f in enumerate(fields):
+        if l > 0:
+            f.fill_ghosts()
+            cf[l].interpolate(f, fields[l - 1])
+        f.fill_ghosts()
+
+
+class CompositeFaceHelmholtz:
+    """``(alpha - beta L^c) u_d = f`` on the valid faces of component ``d`` (module doc).
+
+    Parameters
+    ----------
+    hierarchy : Hierarchy
+        Level 0 covers the domain; finer levels properly nested and aligned.
+    alpha, beta : float
+        ``alpha > 0``, ``beta >= 0``.
+    tol : float
+        Relative residual (2-norm over the valid faces) at which :meth:`solve` stops.
+    """
+
+    def __init__(self, hierarchy, alpha: float, beta: float, tol: float = 1e-12):
+        dom = hierarchy.domain
+        if not dom.all_periodic:
+            raise ParameterError("the composite viscous solve supports periodic domains only "
+                                 f"(domain bc: {dom.bc})")
+        self.hierarchy = hierarchy
+        self.levels = hierarchy.levels
+        self.dim = dom.dim
+        self.tol = tol
+        self.cf = [None] + [FaceCoarseFine(self.levels[l], self.levels[l - 1])
+                            for l in range(1, len(self.levels))]
+        self.masks = [valid_face_masks(hierarchy, d) for d in range(self.dim)]
+        self.sizes = [sum(int(m.sum()) for ms in self.masks[d] for m in ms)
+                      for d in range(self.dim)]
+        self._q = [[PatchArrays(lev, d, 1) for lev in self.levels] for d in range(self.dim)]
+        self._out = [[[np.empty(data_box(p, d).shape) for p in lev.patches]
+                      for lev in self.levels] for d in range(self.dim)]
+        self.set_coefficients(alpha, beta)
+        self.last_info = {}
+
+    def set_coefficients(self, alpha: float, beta: float) -> None:
+        """Change ``alpha`` (> 0) and ``beta`` (>= 0), e.g. for a new time step."""
+        self.alpha = require_positive("alpha", alpha)
+        self.beta = require_nonnegative("beta", beta)
+        self._diag = []
+        for d in range(self.dim):
+            parts = [np.full(int(m.sum()), self.alpha + 2 * self.dim * self.beta / lev.dx**2)
+                     for lev, ms in zip(self.levels, self.masks[d], strict=True) for m in ms]
+            self._diag.append(np.concatenate(parts))
+
+    # ------------------------------------------------------------------ vectors
+    def to_vector(self, d: int, values) -> np.ndarray:
+        """The valid-face entries of ``values`` (per level and patch, arrays over the data
+        boxes of component ``d``), concatenated."""
+        return np.concatenate([values[l][k][self.masks[d][l][k]]
+                               for l in range(len(self.levels))
+                               for k in range(len(self.levels[l].patches))])
+
+    def from_vector(self, d: int, x, values) -> None:
+        """Set the valid-face entries of ``values`` (as :meth:`to_vector`) from ``x``."""
+        i = 0
+        for l in range(len(self.levels)):
+            for k in range(len(self.levels[l].patches)):
+                m = self.masks[d][l][k]
+                n = int(m.sum())
+                values[l][k][m] = x[i:i + n]
+                i += n
+
+    @staticmethod
+    def interiors(fields) -> list[list[np.ndarray]]:
+        """Views of the data boxes of per-level PatchArrays of one component."""
+        return [[f.interior(k) for k in range(len(f.arrays))] for f in fields]
+
+    # ------------------------------------------------------------------ operator
+    def fill(self, fields) -> None:
+        """:func:`fill_composite_face` with this solver's coarse–fine interpolators."""
+        fill_composite_face(fields, self.cf)
+
+    def apply(self, d: int, fields, out) -> None:
+        """``(alpha - beta L) u`` on every face of every patch (ghosts filled)."""
+        for l, (lev, f) in enumerate(zip(self.levels, fields, strict=True)):
+            g0, g = ghost_offsets(self.dim, f.ghosts)
+            for k in range(len(lev.patches)):
+                flux_divergence_kernel(as3d(f.arrays[k]), as3d(out[l][k]), self.alpha,
+                                       self.beta, lev.dx, g0, g)
+
+    def matvec(self, d: int, x) -> np.ndarray:
+        q = self._q[d]
+        self.from_vector(d, x, self.interiors(q))
+        self.fill(q)
+        self.apply(d, q, self._out[d])
+        return self.to_vector(d, self._out[d])
+
+    # ------------------------------------------------------------------ solve
+    def solve(self, d: int, rhs, x0=None, tol=None, maxiter: int = 200) -> np.ndarray:
+        """Solve for component ``d``; ``rhs`` (and ``x0``, the initial guess) per level and
+        patch over the data boxes (valid faces read).  Returns the valid-face vector of the
+        solution (write it back with :meth:`from_vector`).  Raises ``RuntimeError`` if the
+        relative residual does not reach ``tol``."""
+        tol = self.tol if tol is None else tol
+        b = self.to_vector(d, rhs)
+        bn = float(np.linalg.norm(b))
+        if bn == 0.0:
+            self.last_info = {"iterations": 0, "rel_residual": 0.0}
+            return np.zeros_like(b)
+        n = self.sizes[d]
+        A = spla.LinearOperator((n, n), matvec=lambda v: self.matvec(d, v))
+        diag = self._diag[d]
+        M = spla.LinearOperator((n, n), matvec=lambda v: v / diag)
+        count = [0]
+
+        def cb(_):
+            count[0] += 1
+
+        x = np.zeros(n) if x0 is None else self.to_vector(d, x0)
+        rel = np.inf
+        for _ in range(4):   # GMRES stops on its own residual estimate: check the true one
+            x, _info = spla.gmres(A, b, x0=x, M=M, rtol=tol, atol=0.0, restart=40,
+                                  maxiter=maxiter, callback=cb, callback_type="pr_norm")
+            rel = float(np.linalg.norm(b - A.matvec(x))) / bn
+            if rel <= tol:
+                break
+        self.last_info = {"iterations": count[0], "rel_residual": rel}
+        if rel > tol:
+            raise RuntimeError(f"composite viscous solve (u[{d}]) did not converge: relative "
+                               f"residual {rel:.2e} > {tol:.1e} after {count[0]} GMRES "
+                               "iterations")
+        return x

@@ -1,0 +1,267 @@
+"""Incompressible Navier–Stokes on a composite (multi-level) grid: one time step for all levels.
+
+The equations and the time discretisation are those of
+:mod:`ib_solver.fluid.navier_stokes` (AB2 advection, Crank–Nicolson viscosity, pressure at
+the half step), solved on the valid faces and cells of a fixed hierarchy with the
+pressure-increment projection of Brown, Cortez & Minion (2001):
+
+1. the explicit right-hand side ``r = rho u^n/dt + (mu/2) L u^n - rho N^{n+1/2} + f
+   - G p^{n-1/2}`` on every face of every level's patches, from the velocity with its
+   coarse–fine ghosts (:mod:`ib_solver.fields.face_coarse_fine`) and the pressure with its
+   own (:class:`~ib_solver.fields.coarse_fine.CellCoarseFine`);
+2. per component the composite Helmholtz solve ``(rho/dt - (mu/2) L^c) u* = r``
+   (:class:`~ib_solver.fluid.composite_face.CompositeFaceHelmholtz`);
+3. the composite MAC projection (:class:`~ib_solver.fluid.composite_mac.CompositeProjection`):
+   ``L^c phi' = D^c u*``, ``u^{n+1} = u* - G^c phi'``, coarse faces under finer levels
+   synchronised;
+4. ``p^{n+1/2} = p^{n-1/2} + (rho/dt) phi' - (mu/2) L^c phi'`` (zero mean over the valid
+   cells), averaged down onto covered cells.
+
+On a periodic domain this equals the exact coupled Fourier solve of the uniform solver
+(the Helmholtz operator commutes with ``D`` and ``G`` there), so a hierarchy whose finest
+level covers the domain reproduces :class:`~ib_solver.fluid.navier_stokes.INSSolver` to the
+solvers' tolerance.  The time step is one for all levels (no subcycling): the finest level's
+CFL number and viscous limit set it (:meth:`CompositeINSSolver.stable_dt`).
+
+What is not done here (yet): refluxing of the advective momentum fluxes across coarse–fine
+interfaces (the advection term is evaluated per level from the synchronised, ghost-filled
+velocity, so total momentum is conserved only to the truncation error at the interfaces),
+bounded domains, regridding.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ib_solver.fields import CellField, FaceField, G, VelocityBC
+from ib_solver.fields.face_coarse_fine import FaceCoarseFine
+from ib_solver.fields.ghosts import data_box
+from ib_solver.fluid.advection import SCHEMES, advection_term
+from ib_solver.fluid.composite_face import CompositeFaceHelmholtz, fill_composite_face
+from ib_solver.fluid.composite_mac import CompositeProjection
+from ib_solver.fluid.operators import as3d, ghost_offsets, gradient_kernel, momentum_rhs_kernel
+from ib_solver.fluid.timestep import ab2_weights, convective_dt, viscous_dt
+from ib_solver.mesh import Hierarchy
+from kinematics.validation import (
+    ParameterError,
+    require_choice,
+    require_nonnegative,
+    require_positive,
+    require_range,
+)
+
+_DUMMY = np.zeros((1, 1, 1))
+
+
+class CompositeINSSolver:
+    """Navier–Stokes on the valid cells and faces of a fixed hierarchy (module doc).
+
+    Parameters
+    ----------
+    hierarchy : Hierarchy
+        Level 0 covers the (periodic) domain; finer levels properly nested.
+    rho, mu : float
+        Density [kg/m^3] (> 0) and dynamic viscosity [Pa s] (>= 0).
+    advection, cfl, viscous_number :
+        As for :class:`~ib_solver.fluid.navier_stokes.INSSolver`.
+    tol : float
+        Relative residual of the composite solves.
+
+    Attributes
+    ----------
+    velocity : list of FaceField
+        ``u^n`` per level (coarse faces under finer levels synchronised, ghosts filled).
+    pressure : list of CellField
+        ``p^{n-1/2}`` per level [Pa] (covered cells averaged down).
+    """
+
+    def __init__(self, hierarchy, rho: float, mu: float, advection: str = "koren",
+                 cfl: float = 0.3, viscous_number: float | None = 1.0, tol: float = 1e-11):
+        if not isinstance(hierarchy, Hierarchy):
+            raise ParameterError(f"hierarchy must be an ib_solver.mesh.Hierarchy, got "
+                                 f"{type(hierarchy).__name__}")
+        dom = hierarchy.domain
+        if not dom.all_periodic:
+            raise ParameterError("the composite-grid solver supports periodic domains only "
+                                 f"(domain bc: {dom.bc})")
+        self.hierarchy = hierarchy
+        self.levels = hierarchy.levels
+        self.dim = dom.dim
+        self.rho = require_positive("rho", rho)
+        self.mu = require_nonnegative("mu", mu)
+        self.advection = require_choice("advection", advection, tuple(SCHEMES))
+        self.cfl = require_range("cfl", cfl, 0.0, 1.0, lo_open=True)
+        self.viscous_number = (None if viscous_number is None
+                               else require_positive("viscous_number", viscous_number))
+        self.tol = require_range("tol", tol, 0.0, 1.0, lo_open=True, hi_open=True)
+        self.velocity = [FaceField(lev, G, VelocityBC(dom)) for lev in self.levels]
+        self.projection = CompositeProjection(hierarchy, tol=tol)
+        self.cell_solver = self.projection.solver
+        self.pressure = [CellField(lev, 1, self.cell_solver.bc) for lev in self.levels]
+        self.cf = [None] + [FaceCoarseFine(self.levels[l], self.levels[l - 1])
+                            for l in range(1, len(self.levels))]
+        self.helmholtz = CompositeFaceHelmholtz(hierarchy, 1.0, 0.0, tol=tol)
+        self._rhs = [[[np.empty(data_box(p, d).shape) for p in lev.patches]
+                      for lev in self.levels] for d in range(self.dim)]
+        self._n_now = self._history_arrays()
+        self._n_prev = None
+        self._dt_prev = 0.0
+        self.steps = 0
+        self.last_info = {}
+
+    def _history_arrays(self):
+        return [[[np.empty(data_box(p, d).shape) for d in range(self.dim)]
+                 for p in lev.patches] for lev in self.levels]
+
+    # ------------------------------------------------------------------ state
+    def fill_velocity(self) -> None:
+        """Synchronise the velocity (finest level down) and fill every ghost, coarse–fine
+        ghosts included."""
+        for d in range(self.dim):
+            fill_composite_face([u[d] for u in self.velocity], self.cf)
+
+    def set_velocity(self, values) -> None:
+        """Set the velocity from a callable ``values(d, x)`` of the face coordinates
+        (``x`` a tuple of arrays, one per axis) or from per-level FaceFields; then fill."""
+        if callable(values):
+            for lev, u in zip(self.levels, self.velocity, strict=True):
+                for d, comp in enumerate(u):
+                    for k in range(len(lev.patches)):
+                        comp.arrays[k][...] = values(d, face_coordinates(lev, comp, k))
+        else:
+            for u, v in zip(self.velocity, values, strict=True):
+                u.assign(v)
+        self.fill_velocity()
+
+    # ------------------------------------------------------------------ time step
+    def speeds(self) -> list[float]:
+        """``max |u_d|`` over every level, per component [m/s]."""
+        return [max(u[d].max_abs() for u in self.velocity) for d in range(self.dim)]
+
+    def stable_dt(self, speeds=None) -> float:
+        """The largest step [s] the finest level's CFL number and viscous limit allow."""
+        speeds = self.speeds() if speeds is None else speeds
+        h = self.levels[-1].dx
+        dt = convective_dt(None, h, self.cfl, 0.0, speeds=speeds)
+        if self.viscous_number is not None:
+            dt = min(dt, viscous_dt(self.rho, self.mu, h, self.dim, self.viscous_number))
+        if not np.isfinite(dt):
+            raise ParameterError("stable_dt: fluid at rest with no viscous limit, no time-step "
+                                 "limit")
+        return float(dt)
+
+    def advance(self, dt: float, force=None) -> None:
+        """Advance every level by one step ``dt`` [s]; ``force`` (optional) per level a
+        FaceField of body-force density [N/m^3] or None (its patch data boxes are read)."""
+        dt = require_positive("dt", dt)
+        if force is not None and len(force) != len(self.levels):
+            raise ParameterError(f"force must hold one FaceField (or None) per level "
+                                 f"({len(self.levels)}), got {len(force)}")
+        dim, rho, mu = self.dim, self.rho, self.mu
+        w_now, w_old = ab2_weights(dt, self._dt_prev, self._n_prev is not None)
+        c_now, c_old = -rho * w_now, -rho * w_old
+        g0, g = ghost_offsets(dim, G)
+        self.cell_solver.fill(self.pressure)
+        gp0, gp = ghost_offsets(dim, 1)
+        for l, (lev, u) in enumerate(zip(self.levels, self.velocity, strict=True)):
+            f_l = None if force is None else force[l]
+            for k in range(len(lev.patches)):
+                up = u.patch(k)
+                n_now = self._n_now[l][k]
+                advection_term(up, self.advection, lev.dx, out=n_now)
+                for d in range(dim):
+                    out = self._rhs[d][l][k]
+                    nold = _DUMMY if self._n_prev is None else as3d(self._n_prev[l][k][d])
+                    fd = _DUMMY if f_l is None else as3d(f_l[d].interior(k))
+                    momentum_rhs_kernel(as3d(up[d]), as3d(out), lev.dx, g0, g, rho / dt,
+                                        0.5 * mu, as3d(n_now[d]), c_now, nold, c_old, fd,
+                                        f_l is not None)
+                    grad = np.empty(out.shape)
+                    gradient_kernel(as3d(self.pressure[l].arrays[k]), d + 3 - dim, as3d(grad),
+                                    lev.dx, gp0, gp)
+                    out -= grad
+        self.helmholtz.set_coefficients(rho / dt, 0.5 * mu)
+        info = {"helmholtz_iterations": []}
+        for d in range(dim):
+            comps = [u[d] for u in self.velocity]
+            views = self.helmholtz.interiors(comps)
+            x = self.helmholtz.solve(d, self._rhs[d], x0=views)
+            self.helmholtz.from_vector(d, x, views)
+            fill_composite_face(comps, self.cf)
+            info["helmholtz_iterations"].append(self.helmholtz.last_info["iterations"])
+        phi, pinfo = self.projection.project(self.velocity)
+        info["projection_iterations"] = pinfo["iterations"]
+        self.fill_velocity()
+        lphi = self.cell_solver.apply(phi)              # -L^c phi'
+        for l, lev in enumerate(self.levels):
+            p, q = self.pressure[l], phi[l]
+            for k, patch in enumerate(lev.patches):
+                sl = patch.box.slices(p.origins[k])
+                p.arrays[k][sl] += (rho / dt) * q.arrays[k][patch.box.slices(q.origins[k])] \
+                    + 0.5 * mu * lphi[l][k]
+        self._remove_pressure_mean()
+        self._check_finite(dt)
+        if self._n_prev is None:
+            self._n_prev = self._history_arrays()
+        self._n_prev, self._n_now = self._n_now, self._n_prev
+        self._dt_prev = dt
+        self.steps += 1
+        self.last_info = info
+
+    def _remove_pressure_mean(self) -> None:
+        s = self.cell_solver
+        v = s.to_vector(self.pressure)
+        mean = float(np.dot(v, s.volumes) / s.volumes.sum())
+        for p in self.pressure:
+            for a in p.arrays:
+                a -= mean
+        s.fill(self.pressure)
+
+    def _check_finite(self, dt) -> None:
+        for l, u in enumerate(self.velocity):
+            for d in range(self.dim):
+                if not np.isfinite(u[d].max_abs()):
+                    raise FloatingPointError(
+                        f"composite Navier–Stokes step {self.steps + 1} (dt = {dt:.3e} s) "
+                        f"produced a non-finite u[{d}] on level {l}; the run is unstable "
+                        "(check dt against stable_dt and the forcing)")
+
+    # ------------------------------------------------------------------ measures
+    def max_divergence(self) -> float:
+        """``max |D^c u|`` over the valid cells [1/s]."""
+        return self.projection.max_divergence(self.velocity)
+
+    def momentum(self) -> list[float]:
+        """``rho sum u_d dV`` over the valid faces, per component [kg m/s] (each face holds
+        the volume ``h^dim`` of its level)."""
+        out = []
+        for d in range(self.dim):
+            vals = self.helmholtz.to_vector(d, self.helmholtz.interiors(
+                [u[d] for u in self.velocity]))
+            vols = np.concatenate([np.full(int(m.sum()), lev.cell_volume) for lev, ms in
+                                   zip(self.levels, self.helmholtz.masks[d], strict=True)
+                                   for m in ms])
+            out.append(float(self.rho * np.dot(vals, vols)))
+        return out
+
+    def kinetic_energy(self) -> float:
+        """``(rho/2) sum u_d^2 dV`` over the valid faces [J]."""
+        e = 0.0
+        for d in range(self.dim):
+            vals = self.helmholtz.to_vector(d, self.helmholtz.interiors(
+                [u[d] for u in self.velocity]))
+            vols = np.concatenate([np.full(int(m.sum()), lev.cell_volume) for lev, ms in
+                                   zip(self.levels, self.helmholtz.masks[d], strict=True)
+                                   for m in ms])
+            e += float(np.dot(vals * vals, vols))
+        return 0.5 * self.rho * e
+
+
+def face_coordinates(level, comp, k) -> tuple[np.ndarray, ...]:
+    """Coordinates [m] of every entry of patch ``k``'s padded array of face component
+    ``comp`` (``indexing="ij"`` arrays)."""
+    arr, o, h = comp.arrays[k], comp.origins[k], level.dx
+    axes = [level.domain.lower[a] + (np.arange(arr.shape[a]) + o[a]
+                                     + (0.0 if a == comp.d else 0.5)) * h
+            for a in range(level.dim)]
+    return tuple(np.meshgrid(*axes, indexing="ij"))

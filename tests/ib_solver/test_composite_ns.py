@@ -1,0 +1,214 @@
+"""The composite-grid fluid: face coarse–fine ghosts, the composite viscous solve and the
+Navier–Stokes step on a fixed hierarchy (issue 25, tests 1, 3 (faces), 4 and 5)."""
+
+import numpy as np
+import pytest
+
+from ib_solver.fields import FaceField
+from ib_solver.fields.data import PatchArrays
+from ib_solver.fields.face_coarse_fine import FaceCoarseFine
+from ib_solver.fluid.composite_face import CompositeFaceHelmholtz
+from ib_solver.fluid.composite_ns import CompositeINSSolver, face_coordinates
+from ib_solver.fluid.navier_stokes import INSSolver
+from ib_solver.mesh import Box, Domain, Hierarchy, Level
+
+K = 2.0 * np.pi
+
+
+def _two_level(dim, n, r):
+    """Level 0 of ``n`` cells per axis on the unit periodic box and two touching fine
+    patches (an L-shaped fine region)."""
+    dom = Domain((n,) * dim, (0.0,) * dim, (1.0,) * dim, ("periodic",) * dim)
+    boxes = [Box((n // 4,) * dim, (n // 2 - 1,) * dim).refine(r),
+             Box((n // 2,) + (n // 4,) * (dim - 1), (3 * n // 4 - 1,) + (n // 2 - 1,) * (dim - 1))
+             .refine(r)]
+    return Hierarchy(dom, [Level(dom), Level(dom, boxes, ratio=r, number=1)])
+
+
+def _smooth(x):
+    v = np.sin(K * x[0]) * np.cos(2 * K * x[1])
+    return v * np.cos(K * x[2]) if len(x) > 2 else v
+
+
+def _lap_smooth(x):
+    return -(K**2 + (2 * K)**2 + (K**2 if len(x) > 2 else 0.0)) * _smooth(x)
+
+
+def _orders(errs):
+    errs = np.asarray(errs)
+    return np.log2(errs[:-1] / errs[1:])
+
+
+@pytest.mark.parametrize("dim, r", [(2, 2), (2, 4), (3, 2)])
+def test_face_coarse_fine_ghosts_are_third_order(dim, r):
+    errs = []
+    for n in ((8, 16, 32) if dim == 2 else (8, 16)):
+        h = _two_level(dim, n, r)
+        u = [FaceField(lev, 2) for lev in h.levels]
+        exact = []
+        for lev, f in zip(h.levels, u, strict=True):
+            for comp in f:
+                for k in range(len(comp.arrays)):
+                    comp.arrays[k][...] = _smooth(face_coordinates(lev, comp, k))
+        cf = FaceCoarseFine(h.levels[1], h.levels[0])
+        err = 0.0
+        for comp in u[1]:
+            exact = [a.copy() for a in comp.arrays]
+            for k in range(len(comp.arrays)):
+                keep = comp.interior(k).copy()
+                comp.arrays[k][...] = np.nan
+                comp.interior(k)[...] = keep
+            comp.fill_ghosts()
+            cf.interpolate(comp, u[0][comp.d])
+            comp.fill_ghosts()
+            for a, e in zip(comp.arrays, exact, strict=True):
+                filled = np.isfinite(a)
+                g = comp.ghosts
+                outside = sum(np.moveaxis(np.broadcast_to(
+                    ((np.arange(m) < g) | (np.arange(m) >= m - g)).reshape(
+                        [-1 if b == ax else 1 for b in range(dim)]), a.shape), 0, 0)
+                    for ax, m in enumerate(a.shape))
+                assert filled[outside <= 1].all()       # only corner ghosts stay unset
+                err = max(err, float(np.abs(a[filled] - e[filled]).max()))
+        errs.append(err)
+    assert min(_orders(errs)) >= 2.7, errs
+
+
+@pytest.mark.parametrize("dim, r", [(2, 2), (2, 4), (3, 2)])
+def test_face_helmholtz_manufactured_solution_is_second_order(dim, r):
+    alpha, beta = 1.0, 0.05
+    errs = []
+    for n in ((16, 32) if dim == 2 else (8, 16)):
+        h = _two_level(dim, n, r)
+        S = CompositeFaceHelmholtz(h, alpha, beta, tol=1e-11)
+        err = 0.0
+        for d in range(dim):
+            rhs, ex = [], []
+            for lev in h.levels:
+                comp = PatchArrays(lev, d, 0)
+                xs = [face_coordinates(lev, comp, k) for k in range(len(lev.patches))]
+                rhs.append([alpha * _smooth(x) - beta * _lap_smooth(x) for x in xs])
+                ex.append([_smooth(x) for x in xs])
+            x = S.solve(d, rhs)
+            assert S.last_info["rel_residual"] <= 1e-11
+            err = max(err, float(np.abs(x - S.to_vector(d, ex)).max()))
+        errs.append(err)
+    assert min(_orders(errs)) >= 1.8, errs
+
+
+def _swirl(d, x):
+    if d == 0:
+        return np.sin(K * x[0]) * np.cos(K * x[1]) + 0.3 * np.cos(2 * K * x[1]) + 0.5
+    if d == 1:
+        return -np.cos(K * x[0]) * np.sin(K * x[1]) + 0.2 * np.sin(2 * K * x[0])
+    return 0.1 * np.sin(K * x[0])
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_whole_domain_refinement_reproduces_the_uniform_solver(dim):
+    """Test 1: a level 1 covering the domain (four patches) under a coarse level 0 gives the
+    uniform solver's velocity and pressure to the solvers' tolerance, step after step."""
+    n = 16 if dim == 2 else 8
+    dom = Domain((n,) * dim, (0.0,) * dim, (1.0,) * dim, ("periodic",) * dim)
+    fine = Domain((2 * n,) * dim, (0.0,) * dim, (1.0,) * dim, ("periodic",) * dim)
+    full = Box((0,) * dim, (2 * n - 1,) * dim)
+    h = Hierarchy(dom, [Level(dom), Level(dom, full.split((2, 2) + (1,) * (dim - 2)),
+                                          ratio=2, number=1)])
+    C = CompositeINSSolver(h, 1.0, 0.01, tol=1e-13)
+    C.set_velocity(_swirl)
+    C.projection.project(C.velocity)
+    C.fill_velocity()
+    U = INSSolver(Level(fine), 1.0, 0.01)
+    U.set_velocity([C.velocity[1][d].gather() for d in range(dim)])
+    scale = max(C.speeds())
+    for _ in range(4):
+        C.advance(0.004)
+        U.advance(0.004)
+        du = max(float(np.abs(C.velocity[1][d].gather() - U.velocity[d].gather()).max())
+                 for d in range(dim))
+        dp = float(np.abs(C.pressure[1].gather() - U.pressure).max())
+        assert du <= 1e-10 * scale, du
+        assert dp <= 1e-9 * float(np.abs(U.pressure).max()), dp
+    assert C.max_divergence() <= 1e-10 * scale * 2 * n
+
+
+@pytest.mark.parametrize("dim, r", [(2, 2), (2, 4), (3, 2)])
+def test_free_stream_is_preserved_across_coarse_fine_interfaces(dim, r):
+    """Test 4: a uniform flow crossing the interfaces stays uniform to round-off."""
+    h = _two_level(dim, 8, r)
+    C = CompositeINSSolver(h, 1.0, 0.01)
+    U = (0.7, -0.4, 0.3)[:dim]
+    C.set_velocity(lambda d, x: np.full(x[0].shape, U[d]))
+    for _ in range(3):
+        C.advance(0.01)
+    for f in C.velocity:
+        for d, comp in enumerate(f):
+            for k in range(len(comp.arrays)):
+                assert np.abs(comp.interior(k) - U[d]).max() <= 1e-13
+    for p in C.pressure:
+        for k in range(len(p.arrays)):
+            assert np.abs(p.arrays[k][1:-1, 1:-1]).max() <= 1e-12
+
+
+def _taylor_green(nu, t, c=(1.0, 0.5)):
+    """The decaying Taylor–Green vortex carried by the uniform flow ``c``."""
+    decay = np.exp(-2 * K**2 * nu * t)
+
+    def vel(d, x):
+        X, Y = x[0] - c[0] * t, x[1] - c[1] * t
+        if d == 0:
+            return -np.cos(K * X) * np.sin(K * Y) * decay + c[0]
+        return np.sin(K * X) * np.cos(K * Y) * decay + c[1]
+
+    def pressure(x):
+        X, Y = x[0] - c[0] * t, x[1] - c[1] * t
+        return -0.25 * (np.cos(2 * K * X) + np.cos(2 * K * Y)) * decay**2
+    return vel, pressure
+
+
+def test_taylor_green_with_a_static_refined_patch_is_second_order():
+    """Test 5: velocity second order in L2 (and L-infinity), the pressure at least 1.5 in
+    L-infinity (no spike at the interface)."""
+    nu, T, r = 0.01, 0.1, 2
+    e2, einf, pinf = [], [], []
+    for n in (16, 32):
+        dom = Domain((n, n), (0.0, 0.0), (1.0, 1.0), ("periodic",) * 2)
+        box = Box((n // 4, n // 4), (n // 2 - 1, 3 * n // 4 - 1)).refine(r)
+        h = Hierarchy(dom, [Level(dom), Level(dom, [box], ratio=r, number=1)])
+        C = CompositeINSSolver(h, 1.0, nu, advection="centered")
+        C.set_velocity(_taylor_green(nu, 0.0)[0])
+        steps = int(round(T * n * r * 1.5 / 0.2))
+        dt = T / steps
+        for _ in range(steps):
+            C.advance(dt)
+        vel, _ = _taylor_green(nu, T)
+        S = C.helmholtz
+        l2, li = 0.0, 0.0
+        for d in range(2):
+            ex = [[vel(d, face_coordinates(lev, u[d], k))[u[d]._interior[k]]
+                   for k in range(len(lev.patches))] for lev, u in zip(h.levels, C.velocity,
+                                                                        strict=True)]
+            num = S.to_vector(d, S.interiors([u[d] for u in C.velocity]))
+            err = num - S.to_vector(d, ex)
+            vols = np.concatenate([np.full(int(m.sum()), lev.cell_volume)
+                                   for lev, ms in zip(h.levels, S.masks[d], strict=True)
+                                   for m in ms])
+            l2 += float(np.dot(err**2, vols))
+            li = max(li, float(np.abs(err).max()))
+        _, pres = _taylor_green(nu, T - 0.5 * dt)
+        cs = C.cell_solver
+        pe = []
+        for l, lev in enumerate(h.levels):
+            for k, patch in enumerate(lev.patches):
+                ax = [(np.arange(patch.box.lo[a], patch.box.hi[a] + 1) + 0.5) * lev.dx
+                      for a in range(2)]
+                pe.append(pres(np.meshgrid(*ax, indexing="ij"))[cs.masks[l][k]])
+        pe = np.concatenate(pe)
+        pe -= np.dot(pe, cs.volumes) / cs.volumes.sum()
+        e2.append(np.sqrt(l2))
+        einf.append(li)
+        pinf.append(float(np.abs(cs.to_vector(C.pressure) - pe).max()))
+        assert C.max_divergence() <= 1e-9
+    assert _orders(e2)[0] >= 1.8, e2
+    assert _orders(einf)[0] >= 1.8, einf
+    assert _orders(pinf)[0] >= 1.5, pinf
