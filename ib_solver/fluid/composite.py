@@ -35,7 +35,7 @@ import numpy as np
 import scipy.sparse.linalg as spla
 
 from ib_solver.fields import CellField, ScalarBC
-from ib_solver.fields.coarse_fine import CellCoarseFine, gather_box
+from ib_solver.fields.coarse_fine import CellCoarseFine, gather_box, gathers
 from ib_solver.fluid.multigrid import Multigrid
 from ib_solver.fluid.operators import as3d, ghost_offsets, laplacian_sum
 from ib_solver.fluid.poisson_fft import FFTPoisson
@@ -150,6 +150,7 @@ class CompositeSolver:
             self._bottom = Multigrid(lev0.n, lev0.dx, ("cell",) * self.dim, self.bc_lo,
                                      self.bc_hi, self.alpha, self.beta, tol=1e-12,
                                      max_cycles=100)
+        self._reflux_plans = {}
         self.last_info = {}
 
     # ------------------------------------------------------------------ vectors
@@ -204,57 +205,66 @@ class CompositeSolver:
     def _reflux(self, l, fine, coarse, out) -> None:
         """Replace the coarse fluxes through the coarse–fine interface of level ``l`` by the
         mean of the fine fluxes, in the coarse result ``out`` (coarse cells outside)."""
-        cf, fl, cl = self.cf[l], self.levels[l], self.levels[l - 1]
-        r, dim = cf.r, self.dim
-        hf, hc = fl.dx, cl.dx
-        for k, a, upper in cf.sides:
-            p = fl.patches[k]
-            box, arr, o = p.box, fine.arrays[k], fine.origins[k]
-            # fine fluxes through the patch's face on this side (positive along +a)
-            inner = box.hi[a] if upper else box.lo[a]
-            outer = inner + 1 if upper else inner - 1
-            sl_in = [slice(box.lo[b] - o[b], box.hi[b] - o[b] + 1) for b in range(dim)]
-            sl_out = list(sl_in)
-            sl_in[a] = slice(inner - o[a], inner - o[a] + 1)
-            sl_out[a] = slice(outer - o[a], outer - o[a] + 1)
-            flux = (arr[tuple(sl_in)] - arr[tuple(sl_out)]) / hf
-            if upper:
-                flux = -flux
-            # mean over the r^(dim-1) fine faces of each coarse face
-            cbox = box.coarsen(r)
-            shape = []
-            for b in range(dim):
-                shape += [1, 1] if b == a else [cbox.shape[b], r]
-            fmean = flux.reshape(shape).mean(axis=tuple(2 * b + 1 for b in range(dim)))
-            # the coarse cell outside and the coarse flux through the same face
-            ci = cbox.hi[a] + 1 if upper else cbox.lo[a] - 1
-            cin = cbox.hi[a] if upper else cbox.lo[a]
-            lo = list(cbox.lo)
-            hi = list(cbox.hi)
-            lo[a] = hi[a] = ci
-            outside = Box(tuple(lo), tuple(hi))
-            lo[a] = hi[a] = cin
-            covered = Box(tuple(lo), tuple(hi))
-            qo, qi = gather_box(coarse, outside), gather_box(coarse, covered)
-            cflux = (qi - qo) / hc if not upper else (qo - qi) / hc
+        plans = self._reflux_plans.get(l)
+        if plans is None:
+            plans = self._reflux_plans[l] = [self._reflux_plan(l, side, fine, coarse)
+                                             for side in self.cf[l].sides]
+        hf, hc = self.levels[l].dx, self.levels[l - 1].dx
+        carrs = coarse.arrays
+        for k, sl_in, sl_out, shape, sign, g_out, g_in, vshape, adds in plans:
+            arr = fine.arrays[k]
+            fmean = ((arr[sl_in] - arr[sl_out]) * (sign / hf)).reshape(shape).mean(
+                axis=tuple(range(1, len(shape), 2)))
+            qo, qi = np.empty(vshape), np.empty(vshape)
+            for ck, csl, vsl in g_out:
+                qo[vsl] = carrs[ck][csl]
+            for ck, csl, vsl in g_in:
+                qi[vsl] = carrs[ck][csl]
+            # the coarse flux through the same face, positive along +a: sign (qi - qo) / hc;
             # the outside cell's divergence has this face as its upper (lo side) or lower
             # (hi side) face: out = alpha q - beta div F
-            corr = (-self.beta / hc) * (fmean - cflux) * (1.0 if not upper else -1.0)
-            self._add_to_cells(l - 1, out, outside, corr)
+            corr = (-self.beta / hc) * (fmean - sign * (qi - qo) / hc) * sign
+            for ok, osl, vsl in adds:
+                out[ok][osl] += corr[vsl]
 
-    def _add_to_cells(self, l, out, box, values) -> None:
-        """Add ``values`` (over ``box``, global indices of level ``l``, possibly outside the
-        domain along periodic axes) to the patches' arrays ``out``."""
-        lev = self.levels[l]
+    def _reflux_plan(self, l, side, fine, coarse):
+        """The slices and copies :meth:`_reflux` needs for one side (computed once)."""
+        k, a, upper = side
+        cf, dim = self.cf[l], self.dim
+        r = cf.r
+        p = self.levels[l].patches[k]
+        box, o = p.box, fine.origins[k]
+        inner = box.hi[a] if upper else box.lo[a]
+        outer = inner + 1 if upper else inner - 1
+        sl_in = [slice(box.lo[b] - o[b], box.hi[b] - o[b] + 1) for b in range(dim)]
+        sl_out = list(sl_in)
+        sl_in[a] = slice(inner - o[a], inner - o[a] + 1)
+        sl_out[a] = slice(outer - o[a], outer - o[a] + 1)
+        cbox = box.coarsen(r)
+        shape = []
+        for b in range(dim):
+            shape += [1, 1] if b == a else [cbox.shape[b], r]
+        ci = cbox.hi[a] + 1 if upper else cbox.lo[a] - 1
+        cin = cbox.hi[a] if upper else cbox.lo[a]
+        lo, hi = list(cbox.lo), list(cbox.hi)
+        lo[a] = hi[a] = ci
+        outside = Box(tuple(lo), tuple(hi))
+        lo[a] = hi[a] = cin
+        covered = Box(tuple(lo), tuple(hi))
+        sign = -1.0 if upper else 1.0
+        # the coarse cells (outside, possibly beyond a periodic side) that receive the change
+        lev = self.levels[l - 1]
         per = [(-m, 0, m) if m else (0,) for m in lev.period]
+        adds = []
         for s in itertools.product(*per):
-            img = box.shift(s)
-            for k, p in enumerate(lev.patches):
-                inter = p.box.intersection(img)
-                if inter.empty:
-                    continue
-                out[k][inter.slices(p.box.lo)] += values[inter.shift(tuple(-v for v in s))
-                                                         .slices(box.lo)]
+            img = outside.shift(s)
+            for ck, cp in enumerate(lev.patches):
+                inter = cp.box.intersection(img)
+                if not inter.empty:
+                    adds.append((ck, inter.slices(cp.box.lo),
+                                 inter.shift(tuple(-v for v in s)).slices(outside.lo)))
+        return (k, tuple(sl_in), tuple(sl_out), tuple(shape), sign, gathers(coarse, outside),
+                gathers(coarse, covered), outside.shape, adds)
 
     def matvec(self, x) -> np.ndarray:
         """The operator on a valid-cell vector."""
@@ -267,12 +277,13 @@ class CompositeSolver:
     # ------------------------------------------------------------------ preconditioner
     def _smooth_level(self, l, e, f, sweeps) -> None:
         """Red–black Gauss–Seidel on every cell of level ``l`` for ``(alpha - beta L) e = f``
-        with ``e``'s coarse–fine ghosts from level ``l - 1`` (kept fixed)."""
+        with ``e``'s coarse–fine ghosts from level ``l - 1`` (kept fixed; the ghosts, which
+        also depend on the fine cells next to the interface, are refreshed once per sweep)."""
         lev = self.levels[l]
         g0, g = ghost_offsets(self.dim, e.ghosts)
         for _ in range(sweeps):
             for colour in (0, 1):
-                if l > 0:
+                if l > 0 and colour == 0:
                     self.cf[l].interpolate(e, self._e[l - 1])
                 e.fill_ghosts()
                 for k, p in enumerate(lev.patches):

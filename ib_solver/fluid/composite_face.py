@@ -12,7 +12,7 @@ hierarchy:
 
 ``L^c`` is each level's five/seven-point Laplacian on its padded patch arrays, the ghosts
 filled by, in order: synchronisation (finest level down), then for each level (coarsest
-first) the coarse–fine interpolation of :class:`~ib_solver.fields.face_coarse_fine.FaceCoarseFine`
+first) the coarse–fine interpolation of :class:`~ib_solver.fields.coarse_fine.FaceCoarseFine`
 and the same-level copies.  A coarse valid face next to the fine region thus sees the
 synchronised faces, a fine face at the interface the interpolated ghosts.  The operator is not
 conservative across the interface (there is no flux to reflux for a face unknown) and is
@@ -37,9 +37,8 @@ import itertools
 import numpy as np
 import scipy.sparse.linalg as spla
 
-from ib_solver.fields.coarse_fine import refinement_ratio
+from ib_solver.fields.coarse_fine import FaceCoarseFine, refinement_ratio
 from ib_solver.fields.data import PatchArrays
-from ib_solver.fields.face_coarse_fine import FaceCoarseFine
 from ib_solver.fields.ghosts import data_box
 from ib_solver.fluid.composite import flux_divergence_kernel
 from ib_solver.fluid.composite_mac import synchronise_component

@@ -43,36 +43,42 @@ def synchronise(fine, coarse) -> None:
 def synchronise_component(fcomp, ccomp) -> None:
     """:func:`synchronise` for one face component (``PatchArrays`` of the same component on
     two consecutive levels), without the ghost fill."""
+    plans = fcomp.__dict__.setdefault("_sync_plans", {})   # kept with the fine data
+    key = (id(ccomp.level), ccomp.ghosts)
+    plan = plans.get(key)
+    if plan is None or plan[0] is not ccomp.level:
+        plan = plans[key] = (ccomp.level, _sync_plan(fcomp, ccomp))
+    for k, sl, shape, axes, writes in plan[1]:
+        mean = fcomp.arrays[k][sl].reshape(shape).mean(axis=axes)
+        for ck, dst, src in writes:
+            ccomp.arrays[ck][dst] = mean[src]
+
+
+def _sync_plan(fcomp, ccomp) -> list:
     lf, lc, d = fcomp.level, ccomp.level, fcomp.d
     r = refinement_ratio(lf, lc)
     dim = lf.dim
+    per = [(-m, 0, m) if m else (0,) for m in lc.period]
+    plan = []
     for k, p in enumerate(lf.patches):
         fb = data_box(p, d)                        # fine faces lo..hi+1 along d
-        arr = fcomp.arrays[k][fb.slices(fcomp.origins[k])]
+        sl = list(fb.slices(fcomp.origins[k]))
         # the fine faces on coarse faces: every r-th along d, blocks of r across
-        take = [slice(None)] * dim
-        take[d] = slice(0, None, r)
-        on = arr[tuple(take)]
+        sl[d] = slice(sl[d].start, sl[d].stop, r)
+        cb = p.box.coarsen(r).faces(d)             # coarse faces covered, both ends
         shape = []
         for a in range(dim):
-            shape += [on.shape[a], 1] if a == d else [on.shape[a] // r, r]
-        mean = on.reshape(shape).mean(axis=tuple(2 * a + 1 for a in range(dim)))
-        cb = p.box.coarsen(r).faces(d)             # coarse faces covered, both ends
-        _write(lc, ccomp, cb, mean)
-
-
-def _write(level, comp, box, values) -> None:
-    """Write ``values`` (over ``box``, global face indices of ``level``, possibly beyond the
-    domain along periodic axes) into every patch array entry of ``comp`` at those faces."""
-    per = [(-m, 0, m) if m else (0,) for m in level.period]
-    for s in itertools.product(*per):
-        img = box.shift(s)
-        for k, p in enumerate(level.patches):
-            inter = data_box(p, comp.d).intersection(img)
-            if inter.empty:
-                continue
-            comp.arrays[k][inter.slices(comp.origins[k])] = values[
-                inter.shift(tuple(-v for v in s)).slices(box.lo)]
+            shape += [cb.shape[a], 1] if a == d else [cb.shape[a], r]
+        writes = []
+        for s in itertools.product(*per):
+            img = cb.shift(s)
+            for ck, cp in enumerate(lc.patches):
+                inter = data_box(cp, d).intersection(img)
+                if not inter.empty:
+                    writes.append((ck, inter.slices(ccomp.origins[ck]),
+                                   inter.shift(tuple(-v for v in s)).slices(cb.lo)))
+        plan.append((k, tuple(sl), tuple(shape), tuple(2 * a + 1 for a in range(dim)), writes))
+    return plan
 
 
 class CompositeProjection:

@@ -7,7 +7,7 @@ pressure-increment projection of Brown, Cortez & Minion (2001):
 
 1. the explicit right-hand side ``r = rho u^n/dt + (mu/2) L u^n - rho N^{n+1/2} + f
    - G p^{n-1/2}`` on every face of every level's patches, from the velocity with its
-   coarse–fine ghosts (:mod:`ib_solver.fields.face_coarse_fine`) and the pressure with its
+   coarse–fine ghosts (:mod:`ib_solver.fields.coarse_fine`) and the pressure with its
    own (:class:`~ib_solver.fields.coarse_fine.CellCoarseFine`);
 2. per component the composite Helmholtz solve ``(rho/dt - (mu/2) L^c) u* = r``
    (:class:`~ib_solver.fluid.composite_face.CompositeFaceHelmholtz`);
@@ -34,13 +34,13 @@ from __future__ import annotations
 import numpy as np
 
 from ib_solver.fields import CellField, FaceField, G, VelocityBC
-from ib_solver.fields.face_coarse_fine import FaceCoarseFine
+from ib_solver.fields.coarse_fine import FaceCoarseFine
 from ib_solver.fields.ghosts import data_box
 from ib_solver.fluid.advection import SCHEMES, advection_term
 from ib_solver.fluid.composite_face import CompositeFaceHelmholtz, fill_composite_face
 from ib_solver.fluid.composite_mac import CompositeProjection
 from ib_solver.fluid.operators import as3d, ghost_offsets, gradient_kernel, momentum_rhs_kernel
-from ib_solver.fluid.timestep import ab2_weights, convective_dt, viscous_dt
+from ib_solver.fluid.timestep import SimulationBlowUp, ab2_weights, convective_dt, viscous_dt
 from ib_solver.mesh import Hierarchy
 from kinematics.validation import (
     ParameterError,
@@ -69,10 +69,16 @@ class CompositeINSSolver:
 
     Attributes
     ----------
-    velocity : list of FaceField
+    velocities : list of FaceField
         ``u^n`` per level (coarse faces under finer levels synchronised, ghosts filled).
-    pressure : list of CellField
+    pressures : list of CellField
         ``p^{n-1/2}`` per level [Pa] (covered cells averaged down).
+
+    The immersed-body integrator (:class:`~ib_solver.ib.integrator.IBIntegrator`) sees the
+    finest level through the interface of the uniform solver: :attr:`level`,
+    :attr:`velocity` (the finest level's FaceField), :meth:`advance` with a force on that
+    level, :meth:`touch` after spreading into it, :meth:`project`, :meth:`stable_dt`,
+    :meth:`check_step` and :attr:`version`.
     """
 
     def __init__(self, hierarchy, rho: float, mu: float, advection: str = "koren",
@@ -94,10 +100,10 @@ class CompositeINSSolver:
         self.viscous_number = (None if viscous_number is None
                                else require_positive("viscous_number", viscous_number))
         self.tol = require_range("tol", tol, 0.0, 1.0, lo_open=True, hi_open=True)
-        self.velocity = [FaceField(lev, G, VelocityBC(dom)) for lev in self.levels]
+        self.velocities = [FaceField(lev, G, VelocityBC(dom)) for lev in self.levels]
         self.projection = CompositeProjection(hierarchy, tol=tol)
         self.cell_solver = self.projection.solver
-        self.pressure = [CellField(lev, 1, self.cell_solver.bc) for lev in self.levels]
+        self.pressures = [CellField(lev, 1, self.cell_solver.bc) for lev in self.levels]
         self.cf = [None] + [FaceCoarseFine(self.levels[l], self.levels[l - 1])
                             for l in range(1, len(self.levels))]
         self.helmholtz = CompositeFaceHelmholtz(hierarchy, 1.0, 0.0, tol=tol)
@@ -107,6 +113,7 @@ class CompositeINSSolver:
         self._n_prev = None
         self._dt_prev = 0.0
         self.steps = 0
+        self.version = 0
         self.last_info = {}
 
     def _history_arrays(self):
@@ -118,25 +125,58 @@ class CompositeINSSolver:
         """Synchronise the velocity (finest level down) and fill every ghost, coarse–fine
         ghosts included."""
         for d in range(self.dim):
-            fill_composite_face([u[d] for u in self.velocity], self.cf)
+            fill_composite_face([u[d] for u in self.velocities], self.cf)
 
     def set_velocity(self, values) -> None:
         """Set the velocity from a callable ``values(d, x)`` of the face coordinates
         (``x`` a tuple of arrays, one per axis) or from per-level FaceFields; then fill."""
         if callable(values):
-            for lev, u in zip(self.levels, self.velocity, strict=True):
+            for lev, u in zip(self.levels, self.velocities, strict=True):
                 for d, comp in enumerate(u):
                     for k in range(len(lev.patches)):
                         comp.arrays[k][...] = values(d, face_coordinates(lev, comp, k))
         else:
-            for u, v in zip(self.velocity, values, strict=True):
+            for u, v in zip(self.velocities, values, strict=True):
                 u.assign(v)
         self.fill_velocity()
+        self.version += 1
+
+    @property
+    def level(self):
+        """The finest level (where immersed bodies live)."""
+        return self.levels[-1]
+
+    @property
+    def velocity(self) -> FaceField:
+        """The finest level's velocity (ghosts filled)."""
+        return self.velocities[-1]
+
+    def touch(self) -> None:
+        """Record a change of the finest level's velocity made in place (spreading; its
+        same-level ghosts refilled by the caller): synchronise the coarser levels and refill
+        every coarse–fine ghost."""
+        self.fill_velocity()
+        self.version += 1
+
+    def clear_pressure(self) -> None:
+        """Set the pressure to zero on every level."""
+        for p in self.pressures:
+            for a in p.arrays:
+                a[...] = 0.0
+
+    def project(self):
+        """Project the composite velocity onto the discretely divergence-free fields
+        (:class:`~ib_solver.fluid.composite_mac.CompositeProjection`); returns ``phi`` per
+        level [m^2/s]."""
+        phi, _ = self.projection.project(self.velocities)
+        self.fill_velocity()
+        self.version += 1
+        return phi
 
     # ------------------------------------------------------------------ time step
     def speeds(self) -> list[float]:
         """``max |u_d|`` over every level, per component [m/s]."""
-        return [max(u[d].max_abs() for u in self.velocity) for d in range(self.dim)]
+        return [max(u[d].max_abs() for u in self.velocities) for d in range(self.dim)]
 
     def stable_dt(self, speeds=None) -> float:
         """The largest step [s] the finest level's CFL number and viscous limit allow."""
@@ -150,10 +190,18 @@ class CompositeINSSolver:
                                  "limit")
         return float(dt)
 
-    def advance(self, dt: float, force=None) -> None:
-        """Advance every level by one step ``dt`` [s]; ``force`` (optional) per level a
-        FaceField of body-force density [N/m^3] or None (its patch data boxes are read)."""
+    def advance(self, dt: float, force=None, pressure: bool = True) -> None:
+        """Advance every level by one step ``dt`` [s].
+
+        ``force`` (optional): body-force density [N/m^3], a FaceField on the finest level
+        (immersed bodies and their forcing live there; coarser levels get none) or a list
+        with a FaceField or None per level (the patch data boxes are read).  ``pressure`` is
+        accepted for the uniform solver's interface (the pressure is always computed)."""
         dt = require_positive("dt", dt)
+        if isinstance(force, FaceField):
+            if force.level is not self.levels[-1]:
+                raise ParameterError("force: a FaceField must live on the finest level")
+            force = [None] * (len(self.levels) - 1) + [force]
         if force is not None and len(force) != len(self.levels):
             raise ParameterError(f"force must hold one FaceField (or None) per level "
                                  f"({len(self.levels)}), got {len(force)}")
@@ -161,9 +209,9 @@ class CompositeINSSolver:
         w_now, w_old = ab2_weights(dt, self._dt_prev, self._n_prev is not None)
         c_now, c_old = -rho * w_now, -rho * w_old
         g0, g = ghost_offsets(dim, G)
-        self.cell_solver.fill(self.pressure)
+        self.cell_solver.fill(self.pressures)
         gp0, gp = ghost_offsets(dim, 1)
-        for l, (lev, u) in enumerate(zip(self.levels, self.velocity, strict=True)):
+        for l, (lev, u) in enumerate(zip(self.levels, self.velocities, strict=True)):
             f_l = None if force is None else force[l]
             for k in range(len(lev.patches)):
                 up = u.patch(k)
@@ -177,24 +225,24 @@ class CompositeINSSolver:
                                         0.5 * mu, as3d(n_now[d]), c_now, nold, c_old, fd,
                                         f_l is not None)
                     grad = np.empty(out.shape)
-                    gradient_kernel(as3d(self.pressure[l].arrays[k]), d + 3 - dim, as3d(grad),
+                    gradient_kernel(as3d(self.pressures[l].arrays[k]), d + 3 - dim, as3d(grad),
                                     lev.dx, gp0, gp)
                     out -= grad
         self.helmholtz.set_coefficients(rho / dt, 0.5 * mu)
         info = {"helmholtz_iterations": []}
         for d in range(dim):
-            comps = [u[d] for u in self.velocity]
+            comps = [u[d] for u in self.velocities]
             views = self.helmholtz.interiors(comps)
             x = self.helmholtz.solve(d, self._rhs[d], x0=views)
             self.helmholtz.from_vector(d, x, views)
             fill_composite_face(comps, self.cf)
             info["helmholtz_iterations"].append(self.helmholtz.last_info["iterations"])
-        phi, pinfo = self.projection.project(self.velocity)
+        phi, pinfo = self.projection.project(self.velocities)
         info["projection_iterations"] = pinfo["iterations"]
         self.fill_velocity()
         lphi = self.cell_solver.apply(phi)              # -L^c phi'
         for l, lev in enumerate(self.levels):
-            p, q = self.pressure[l], phi[l]
+            p, q = self.pressures[l], phi[l]
             for k, patch in enumerate(lev.patches):
                 sl = patch.box.slices(p.origins[k])
                 p.arrays[k][sl] += (rho / dt) * q.arrays[k][patch.box.slices(q.origins[k])] \
@@ -206,19 +254,20 @@ class CompositeINSSolver:
         self._n_prev, self._n_now = self._n_now, self._n_prev
         self._dt_prev = dt
         self.steps += 1
+        self.version += 1
         self.last_info = info
 
     def _remove_pressure_mean(self) -> None:
         s = self.cell_solver
-        v = s.to_vector(self.pressure)
+        v = s.to_vector(self.pressures)
         mean = float(np.dot(v, s.volumes) / s.volumes.sum())
-        for p in self.pressure:
+        for p in self.pressures:
             for a in p.arrays:
                 a -= mean
-        s.fill(self.pressure)
+        s.fill(self.pressures)
 
     def _check_finite(self, dt) -> None:
-        for l, u in enumerate(self.velocity):
+        for l, u in enumerate(self.velocities):
             for d in range(self.dim):
                 if not np.isfinite(u[d].max_abs()):
                     raise FloatingPointError(
@@ -226,10 +275,26 @@ class CompositeINSSolver:
                         f"produced a non-finite u[{d}] on level {l}; the run is unstable "
                         "(check dt against stable_dt and the forcing)")
 
+    def check_step(self, dt: float, cfl_hard: float, step: int, t: float) -> list[float]:
+        """Stop an unstable run: raise :class:`~ib_solver.fluid.timestep.SimulationBlowUp` if
+        a velocity is NaN or ``max|u_d| dt / h`` exceeds ``cfl_hard`` on some level (naming
+        the step, the time and the level); otherwise return ``max|u_d|`` over the levels."""
+        speeds = [0.0] * self.dim
+        for l, (lev, u) in enumerate(zip(self.levels, self.velocities, strict=True)):
+            for d in range(self.dim):
+                v = u[d].max_abs()
+                speeds[d] = max(speeds[d], v)
+                if not v * dt / lev.dx <= cfl_hard:
+                    what = "NaN velocity" if not np.isfinite(v) else (
+                        f"CFL {v * dt / lev.dx:.3g} > {cfl_hard}")
+                    raise SimulationBlowUp(f"blow-up at step {step}, t = {t:.6g} s: {what} in "
+                                           f"u[{d}] on level {l}")
+        return speeds
+
     # ------------------------------------------------------------------ measures
     def max_divergence(self) -> float:
         """``max |D^c u|`` over the valid cells [1/s]."""
-        return self.projection.max_divergence(self.velocity)
+        return self.projection.max_divergence(self.velocities)
 
     def momentum(self) -> list[float]:
         """``rho sum u_d dV`` over the valid faces, per component [kg m/s] (each face holds
@@ -237,7 +302,7 @@ class CompositeINSSolver:
         out = []
         for d in range(self.dim):
             vals = self.helmholtz.to_vector(d, self.helmholtz.interiors(
-                [u[d] for u in self.velocity]))
+                [u[d] for u in self.velocities]))
             vols = np.concatenate([np.full(int(m.sum()), lev.cell_volume) for lev, ms in
                                    zip(self.levels, self.helmholtz.masks[d], strict=True)
                                    for m in ms])
@@ -249,7 +314,7 @@ class CompositeINSSolver:
         e = 0.0
         for d in range(self.dim):
             vals = self.helmholtz.to_vector(d, self.helmholtz.interiors(
-                [u[d] for u in self.velocity]))
+                [u[d] for u in self.velocities]))
             vols = np.concatenate([np.full(int(m.sum()), lev.cell_volume) for lev, ms in
                                    zip(self.levels, self.helmholtz.masks[d], strict=True)
                                    for m in ms])

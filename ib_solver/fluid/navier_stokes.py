@@ -207,6 +207,10 @@ class INSSolver:
         self.stokes.discard_pressure()
         self._p = p
 
+    def clear_pressure(self) -> None:
+        """Set the pressure to zero."""
+        self.set_pressure(self.level.zeros_cell())
+
     # ------------------------------------------------------------------ state
     def state_dict(self) -> dict:
         """Every piece of solver state the next :meth:`advance` uses (copies), per level and

@@ -150,6 +150,10 @@ class IBIntegrator:
                 raise ParameterError("frame.enabled: a following frame needs domain.bc periodic "
                                      f"on every axis (walls and inflow are lab-frame "
                                      f"conditions), got {list(self.level.bc)!r}")
+        if not self.level.covers_domain and (frame is not None or fringe is not None):
+            raise ParameterError("frame.enabled and fringe.enabled are not supported on an "
+                                 "adaptive grid yet (their forcing would act on the finest "
+                                 "level only): use amr.levels = 1")
         self.frame = frame
         self.frame_state = FrameState.at_rest(self.dim)
         self._fringe = FringeForce(self.level, fringe, self.rho) if fringe is not None else None
@@ -186,7 +190,7 @@ class IBIntegrator:
         with their prescribed values.
         """
         self.fluid.set_velocity(u0)
-        self.fluid.set_pressure(self.level.zeros_cell())
+        self.fluid.clear_pressure()
         self.t = float(t0)
         self.step_index = 0
         self.frame_state = FrameState.at_rest(self.dim)

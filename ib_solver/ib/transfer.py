@@ -39,6 +39,10 @@ from kinematics.validation import ParameterError
 _BIG = 1 << 60  # "no bound": the valid index range of a periodic axis
 
 
+class RegridNeeded(RuntimeError):
+    """A Lagrangian point's stencil left the finest level of an adaptive grid."""
+
+
 @numba.njit(cache=True)
 def locate_points(X, lower, h, n, periodic, boxes, patch, shift):
     """For each point: the patch that owns its cell and the integer shift (a multiple of
@@ -241,13 +245,44 @@ class Transfer:
         bad = locate_points(X, self._lower, self.level.dx, self._n, self._periodic,
                             self._boxes, patch, shift)
         if bad >= 0:
-            raise ParameterError(f"Lagrangian point {bad} at x = {X[bad].tolist()} m is outside "
+            x = X[bad]
+            inside = all(self.level.periodic[a] or self.level.lower[a] <= x[a] < self.level.upper[a]
+                         for a in range(X.shape[1]))
+            if inside:
+                raise RegridNeeded(f"Lagrangian point {bad} at x = {x.tolist()} m is outside "
+                                   f"the patches of the finest level (level "
+                                   f"{self.level.number}): the adaptive grid did not follow the "
+                                   "body (regrid more often or widen amr.tag_buffer)")
+            raise ParameterError(f"Lagrangian point {bad} at x = {x.tolist()} m is outside "
                                  f"the domain [{list(self.level.lower)}, "
                                  f"{list(self.level.upper)}] along a bounded axis")
+        if not self.level.covers_domain:
+            self._check_nested(X, patch, shift)
         if len(self.level.patches) == 1:
             return [(np.arange(npts, dtype=np.int64), shift)]
         return [(np.nonzero(patch == k)[0].astype(np.int64), shift)
                 for k in range(len(self.level.patches))]
+
+    def _check_nested(self, X, patch, shift) -> None:
+        """On a level that does not cover the domain: every point's stencil (its cell grown
+        by half the kernel width plus one) must lie in the level's patches, so that neither
+        interpolation nor spreading touches coarse–fine ghosts; else :class:`RegridNeeded`."""
+        h = self.level.dx
+        reach = self.width // 2 + 1
+        cell = np.floor((X - self._lower) / h).astype(np.int64) + shift
+        lo, hi = cell - reach, cell + reach
+        need = np.prod(hi - lo + 1, axis=1)
+        got = np.zeros(X.shape[0], dtype=np.int64)
+        for b in self._boxes:
+            ext = np.minimum(hi, b[:, 1]) - np.maximum(lo, b[:, 0]) + 1
+            got += np.prod(np.clip(ext, 0, None), axis=1)
+        bad = np.nonzero(got < need)[0]
+        if bad.size:
+            p = int(bad[0])
+            raise RegridNeeded(f"the IB stencil of Lagrangian point {p} at x = {X[p].tolist()} m "
+                               f"leaves the finest level (level {self.level.number}, "
+                               f"{bad.size} points): the adaptive grid did not follow the body "
+                               "(regrid more often or widen amr.tag_buffer)")
 
     def _fail(self, p, X):
         raise RuntimeError(f"transfer: the stencil of point {p} at x = {X[p].tolist()} m leaves "
