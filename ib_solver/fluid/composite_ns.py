@@ -39,6 +39,7 @@ from ib_solver.fields.ghosts import data_box
 from ib_solver.fluid.advection import SCHEMES, advection_term
 from ib_solver.fluid.composite_face import CompositeFaceHelmholtz, fill_composite_face
 from ib_solver.fluid.composite_mac import CompositeProjection
+from ib_solver.fluid.measures import Curl
 from ib_solver.fluid.operators import as3d, ghost_offsets, gradient_kernel, momentum_rhs_kernel
 from ib_solver.fluid.timestep import SimulationBlowUp, ab2_weights, convective_dt, viscous_dt
 from ib_solver.mesh import Hierarchy
@@ -309,6 +310,14 @@ class CompositeINSSolver:
             out.append(float(self.rho * np.dot(vals, vols)))
         return out
 
+    def enstrophy(self) -> float:
+        """``(1/2) sum |omega|^2 dV`` over the valid cells [m^dim / s^2] (the vorticity of
+        :class:`~ib_solver.fluid.measures.Curl` on each level)."""
+        curl = Curl()
+        w2 = [[curl.patch_magnitude(u, k)**2 for k in range(len(lev.patches))]
+              for lev, u in zip(self.levels, self.velocities, strict=True)]
+        return 0.5 * _valid_cell_sum(self, w2)
+
     def kinetic_energy(self) -> float:
         """``(rho/2) sum u_d^2 dV`` over the valid faces [J]."""
         e = 0.0
@@ -320,6 +329,15 @@ class CompositeINSSolver:
                                    for m in ms])
             e += float(np.dot(vals * vals, vols))
         return 0.5 * self.rho * e
+
+
+def _valid_cell_sum(solver, per_patch) -> float:
+    """``sum`` over the valid cells of per-level, per-patch cell arrays times the volume."""
+    s = 0.0
+    for l, lev in enumerate(solver.levels):
+        for k in range(len(lev.patches)):
+            s += float(per_patch[l][k][solver.cell_solver.masks[l][k]].sum()) * lev.cell_volume
+    return s
 
 
 def face_coordinates(level, comp, k) -> tuple[np.ndarray, ...]:

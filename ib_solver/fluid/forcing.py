@@ -44,15 +44,22 @@ class FringeForce:
     def __init__(self, level, fringe: Fringe, rho: float):
         self.level, self.fringe, self.rho = level, fringe, float(rho)
         dim = level.dim
+        # sigma per component and patch, over the x extent of the patch's faces (data box)
         self.sigma = []
         for d in range(dim):
-            x = level.face_coords(d, 0)
-            xi = (x - fringe.x0) / (fringe.x1 - fringe.x0)
-            s = np.where((xi >= 0) & (xi <= 1), fringe.sigma_max * np.sin(np.pi * xi) ** 2, 0.0)
-            self.sigma.append(s.reshape((x.size,) + (1,) * (dim - 1)))
+            per = []
+            for p in level.patches:
+                fb = p.box.faces(d)
+                x = level.face_origin(d)[0] + np.arange(fb.lo[0], fb.hi[0] + 1) * level.dx
+                xi = (x - fringe.x0) / (fringe.x1 - fringe.x0)
+                s = np.where((xi >= 0) & (xi <= 1), fringe.sigma_max * np.sin(np.pi * xi) ** 2,
+                             0.0)
+                per.append(s.reshape((x.size,) + (1,) * (dim - 1)))
+            self.sigma.append(per)
 
     def force(self, u, target, out: FaceField | None = None) -> FaceField:
-        """``rho sigma(x) (target_d - u_d)`` [N/m^3] on the owned faces of every patch.
+        """``rho sigma(x) (target_d - u_d)`` [N/m^3] on every face of every patch (its data
+        box).
 
         ``u`` is the velocity FaceField, ``target`` the (dim,) velocity the band relaxes to
         (m/s); ``out`` a FaceField without ghosts to overwrite (default a new one).
@@ -63,7 +70,6 @@ class FringeForce:
         for d in range(lev.dim):
             comp = u[d]
             for k in range(len(lev.patches)):
-                sl = comp.global_slices(k)
-                out[d].owned(k)[...] = self.rho * self.sigma[d][sl[0]] * (target[d]
-                                                                          - comp.owned(k))
+                out[d].interior(k)[...] = self.rho * self.sigma[d][k] * (target[d]
+                                                                         - comp.interior(k))
         return out

@@ -58,24 +58,39 @@ class Curl:
     def component(self, u, a: int, b: int) -> np.ndarray:
         """``d u_b/d x_a - d u_a/d x_b`` at the cell centres [1/s], owned cell layout."""
         lev = u.level
+        out = np.empty(lev.cell_shape())
+        for k, p in enumerate(lev.patches):
+            self.patch_component(u, k, a, b, out[p.box.slices((0,) * lev.dim)])
+        return out
+
+    def patch_component(self, u, k: int, a: int, b: int, out=None) -> np.ndarray:
+        """:meth:`component` on the cells of patch ``k`` only (its side ghosts filled)."""
+        lev = u.level
         dim = lev.dim
         g0, g = ghost_offsets(dim, u.ghosts)
         A, B = axis3(a, dim), axis3(b, dim)
-        out = np.empty(lev.cell_shape())
-        for k, p in enumerate(lev.patches):
-            n3 = (1,) * (3 - dim) + p.box.shape
-            shape = list(n3)
-            shape[A] += 1
-            shape[B] += 1
-            size = int(np.prod(shape))
-            if self._work is None or self._work.size < size:
-                self._work = np.empty(int(np.prod([m + 1 for m in n3])))
-            E = self._work[:size].reshape(shape)
-            up = u.patch(k)
-            edge_curl_kernel(as3d(up[a]), as3d(up[b]), A, B, g0, g, lev.dx, E)
-            o = out[p.box.slices((0,) * dim)]
-            cell_average_kernel(E, A, B, as3d(o))
+        p = lev.patches[k]
+        if out is None:
+            out = np.empty(p.box.shape)
+        n3 = (1,) * (3 - dim) + p.box.shape
+        shape = list(n3)
+        shape[A] += 1
+        shape[B] += 1
+        size = int(np.prod(shape))
+        if self._work is None or self._work.size < size:
+            self._work = np.empty(int(np.prod([m + 1 for m in n3])))
+        E = self._work[:size].reshape(shape)
+        up = u.patch(k)
+        edge_curl_kernel(as3d(up[a]), as3d(up[b]), A, B, g0, g, lev.dx, E)
+        cell_average_kernel(E, A, B, as3d(out))
         return out
+
+    def patch_magnitude(self, u, k: int) -> np.ndarray:
+        """``|omega|`` [1/s] on the cells of patch ``k``."""
+        if u.dim == 2:
+            return np.abs(self.patch_component(u, k, 0, 1))
+        return np.sqrt(sum(self.patch_component(u, k, a, b)**2
+                           for a, b in ((1, 2), (2, 0), (0, 1))))
 
     def vorticity(self, u):
         """``omega_z`` (2-D, owned cell layout) or ``(omega_x, omega_y, omega_z)`` (3-D)."""

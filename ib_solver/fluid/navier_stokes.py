@@ -117,17 +117,20 @@ class INSSolver:
     def __init__(self, level, rho: float, mu: float, advection: str = "koren",
                  cfl: float = 0.3, viscous_number: float | None = 1.0, workers: int = 2,
                  mg_tol: float = 1e-10, parallel: bool = False):
+        hierarchy = None
         if isinstance(level, Hierarchy):
             if level.n_levels != 1:
                 raise ParameterError(f"INSSolver solves a hierarchy of one level, got "
                                      f"{level.n_levels} levels")
-            level = level.finest
+            hierarchy, level = level, level.finest
         if not isinstance(level, Level):
             raise ParameterError(f"level must be an ib_solver.mesh.Level, got "
                                  f"{type(level).__name__}")
         if not level.covers_domain:
             raise ParameterError("INSSolver needs a level that covers the domain")
         self.level = level
+        #: the hierarchy of the one level
+        self.hierarchy = hierarchy if hierarchy is not None else Hierarchy(level.domain, [level])
         self.rho = require_positive("rho", rho)
         self.mu = require_nonnegative("mu", mu)
         self.advection = require_choice("advection", advection, tuple(SCHEMES))
@@ -424,6 +427,10 @@ class INSSolver:
         """MAC divergence [1/s] at cell centres of the velocity (or of ``u``: owned-layout
         arrays or a FaceField), owned cell layout."""
         return measures.divergence(self._field(u))
+
+    def max_divergence(self) -> float:
+        """``max |D u|`` of the velocity [1/s]."""
+        return float(np.abs(self.divergence()).max())
 
     def vorticity(self, u=None):
         """Vorticity [1/s] at cell centres of the velocity (or of ``u``).

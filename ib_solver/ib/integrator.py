@@ -150,13 +150,9 @@ class IBIntegrator:
                 raise ParameterError("frame.enabled: a following frame needs domain.bc periodic "
                                      f"on every axis (walls and inflow are lab-frame "
                                      f"conditions), got {list(self.level.bc)!r}")
-        if not self.level.covers_domain and (frame is not None or fringe is not None):
-            raise ParameterError("frame.enabled and fringe.enabled are not supported on an "
-                                 "adaptive grid yet (their forcing would act on the finest "
-                                 "level only): use amr.levels = 1")
         self.frame = frame
         self.frame_state = FrameState.at_rest(self.dim)
-        self._fringe = FringeForce(self.level, fringe, self.rho) if fringe is not None else None
+        self._fringe = self._fringe_forces()
         self.t = 0.0
         self.step_index = 0
         # (fluid.version, max|u_d| per component) found by the last step's blow-up check: the
@@ -166,6 +162,25 @@ class IBIntegrator:
         #: False transforms it back every step, the baseline of ``benchmarks/bench_ib_step.py``)
         self.lazy_pressure = True
         self.states: list[BodyState] = []
+
+    def replace_fluid(self, fluid) -> None:
+        """Continue with ``fluid`` (the same flow on another grid, e.g. after a regrid): the
+        transfer and the fringe move to its levels."""
+        self.fluid = fluid
+        self.level = fluid.level
+        self.transfer = Transfer(self.level, self.transfer.kernel)
+        self._fringe = self._fringe_forces()
+        self._speeds = None
+
+    def _fringe_forces(self):
+        """The fringe's forcing on the fluid's level (a list per level on a composite grid),
+        or None."""
+        if self.fringe is None:
+            return None
+        levels = getattr(self.fluid, "levels", None)
+        if levels is None:
+            return FringeForce(self.level, self.fringe, self.rho)
+        return [FringeForce(lev, self.fringe, self.rho) for lev in levels]
 
     # frame velocity W, its lab position S and the acceleration a of the next step
     @property
@@ -252,8 +267,11 @@ class IBIntegrator:
 
         The fringe relaxes ``u`` to ``U_inf - W``; a following frame adds ``-rho a``.
         """
-        f = None
         fs = self.frame_state
+        if isinstance(self._fringe, list) or (self._fringe is None and hasattr(self.fluid,
+                                                                              "velocities")):
+            return self._composite_external_force()
+        f = None
         if self._fringe is not None:
             U = np.asarray(self.fringe.U_inf, float) - fs.W
             f = self._fringe.force(self.fluid.velocity, U)
@@ -265,6 +283,26 @@ class IBIntegrator:
                     for a in f[d].arrays:
                         a -= self.rho * fs.a[d]
         return f
+
+    def _composite_external_force(self):
+        """:meth:`external_force` on every level of a composite grid (a list, or None)."""
+        fs = self.frame_state
+        accel = self.frame is not None and np.any(fs.a != 0.0)
+        if self._fringe is None and not accel:
+            return None
+        out = []
+        U = None if self.fringe is None else np.asarray(self.fringe.U_inf, float) - fs.W
+        for l, (lev, u) in enumerate(zip(self.fluid.levels, self.fluid.velocities,
+                                         strict=True)):
+            f = (self._fringe[l].force(u, U) if self._fringe is not None
+                 else FaceField(lev, 0))
+            if accel:
+                for d in range(self.dim):
+                    if fs.a[d] != 0.0:
+                        for a in f[d].arrays:
+                            a -= self.rho * fs.a[d]
+            out.append(f)
+        return out
 
     def lab_state(self, i: int = 0) -> tuple[np.ndarray, np.ndarray]:
         """Body ``i``'s lab-frame centre (m) and velocity (m/s): ``X_c + S``, ``V + W``."""

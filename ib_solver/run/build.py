@@ -8,8 +8,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from ib_solver.fluid.composite_ns import CompositeINSSolver
 from ib_solver.fluid.forcing import Fringe
 from ib_solver.fluid.navier_stokes import INSSolver
+from ib_solver.ib.adaptive import AdaptiveGrid, AMRParameters
 from ib_solver.ib.bodies import (
     EelBody,
     OscillatingCylinder,
@@ -21,7 +23,9 @@ from ib_solver.ib.bodies import sphere as make_sphere
 from ib_solver.ib.frame import FollowingFrame
 from ib_solver.ib.integrator import IBIntegrator
 from ib_solver.ib.kernels import KERNEL_WIDTH
+from ib_solver.ib.lagrangian import rotation_matrix
 from ib_solver.mesh import Domain, Hierarchy
+from ib_solver.mesh.gridding import GriddingParameters
 
 
 def build_domain(cfg: dict) -> Domain:
@@ -32,14 +36,44 @@ def build_domain(cfg: dict) -> Domain:
                   inflow=float(dom["inflow"]), inflow_profile=dom["inflow_profile"])
 
 
-def build_hierarchy(cfg: dict) -> Hierarchy:
-    """One level covering the domain, cut into ``mesh.patches`` patches per axis."""
-    return Hierarchy.uniform(build_domain(cfg), cfg["mesh"]["patches"])
+def build_adaptive(cfg: dict) -> AdaptiveGrid | None:
+    """The adaptive grid of ``cfg['amr']``, or None for a uniform run (``amr.levels`` 1)."""
+    am = cfg["amr"]
+    if am["levels"] == 1:
+        return None
+    th = am["vorticity_thresholds"]
+    return AdaptiveGrid(AMRParameters(
+        GriddingParameters(ratios=tuple(cfg["_ratios"]), tag_buffer=am["tag_buffer"],
+                           nesting_buffer=am["nesting_buffer"], efficiency=am["efficiency"],
+                           combine=am["combine"], min_size=am["min_patch"],
+                           max_size=am["max_patch"]),
+        regrid_interval=float(am["regrid_interval"]),
+        vorticity_thresholds=None if th is None else tuple(map(float, th)),
+        regrid_projection=am["regrid_projection"]))
 
 
-def build_fluid(cfg: dict, hierarchy: Hierarchy) -> INSSolver:
-    """The Navier–Stokes solver of ``cfg['fluid']`` on the hierarchy's level."""
+def build_hierarchy(cfg: dict, adaptive: AdaptiveGrid | None = None, bodies=()) -> Hierarchy:
+    """One level covering the domain, cut into ``mesh.patches`` patches per axis; or, for an
+    adaptive run, the hierarchy that the bodies' points at ``t = 0`` tag."""
+    domain = build_domain(cfg)
+    if adaptive is None:
+        return Hierarchy.uniform(domain, cfg["mesh"]["patches"])
+    points = []
+    for b in bodies:
+        c, _, ang, _ = b.prescribed(0.0)
+        R = rotation_matrix(ang) if b.dim == 2 else np.eye(3)
+        points.append(c + b.shape(0.0)[0] @ R.T)
+    return adaptive.hierarchy(domain, points)
+
+
+def build_fluid(cfg: dict, hierarchy: Hierarchy):
+    """The Navier–Stokes solver of ``cfg['fluid']`` on the hierarchy: the uniform solver
+    (:class:`INSSolver`) on one level, the composite one on several."""
     fl = cfg["fluid"]
+    if hierarchy.n_levels > 1 or cfg["amr"]["levels"] > 1:
+        return CompositeINSSolver(hierarchy, fl["rho"], fl["mu"], advection=fl["advection"],
+                                  cfl=fl["cfl"], viscous_number=fl["viscous_number"],
+                                  tol=cfg["amr"]["tol"])
     return INSSolver(hierarchy, fl["rho"], fl["mu"], advection=fl["advection"], cfl=fl["cfl"],
                      viscous_number=fl["viscous_number"], workers=fl["workers"])
 
@@ -80,6 +114,23 @@ def build_integrator(cfg: dict, fluid: INSSolver, bodies) -> IBIntegrator:
                         projection=cfg["ib"]["projection"], fringe=fringe,
                         cfl_hard=cfg["time"]["cfl_hard"], frame=frame,
                         deformation_velocity_time=cfg["ib"]["deformation_velocity_time"])
+
+
+def initial_velocity_function(cfg: dict):
+    """:func:`initial_velocity` as a function ``u0(d, x)`` of the face coordinates (for a
+    composite grid)."""
+    fl = cfg["fluid"]
+    U = [float(v) for v in fl["U_inf"]]
+    A = float(fl["perturbation"])
+    lo, hi = cfg["domain"]["lower"], cfg["domain"]["upper"]
+    L = float(hi[0]) - float(lo[0])
+
+    def u0(d, x):
+        v = np.full(x[0].shape, U[d])
+        if d == 1 and A > 0:
+            v += A * np.sin(2 * np.pi * (x[0] - float(lo[0])) / L)
+        return v
+    return u0
 
 
 def initial_velocity(cfg: dict, level) -> list[np.ndarray]:

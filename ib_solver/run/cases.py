@@ -26,6 +26,12 @@ can be changed again with ``--set``.  Set-ups (our choices, see the report):
   :mod:`kinematics.gaits`, named by :func:`eel_case_name`) -- IBAMR's
   eel2d: ``L = 1``, ``rho = 1``, ``mu = 0.785 / 5609``, periodic ``8L x 4L``,
   ``f = 1``, tanh ramp, fluid at rest, no fringe.
+* ``cylinder-re100-amr``, ``eel2d-amr`` -- the adaptive-grid variants (``amr`` block,
+  :mod:`ib_solver.ib.adaptive`): the cylinder at finest ``D/32`` over three levels (ratios 4,
+  4; cells with ``|omega| > 0.5, 1`` per second refined on levels 0, 1); the eel on IBAMR's
+  eel2d hierarchy (coarsest ``32 x 16``, ratio 4, four levels, finest 256 cells per L,
+  thresholds 0.25, 0.5, 1); gait by ``--set body.gait=G1``, the finest spacing by
+  ``--set resolution=...`` (a multiple of the coarsest cells' ``prod(ratios)``).
 * ``eel2d-frame`` -- the same eel (gait G0; ``--set body.gait=G1`` etc.) in a
   periodic ``5L x 2L`` box that follows it (``frame.enabled``,
   :class:`ib_solver.ib.frame.FollowingFrame`): the eel is held near
@@ -77,6 +83,15 @@ def _eel(gait: str) -> dict:
         "time": {"t_end": 10.0, "dt_max": 0.01},
         "analysis": {"U_ref": 1.0, "t_avg": 5.0},
     }
+
+
+def _amr(base: dict, name: str, resolution: float, ratios, thresholds) -> dict:
+    """``base`` on the adaptive grid: finest ``resolution``, the ratios and vorticity
+    thresholds given (IBAMR-like tagging and regridding settings otherwise)."""
+    return {**copy.deepcopy(base), "case": name, "resolution": float(resolution),
+            "amr": {"levels": len(ratios) + 1, "ratios": list(ratios),
+                    "vorticity_thresholds": list(thresholds), "regrid_interval": 0.5,
+                    "tag_buffer": 2, "efficiency": 0.6, "combine": 0.8}}
 
 
 CASES: dict[str, dict] = {
@@ -135,6 +150,12 @@ CASES: dict[str, dict] = {
         "analysis": {"U_ref": 1.0, "t_avg": 5.0},
     },
     **{eel_case_name(g): _eel(g) for g in NAMED_GAITS},
+    # the adaptive variants: cylinder at finest D/32 (coarsest D/2, ratios 4, 4); IBAMR's
+    # eel2d hierarchy (coarsest 32 x 16, ratio 4, 4 levels: finest 256 cells per L; its
+    # vorticity thresholds 0.25, 0.5, 1 on levels 0-2)
+    "cylinder-re100-amr": _amr(_cylinder(100, 150.0, 100.0), "cylinder-re100-amr", 32.0,
+                               (4, 4), (0.5, 1.0)),
+    "eel2d-amr": _amr(_eel("G0"), "eel2d-amr", 256.0, (4, 4, 4), (0.25, 0.5, 1.0)),
     "eel2d-frame": {
         **_eel("G0"),
         "case": "eel2d-frame",

@@ -29,6 +29,18 @@ Units are SI throughout.
     ``patches`` (null, or patches per axis of the single level: the domain's cells cut into
     that many nearly equal boxes; the answer does not depend on it beyond round-off, see
     :mod:`ib_solver.mesh.hierarchy`).
+``amr``
+    The adaptive grid (:mod:`ib_solver.ib.adaptive`): ``levels`` (1 = the uniform solver, the
+    default; up to 5), ``ratios`` (refinement ratio of each level to the one below, 2 or 4,
+    ``levels - 1`` entries; null: 4 each), ``regrid_interval`` (the CFL number accumulated
+    between regrids, > 0; IBAMR uses 0.3-0.5), ``tag_buffer`` (cells of a level added around
+    every tag, >= 0), ``nesting_buffer`` (>= 1), ``vorticity_thresholds`` (null, or 1/s per
+    refinable level: cells with ``|omega|`` above it are refined), ``efficiency`` and
+    ``combine`` (Berger–Rigoutsos tolerances, in (0, 1]), ``min_patch`` and ``max_patch``
+    (patch length per axis, in cells of the patch's level), ``regrid_projection`` (bool),
+    ``tol`` (relative residual of the composite solves).  With ``levels > 1``,
+    ``resolution`` is that of the finest level and the coarsest has ``1 / prod(ratios)`` of
+    it; periodic domains only.
 ``ib``
     ``kernel`` (``IB_4``, ``IB_3``), ``projection`` (bool: the optional projection),
     ``deformation_velocity_time`` (``midpoint``: the eel's deformation velocity imposed on
@@ -103,6 +115,10 @@ DEFAULTS: dict[str, Any] = {
     "fluid": {"rho": 1.0, "mu": 0.025, "advection": "koren", "cfl": 0.3, "U_inf": [1.0, 0.0],
               "perturbation": 0.0, "workers": 2, "viscous_number": 1.0},
     "mesh": {"patches": None},
+    "amr": {"levels": 1, "ratios": None, "regrid_interval": 0.5, "tag_buffer": 2,
+            "nesting_buffer": 1, "vorticity_thresholds": None, "efficiency": 0.6,
+            "combine": 0.8, "min_patch": 8, "max_patch": 512, "regrid_projection": True,
+            "tol": 1e-10},
     "ib": {"kernel": "IB_4", "projection": False, "deformation_velocity_time": "midpoint"},
     "fringe": {"enabled": True, "x0": 20.0, "x1": 24.0, "sigma_max": 5.0},
     "frame": {"enabled": False, "tau": 1.0},
@@ -154,7 +170,7 @@ def state_file(time: float) -> str:
 def record(cfg: dict) -> dict:
     """The configuration as checkpoints and diagnostics record it: a JSON-clean copy of the
     validated ``cfg`` without the run-control keys (:data:`RUN_CONTROL_KEYS`)."""
-    c = json.loads(json.dumps({k: v for k, v in cfg.items() if k != "_n"}))
+    c = json.loads(json.dumps({k: v for k, v in cfg.items() if not k.startswith("_")}))
     for section, key in RUN_CONTROL_KEYS:
         c[section].pop(key, None)
     return c
@@ -206,7 +222,7 @@ def validate(cfg: dict) -> dict:
     Geometric checks that need the grid (body inside the domain, kernel
     narrower than the grid) are made here too.
     """
-    cfg = merge(DEFAULTS, {k: v for k, v in cfg.items() if k != "_n"})
+    cfg = merge(DEFAULTS, {k: v for k, v in cfg.items() if not k.startswith("_")})
     dim = require_int("dim", cfg["dim"], 2, 3)
     dom = cfg["domain"]
     lower = _vec("domain.lower", dom["lower"], dim)
@@ -230,6 +246,8 @@ def validate(cfg: dict) -> dict:
             raise ParameterError(
                 f"resolution must give a whole number of cells on every axis: "
                 f"(upper-lower)[{a}] * resolution = {(upper[a] - lower[a]) * res}")
+    n_finest = n
+    n = _validate_amr(cfg, n, dim)
     fl = cfg["fluid"]
     require_positive("fluid.rho", fl["rho"])
     require_nonnegative("fluid.mu", fl["mu"])
@@ -256,7 +274,7 @@ def validate(cfg: dict) -> dict:
                    DEFORMATION_VELOCITY_TIMES)
     w = KERNEL_WIDTH[ib["kernel"]]
     for a in range(dim):
-        if n[a] < 2 * w:
+        if n_finest[a] < 2 * w:
             raise ParameterError(
                 f"ib.kernel: {ib['kernel']} is {w} cells wide, too wide for {n[a]} cells along "
                 f"axis {a} (need at least {2 * w}); raise resolution or pick a narrower kernel")
@@ -323,3 +341,57 @@ def validate(cfg: dict) -> dict:
     require_nonnegative("analysis.t_avg", an["t_avg"])
     cfg["_n"] = n
     return cfg
+
+
+def _validate_amr(cfg: dict, n: list[int], dim: int) -> list[int]:
+    """Check the ``amr`` block; return the coarsest level's cells (``n`` is the finest's)."""
+    am = cfg["amr"]
+    levels = require_int("amr.levels", am["levels"], 1, 5)
+    ratios = am["ratios"]
+    if ratios is None:
+        ratios = [4] * (levels - 1)
+    if not isinstance(ratios, list | tuple) or len(ratios) != levels - 1:
+        raise ParameterError(f"amr.ratios must be null or a list of amr.levels - 1 = "
+                             f"{levels - 1} ratios, got {ratios!r}")
+    ratios = [require_int(f"amr.ratios[{k}]", r, 2, 4) for k, r in enumerate(ratios)]
+    for k, r in enumerate(ratios):
+        if r == 3:
+            raise ParameterError(f"amr.ratios[{k}] must be 2 or 4, got 3")
+    cfg["_ratios"] = ratios          # the ratios in use (null given: 4 each)
+    require_positive("amr.regrid_interval", am["regrid_interval"])
+    require_int("amr.tag_buffer", am["tag_buffer"], 0, 64)
+    require_int("amr.nesting_buffer", am["nesting_buffer"], 1, 16)
+    require_range("amr.efficiency", am["efficiency"], 0.0, 1.0, lo_open=True)
+    require_range("amr.combine", am["combine"], 0.0, 1.0, lo_open=True)
+    mn = require_int("amr.min_patch", am["min_patch"], 1, None)
+    require_int("amr.max_patch", am["max_patch"], 2 * mn - 1, None)
+    if not isinstance(am["regrid_projection"], bool):
+        raise ParameterError("amr.regrid_projection must be true or false, got "
+                             f"{am['regrid_projection']!r}")
+    require_range("amr.tol", am["tol"], 0.0, 1e-4, lo_open=True)
+    th = am["vorticity_thresholds"]
+    if th is not None:
+        if not isinstance(th, list | tuple) or len(th) != levels - 1:
+            raise ParameterError(f"amr.vorticity_thresholds must be null or a list of "
+                                 f"amr.levels - 1 = {levels - 1} values (1/s), got {th!r}")
+        am["vorticity_thresholds"] = [require_nonnegative(f"amr.vorticity_thresholds[{k}]", v)
+                                      for k, v in enumerate(th)]
+    if levels == 1:
+        return n
+    total = 1
+    for r in ratios:
+        total *= r
+    for a in range(dim):
+        if n[a] % total:
+            raise ParameterError(f"resolution: the finest level's {n[a]} cells along axis {a} "
+                                 f"must be a multiple of prod(amr.ratios) = {total}")
+    if any(bc != "periodic" for bc in cfg["domain"]["bc"]):
+        raise ParameterError("amr.levels > 1 needs domain.bc periodic on every axis (the "
+                             f"composite solver's limit for now), got {cfg['domain']['bc']}")
+    if cfg["mesh"]["patches"] is not None:
+        raise ParameterError("mesh.patches sets the patches of a uniform grid; with amr.levels "
+                             "> 1 the patches come from the clustering (set it to null)")
+    coarse = [m // total for m in n]
+    for a in range(dim):
+        require_int(f"the coarsest level's cells along axis {a}", coarse[a], 4, None)
+    return coarse

@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from ib_solver.fluid.measures import cell_velocity
+from ib_solver.fluid.measures import Curl, cell_velocity
 from ib_solver.run import vtkhdf
 
 
@@ -35,6 +35,44 @@ def field_writer(path, level, resume_steps=None) -> vtkhdf.FieldSeriesWriter:
                                 {"velocity": level.dim,
                                  "vorticity": 1 if level.dim == 2 else 3, "pressure": 1},
                                 resume_steps=resume_steps)
+
+
+def amr_field_writer(path, hierarchy, ratios) -> vtkhdf.AMRSeriesWriter:
+    """The OverlappingAMR field series of an adaptive run (the fields of :func:`field_writer`
+    on every level's patches)."""
+    dim = hierarchy.domain.dim
+    return vtkhdf.AMRSeriesWriter(path, hierarchy.domain.lower, hierarchy.domain.dx, ratios,
+                                  {"velocity": dim, "vorticity": 1 if dim == 2 else 3,
+                                   "pressure": 1}, dim)
+
+
+def amr_field_frame(fluid) -> list:
+    """One step of :func:`amr_field_writer`'s series: per level, per patch ``(lo, hi,
+    arrays)`` of the cell-centred velocity, vorticity and pressure."""
+    curl = Curl()
+    dim = fluid.dim
+    levels = []
+    for lev, u, p in zip(fluid.levels, fluid.velocities, fluid.pressures, strict=True):
+        patches = []
+        for k, patch in enumerate(lev.patches):
+            vel = np.stack([_face_mean(u[d].interior(k), d) for d in range(dim)], axis=-1)
+            if dim == 2:
+                w = curl.patch_component(u, k, 0, 1)
+            else:
+                w = np.stack([curl.patch_component(u, k, a, b)
+                              for a, b in ((1, 2), (2, 0), (0, 1))], axis=-1)
+            pres = p.arrays[k][patch.box.slices(p.origins[k])].copy()
+            patches.append((patch.box.lo, patch.box.hi,
+                            {"velocity": vel, "vorticity": w, "pressure": pres}))
+        levels.append(patches)
+    return levels
+
+
+def _face_mean(c: np.ndarray, d: int) -> np.ndarray:
+    lo = [slice(None)] * c.ndim
+    hi = [slice(None)] * c.ndim
+    lo[d], hi[d] = slice(0, -1), slice(1, None)
+    return 0.5 * (c[tuple(lo)] + c[tuple(hi)])
 
 
 def field_frame(fluid) -> dict:

@@ -30,19 +30,27 @@ from pathlib import Path
 import numpy as np
 
 from ib_solver.fluid.measures import cell_velocity
-from ib_solver.fluid.operators import max_abs
 from ib_solver.run import checkpoint, io, outputs, vtkhdf
 from ib_solver.run.build import (
+    build_adaptive,
     build_body,
+    build_domain,
     build_fluid,
     build_hierarchy,
     build_integrator,
     initial_velocity,
+    initial_velocity_function,
 )
 from ib_solver.run.config import record, state_file, validate
-from ib_solver.run.history import History
+from ib_solver.run.history import History, interval_mean
 from ib_solver.run.outputs import next_multiple
-from ib_solver.run.summaries import rigid_body_summary, swimmer_summary, wake_length
+from ib_solver.run.summaries import (
+    composite_wake_length,
+    rigid_body_summary,
+    swimmer_summary,
+    wake_length,
+)
+from kinematics.validation import ParameterError
 
 
 class Simulation:
@@ -61,13 +69,18 @@ class Simulation:
     def __init__(self, config: dict, outdir=None, restart: bool = False, init_from=None):
         self.cfg = cfg = validate(config)
         self.dim = cfg["dim"]
-        self.hierarchy = build_hierarchy(cfg)
-        self.grid = self.hierarchy.finest
-        self.fluid = build_fluid(cfg, self.hierarchy)
-        body = build_body(cfg, self.grid.dx)
+        self.adaptive = build_adaptive(cfg)
+        h_finest = build_domain(cfg).dx / math.prod(cfg["_ratios"])
+        body = build_body(cfg, h_finest)
         self.bodies = [] if body is None else [body]
-        self.ib = build_integrator(cfg, self.fluid, self.bodies)
-        self.ib.initialize(initial_velocity(cfg, self.grid))
+        hierarchy = build_hierarchy(cfg, self.adaptive, self.bodies)
+        fluid = build_fluid(cfg, hierarchy)
+        self.ib = build_integrator(cfg, fluid, self.bodies)
+        if self.adaptive is None:
+            self.ib.initialize(initial_velocity(cfg, self.grid))
+        else:
+            self._refuse_for_amr(outdir, restart, init_from)
+            self.ib.initialize(initial_velocity_function(cfg))
         self.init_from = None
         self.history = History()
         self.field_history = History()
@@ -106,8 +119,37 @@ class Simulation:
                                    "it: it was removed while the run was stopped; remove "
                                    "checkpoint.h5 to run again from the start")
         if self.outdir is not None and out["field_interval"] > 0:
-            self.fields = outputs.field_writer(self.outdir / "fields.vtkhdf", self.grid,
-                                               resume_steps=n_frames)
+            if self.adaptive is None:
+                self.fields = outputs.field_writer(self.outdir / "fields.vtkhdf", self.grid,
+                                                   resume_steps=n_frames)
+            else:
+                self.fields = outputs.amr_field_writer(self.outdir / "fields.vtkhdf",
+                                                       self.hierarchy, cfg["_ratios"])
+
+    # the fluid, its hierarchy and finest level: the integrator's (a regrid replaces them)
+    @property
+    def fluid(self):
+        return self.ib.fluid
+
+    @property
+    def hierarchy(self):
+        return self.ib.fluid.hierarchy
+
+    @property
+    def grid(self):
+        return self.ib.fluid.level
+
+    def _refuse_for_amr(self, outdir, restart, init_from) -> None:
+        """What an adaptive run cannot do yet: stop before any step."""
+        out = self.cfg["output"]
+        if (out["checkpoint_interval"] > 0 or out["final_state"] or out["state_times"]
+                or init_from is not None):
+            raise ParameterError("amr.levels > 1: checkpoints, kept states and --init-from are "
+                                 "not supported on the adaptive grid yet (set "
+                                 "output.checkpoint_interval = 0, output.final_state = false, "
+                                 "output.state_times = [])")
+        if restart and outdir is not None and (Path(outdir) / "checkpoint.h5").exists():
+            raise ParameterError(f"{outdir}/checkpoint.h5: an adaptive run cannot resume yet")
 
     def _init_from(self, path) -> None:
         from ib_solver.run import sequencing
@@ -176,7 +218,7 @@ class Simulation:
         (after the constraint correction: see :mod:`ib_solver.run.summaries` for why
         ``div_max`` is O(1) unless ``ib.projection`` is on)."""
         f = self.fluid
-        return {"div_max": max_abs(f.divergence()),
+        return {"div_max": f.max_divergence(),
                 "kinetic_energy": f.kinetic_energy(), "enstrophy": f.enstrophy()}
 
     def cell_velocity(self) -> np.ndarray:
@@ -186,7 +228,9 @@ class Simulation:
     def _outputs(self, force: bool = False) -> None:
         ib, out = self.ib, self.cfg["output"]
         if self.fields is not None and (ib.t >= self.next_field - 1e-12 or force):
-            self.fields.append(ib.t, outputs.field_frame(self.fluid))
+            frame = (outputs.field_frame(self.fluid) if self.adaptive is None
+                     else outputs.amr_field_frame(self.fluid))
+            self.fields.append(ib.t, frame)
             while self.next_field <= ib.t + 1e-12:
                 self.next_field += out["field_interval"]
         if ib.t >= self.next_points - 1e-12 and self.bodies:
@@ -211,6 +255,11 @@ class Simulation:
         if self.ib.step_index == 0 and not self.history.data:
             self.record()
             self._outputs()
+        # without a terminal (a batch job, a workflow rule's log) the bar is off: one line
+        # per period instead (the tail-beat period of an eel, t_end / 20 otherwise)
+        log_lines = progress and not sys.stderr.isatty()
+        period = self.log_period()
+        next_log = next_multiple(self.ib.t, period, after=True)
         steps = 0
         try:
             while self.ib.t < t_end * (1 - 1e-12):
@@ -220,11 +269,18 @@ class Simulation:
                         self.fields = None
                     return None
                 t0 = self.ib.t
-                self.ib.step(self.choose_dt())
+                dt = self.choose_dt()
+                self.ib.step(dt)
                 steps += 1
+                if self.adaptive is not None:
+                    self._maybe_regrid(dt)
                 self.record()
                 self._outputs()
                 bar.update(self.ib.t - t0)
+                if log_lines and self.ib.t >= next_log - 1e-12:
+                    print(self.progress_line(dt), file=sys.stderr, flush=True)
+                    while next_log <= self.ib.t + 1e-12:
+                        next_log += period
                 self._keep_states()
                 if self.outdir is not None and self.ib.t >= self.next_ckpt - 1e-12:
                     while self.next_ckpt <= self.ib.t + 1e-12:
@@ -242,6 +298,42 @@ class Simulation:
         summary = self.summary()
         self._finish(summary)
         return summary
+
+    def log_period(self) -> float:
+        """The interval [s] of the progress lines: an eel's tail-beat period, else
+        ``t_end / 20``."""
+        if self.bodies and self.bodies[0].kind == "eel":
+            return 1.0 / float(self.cfg["body"]["tail_beat_frequency"])
+        return float(self.cfg["time"]["t_end"]) / 20.0
+
+    def progress_line(self, dt: float) -> str:
+        """One line on the run so far: time, steps, the last step, cells per level and body
+        0's speed (its mean over the last :meth:`log_period`)."""
+        ib = self.ib
+        line = (f"t = {ib.t:.4g} s, step {ib.step_index}, dt = {dt:.3e} s, cells per level "
+                f"{self.hierarchy.cells_per_level()}")
+        if self.bodies:
+            H = self.history.arrays()
+            t, V = H["t"], H["b0_V"]
+            T = self.log_period()
+            sel = t >= t[-1] - T - 1e-12
+            if sel.sum() > 1 and t[-1] - t[sel][0] > 0:
+                m = np.atleast_1d(interval_mean(t, V, t[-1] - min(T, t[-1] - t[0]), t[-1]))
+                line += f", |V| over the last {T:.3g} s = {float(np.linalg.norm(m)):.4g} m/s"
+        return line
+
+    def _maybe_regrid(self, dt: float) -> None:
+        """Count the step's CFL number (the fluid's and the bodies' speeds) and regrid when
+        ``amr.regrid_interval`` is reached."""
+        ib = self.ib
+        speed = max(ib.fluid.speeds())
+        for b, st in zip(ib.bodies, ib.states, strict=True):
+            q, q_t = b.shape(ib.t)
+            rmax = float(np.sqrt((q**2).sum(axis=1)).max())
+            speed = max(speed, float(np.abs(q_t).max()) + float(np.linalg.norm(st.V))
+                        + float(np.linalg.norm(st.omega)) * rmax)
+        if self.adaptive.advance(dt, speed, ib.level.dx):
+            self.adaptive.regrid(ib)
 
     def _unfinished_state(self, time: float) -> Path:
         return self.outdir / f"unfinished_{state_file(time)}"
@@ -296,7 +388,9 @@ class Simulation:
              "kernel": cfg["ib"]["kernel"], "levels": hier.n_levels,
              "cells": int(sum(hier.cells_per_level())), "cells_per_level": hier.cells_per_level(),
              "patches_per_level": hier.patches_per_level(), "finest_h": hier.finest.dx,
-             "max_divergence": max_abs(self.fluid.divergence())}
+             "max_divergence": self.fluid.max_divergence()}
+        if self.adaptive is not None:
+            s["regrids"] = self.adaptive.regrids
         if FH:
             s["div_max_final"] = float(FH["div_max"][-1])
             s["kinetic_energy_final"] = float(FH["kinetic_energy"][-1])
@@ -319,6 +413,9 @@ class Simulation:
 
     def recirculation_length(self) -> float:
         """``L_r / D`` behind the first body (:func:`ib_solver.run.summaries.wake_length`)."""
+        if self.adaptive is not None:
+            return composite_wake_length(self.fluid, self.ib.states[0].centre,
+                                         self.bodies[0].length)
         return wake_length(self.fluid.velocity, self.ib.states[0].centre, self.bodies[0].length)
 
 

@@ -152,6 +152,34 @@ def wake_length(u, centre, D: float) -> float:
     return recirculation_length(x, line, float(centre[0]) + 0.5 * D, D)
 
 
+def composite_wake_length(fluid, centre, D: float) -> float:
+    """:func:`wake_length` on a composite grid: the streamwise velocity on ``y = centre[1]``
+    from the finest level holding each point of the line."""
+    xs, vals, taken = [], [], []
+    for lev, u in zip(reversed(fluid.levels), reversed(fluid.velocities), strict=True):
+        comp = u[0]
+        o = lev.face_origin(0)
+        jf = (float(centre[1]) - o[1]) / lev.dx
+        j0 = int(math.floor(jf))
+        w = jf - j0
+        for k, p in enumerate(lev.patches):
+            if not (p.box.lo[1] <= j0 and j0 + 1 <= p.box.hi[1]):
+                continue
+            arr = comp.interior(k)
+            a, b = j0 - p.box.lo[1], j0 + 1 - p.box.lo[1]
+            line = (1 - w) * arr[:, a] + w * arr[:, b]
+            x = o[0] + lev.dx * np.arange(p.box.lo[0], p.box.hi[0] + 2)
+            x0, x1 = x[0], x[-1]
+            keep = np.array([not any(s0 <= xi <= s1 for s0, s1 in taken) for xi in x])
+            xs.append(x[keep])
+            vals.append(line[keep])
+            taken.append((x0, x1))
+    x = np.concatenate(xs)
+    line = np.concatenate(vals)
+    order = np.argsort(x)
+    return recirculation_length(x[order], line[order], float(centre[0]) + 0.5 * D, D)
+
+
 def period_velocities(t: np.ndarray, V: np.ndarray, period: float) -> list[dict]:
     """Body velocity averaged over each of :func:`full_periods` (by :func:`interval_mean`).
 
