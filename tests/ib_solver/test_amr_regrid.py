@@ -1,0 +1,224 @@
+"""Adaptive refinement: gridding, prolongation, regridding, immersed bodies on the finest
+level and adaptive runs through the configuration (issue 25, tests 7 and 8)."""
+
+import numpy as np
+import pytest
+
+from ib_solver.fields import FaceField
+from ib_solver.fluid.composite_mac import CompositeProjection
+from ib_solver.fluid.composite_ns import CompositeINSSolver, face_coordinates
+from ib_solver.fluid.composite_regrid import regrid_solver
+from ib_solver.fluid.prolongation import prolong_velocity
+from ib_solver.ib.adaptive import AdaptiveGrid, AMRParameters
+from ib_solver.ib.bodies import OscillatingCylinder
+from ib_solver.ib.integrator import IBIntegrator
+from ib_solver.ib.transfer import RegridNeeded, Transfer
+from ib_solver.mesh import Box, Domain, Hierarchy, Level
+from ib_solver.mesh.cluster import nested_boxes
+from ib_solver.mesh.gridding import GriddingParameters, make_levels
+from ib_solver.run.config import DEFAULTS, apply_overrides, merge, validate
+from ib_solver.run.simulation import Simulation
+from kinematics.validation import ParameterError
+
+K = 2.0 * np.pi
+
+
+def _periodic(n, dim=2):
+    return Domain((n,) * dim, (0.0,) * dim, (1.0,) * dim, ("periodic",) * dim)
+
+
+@pytest.mark.parametrize("ratios", [(2, 4), (4, 2), (4, 4)])
+def test_gridding_covers_the_tags_and_nests_every_level(ratios):
+    rng = np.random.default_rng(3)
+    dom = Domain((16, 8), (0.0, 0.0), (2.0, 1.0), ("periodic", "periodic"))
+    P = GriddingParameters(ratios=ratios, tag_buffer=1, min_size=4)
+    tags, total = [], 1
+    for r in ratios:
+        t = np.zeros((16 * total, 8 * total), dtype=bool)
+        # a short curve of tagged cells (a body) crossing the periodic boundary in x
+        s = rng.uniform(0, 1, 200)
+        x = ((0.9 + 0.4 * s) % 1.0) * 2.0
+        y = 0.5 + 0.1 * np.sin(K * s)
+        t[(x / (2.0 / (16 * total))).astype(int), (y / (1.0 / (8 * total))).astype(int)] = True
+        tags.append(t)
+        total *= r
+    levels = make_levels(dom, P, tags)
+    assert len(levels) == len(ratios) + 1
+    for l in range(1, len(levels)):
+        lev, coarse = levels[l], levels[l - 1]
+        r = ratios[l - 1]
+        covered = np.zeros(coarse.n, dtype=bool)
+        for b in lev.boxes:
+            covered[b.coarsen(r).slices((0, 0))] = True
+            assert all(m >= 4 for m in b.shape)
+        assert covered[tags[l - 1]].all()
+        if l > 1:
+            assert all(nested_boxes(lev.boxes, coarse.boxes, r, P.nesting_buffer,
+                                    coarse.index_box, dom.periodic))
+
+
+def _swirl(d, x):
+    if d == 0:
+        return np.sin(K * x[0]) * np.cos(K * x[1]) + 0.3 * np.sin(2 * K * x[1])
+    if d == 1:
+        return -np.cos(K * x[0]) * np.sin(K * x[1])
+    return 0.2 * np.cos(K * x[0])
+
+
+@pytest.mark.parametrize("dim, r", [(2, 2), (2, 4), (3, 2)])
+def test_prolongation_preserves_the_divergence_and_is_second_order(dim, r):
+    errs = []
+    for n in (8, 16):
+        dom = _periodic(n, dim)
+        lev = Level(dom)
+        u = FaceField(lev, 2)
+        for d, comp in enumerate(u):
+            comp.arrays[0][...] = _swirl(d, face_coordinates(lev, comp, 0))
+        u.fill_ghosts()
+        CompositeProjection(Hierarchy(dom, [lev]), tol=1e-13).project([u])
+        box = Box((n // 4,) * dim, (n // 2 - 1,) * dim).refine(r)
+        v = prolong_velocity(u, box, r, lev.dx / r)
+        div = sum(np.diff(v[d], axis=d) for d in range(dim)) / (lev.dx / r)
+        assert np.abs(div).max() <= 1e-11
+        fine = FaceField(Level(dom, [box], ratio=r, number=1), 0)
+        errs.append(max(float(np.abs(v[d] - _swirl(d, face_coordinates(fine.level, fine[d], 0)))
+                              .max()) for d in range(dim)))
+    assert np.log2(errs[0] / errs[1]) >= 1.7, errs
+
+
+def _two_level(n, dim, r, lo, hi):
+    dom = _periodic(n, dim)
+    return Hierarchy(dom, [Level(dom), Level(dom, [Box(lo, hi).refine(r)], ratio=r, number=1)])
+
+
+@pytest.mark.parametrize("dim, r", [(2, 2), (2, 4), (3, 2)])
+def test_regridding_keeps_the_field_divergence_free_without_adding_energy(dim, r):
+    """Test 7: regrid a divergence-free flow (after two steps, so that it has an advection
+    history) to a hierarchy whose fine patch moved, and back: divergence-free after each, and
+    the round trip does not raise the kinetic energy."""
+    n = 16 if dim == 2 else 8
+    q = n // 4
+    A = _two_level(n, dim, r, (q,) * dim, (2 * q - 1,) * dim)
+    B = _two_level(n, dim, r, (q + 2,) + (q,) * (dim - 1), (3 * q - 1,) + (2 * q - 1,) * (dim - 1))
+    S = CompositeINSSolver(A, 1.0, 0.01)
+    S.set_velocity(_swirl)
+    S.project()
+    S.advance(0.002)
+    S.advance(0.002)
+    e0 = S.kinetic_energy()
+    for project in (False, True):
+        T = regrid_solver(S, B, project=project)
+        assert T.max_divergence() <= 1e-10
+        U = regrid_solver(T, A, project=project)
+        assert U.max_divergence() <= 1e-10
+        assert U.kinetic_energy() <= e0 * (1 + 1e-12), (U.kinetic_energy(), e0)
+    # the regridded solver steps on, close to the one that was not regridded
+    T.advance(0.002)
+    S.advance(0.002)
+    assert abs(T.kinetic_energy() - S.kinetic_energy()) <= 0.02 * S.kinetic_energy()
+
+
+def test_interpolation_and_spreading_are_adjoint_on_a_fine_level():
+    """Test 8, first part: ``<J u, F>_L = <u, S F>_E`` on a level that does not cover the
+    domain (the inner product over its unique faces)."""
+    dom = _periodic(16)
+    lev = Level(dom, [Box((6, 6), (19, 17)), Box((20, 6), (27, 25))], ratio=2, number=1)
+    rng = np.random.default_rng(0)
+    X = np.column_stack([rng.uniform(0.3, 0.75, 40), rng.uniform(0.3, 0.42, 40)])
+    dV = rng.uniform(0.5, 1.5, 40) * lev.dx**2
+    F = rng.standard_normal((40, 2))
+    tr = Transfer(lev, "IB_4")
+    u = FaceField(lev, 2)
+    for comp in u:
+        for a in comp.arrays:
+            a[...] = rng.standard_normal(a.shape)
+    u.fill_ghosts()
+    JU = tr.interpolate(u, X)
+    SF = tr.spread(F, X, dV)
+    from ib_solver.fluid.composite_face import valid_face_masks
+    h = Hierarchy(dom, [Level(dom), lev])
+    lhs = float(np.sum(JU * F * dV[:, None]))
+    rhs = 0.0
+    for d in range(2):
+        masks = valid_face_masks(h, d)[1]
+        for k in range(len(lev.patches)):
+            rhs += float(np.sum(u[d].interior(k)[masks[k]] * SF[d].interior(k)[masks[k]]))
+    rhs *= lev.dx**2
+    assert abs(lhs - rhs) <= 1e-12 * abs(lhs)
+    with pytest.raises(RegridNeeded, match="leaves the finest level"):
+        tr.interpolate(u, np.array([[0.24, 0.4]]))
+
+
+def _oscillating_run(regrid_interval, t_end=2.5):
+    dom = Domain((24, 24), (0.0, 0.0), (12.0, 12.0), ("periodic",) * 2)
+    grid = AdaptiveGrid(AMRParameters(GriddingParameters(ratios=(4,), tag_buffer=2),
+                                      regrid_interval=regrid_interval))
+    body = OscillatingCylinder([6.0, 6.0], 1.0, 0.5 / 4, 1.0, 0.25)
+    c = body.prescribed(0.0)[0]
+    ib = IBIntegrator(CompositeINSSolver(grid.hierarchy(dom, [body.shape(0.0)[0] + c]), 1.0,
+                                         1.0 / 40), [body])
+    ib.initialize(lambda d, x: np.zeros(x[0].shape))
+    F, at = [], []
+    while ib.t < t_end - 1e-9:
+        dt = min(ib.stable_dt(), ib.body_dt(0.3), 0.05)
+        speed = max(max(ib.fluid.speeds()), float(np.abs(ib.states[0].V).max()))
+        if grid.advance(dt, speed, ib.level.dx):
+            n = grid.regrids
+            grid.regrid(ib)
+            if grid.regrids > n:
+                at.append(len(F))
+        ib.step(dt)
+        F.append(ib.states[0].F[0])
+    return np.array(F), at, grid
+
+
+def test_the_force_on_a_body_moving_through_regrids_has_no_jump():
+    """Test 8, second part: a cylinder oscillating across the grid is followed by regrids;
+    the step-to-step change of its force at a regrid is within the changes around it."""
+    F, at, grid = _oscillating_run(0.5)
+    assert grid.regrids >= 3
+    dF = np.abs(np.diff(F))
+    for i in at:
+        if 5 <= i < len(dF) - 5:
+            around = np.concatenate([dF[i - 5:i - 1], dF[i + 1:i + 5]])
+            assert dF[i - 1] <= 1.5 * around.max(), (i, dF[i - 1], around)
+
+
+def _amr_config(**over):
+    cfg = merge(DEFAULTS, {"dim": 2, "case": "amr-test",
+                           "domain": {"lower": [0.0, 0.0], "upper": [8.0, 4.0],
+                                      "bc": ["periodic", "periodic"]},
+                           "resolution": 32.0,
+                           "fluid": {"rho": 1.0, "mu": 0.785 / 5609.0, "U_inf": [0.0, 0.0]},
+                           "fringe": {"enabled": False},
+                           "body": {"type": "eel", "centre": [5.0, 2.0], "gait": "G0"},
+                           "time": {"t_end": 0.05, "dt_max": 0.01},
+                           "amr": {"levels": 3, "ratios": [2, 2],
+                                   "vorticity_thresholds": [0.5, 1.0]}})
+    return apply_overrides(cfg, over)
+
+
+def test_an_adaptive_eel_run_reports_its_hierarchy():
+    sim = Simulation(_amr_config())
+    s = sim.run(progress=False)
+    assert s["levels"] == 3 and len(s["cells_per_level"]) == 3
+    assert s["cells"] == sum(s["cells_per_level"])
+    assert s["finest_h"] == pytest.approx(1 / 32)
+    assert s["cells_per_level"][0] == 64 * 32          # 256 x 128 finest, ratios 2, 2
+    assert np.isfinite(s["max_divergence"]) and "regrids" in s
+    assert s["n_points"] > 0
+
+
+@pytest.mark.parametrize("over, match", [
+    ({"amr.ratios": [2]}, "amr.ratios must be null or a list of amr.levels - 1"),
+    ({"amr.ratios": [3, 2]}, "amr.ratios\\[0\\] must be 2 or 4"),
+    ({"resolution": 30.5}, "must be a multiple of prod\\(amr.ratios\\)"),
+    ({"amr.vorticity_thresholds": [1.0]}, "amr.vorticity_thresholds must be null or a list"),
+    ({"amr.regrid_interval": 0.0}, "amr.regrid_interval"),
+    ({"amr.efficiency": 1.5}, "amr.efficiency"),
+    ({"domain.bc": ["periodic", "wall"]}, "amr.levels > 1 needs domain.bc periodic"),
+    ({"output.checkpoint_interval": 1.0}, "checkpoints, kept states"),
+])
+def test_bad_amr_settings_are_refused_before_any_step(over, match):
+    with pytest.raises(ParameterError, match=match):
+        Simulation(validate(_amr_config(**over)))
