@@ -49,8 +49,10 @@ from __future__ import annotations
 import itertools
 
 import numpy as np
+from scipy import sparse
 
 from ib_solver.fields.ghosts import data_box
+from ib_solver.fields.rowmaps import RowMap
 from ib_solver.mesh import Box
 from kinematics.validation import ParameterError
 
@@ -162,10 +164,17 @@ class CoarseFineGhosts:
             raise ParameterError("coarse-fine interpolation needs the same data location on "
                                  f"both levels, got {fine_field.d} and {coarse_field.d}")
         key = (fine_field.d, fine_field.ghosts, coarse_field.ghosts)
-        plans = self._plans.get(key)
-        if plans is None:
-            plans = self._plans[key] = [self._plan(side, fine_field, coarse_field)
-                                        for side in self.sides]
+        op = self._plans.get(key)
+        if op is None:
+            plans = [self._plan(side, fine_field, coarse_field) for side in self.sides]
+            ghosts, Mc, Mf = _as_matrices(plans, fine_field, coarse_field)
+            op = self._plans[key] = RowMap(ghosts, Mc, Mf)
+        op.set(fine_field.buffer, coarse_field.buffer, fine_field.buffer)
+
+    def interpolate_by_plan(self, fine_field, coarse_field) -> None:
+        """:meth:`interpolate` side by side with NumPy (the reference the matrices of
+        :meth:`interpolate` are checked against in the tests)."""
+        plans = [self._plan(side, fine_field, coarse_field) for side in self.sides]
         carrs = coarse_field.arrays
         for sp in plans:
             v = np.empty(sp.shape)
@@ -229,6 +238,58 @@ class CoarseFineGhosts:
         return sp
 
 
+def _as_matrices(plans, fine_field, coarse_field):
+    """The side plans as one linear map: the fine buffer indices of every ghost they fill and
+    the sparse matrices ``Mc``, ``Mf`` with ``ghosts = Mc @ coarse.buffer + Mf @ fine.buffer``."""
+    rows_c, cols_c, vals_c, rows_f, cols_f, vals_f, ghosts = [], [], [], [], [], [], []
+    n = 0
+    for sp in plans:
+        # the coarse buffer index of every slab entry
+        slab_idx = np.empty(sp.shape, dtype=np.int64)
+        for ck, csl, vsl in sp.gathers:
+            arr = coarse_field.arrays[ck]
+            slab_idx[vsl] = coarse_field.offsets[ck] + np.arange(arr.size).reshape(arr.shape)[csl]
+        # the tangential interpolation as a Kronecker product of per-axis matrices
+        T = sparse.identity(1, format="csr")
+        tang = {axis: (index, w) for axis, index, w in sp.tangential}
+        for b in range(len(sp.shape)):
+            if b in tang:
+                index, w = tang[b]
+                m = w[0].size
+                W = sparse.coo_matrix((np.concatenate([wk.ravel() for wk in w]),
+                                       (np.tile(np.arange(m), len(w)),
+                                        np.concatenate([ik.ravel() for ik in index]))),
+                                      shape=(m, sp.shape[b])).tocsr()
+            else:
+                W = sparse.identity(sp.shape[b], format="csr")
+            T = sparse.kron(T, W, format="csr")
+        T = T.tocoo()
+        arr = fine_field.arrays[sp.patch]
+        base = fine_field.offsets[sp.patch] + np.arange(arr.size).reshape(arr.shape)
+        f1, f2 = base[sp.f1].ravel(), base[sp.f2].ravel()
+        for dst, wc, w1, w2 in sp.layers:
+            g = base[dst].ravel()
+            rows_c.append(T.row + n)
+            cols_c.append(slab_idx.ravel()[T.col])
+            vals_c.append(wc * T.data)
+            r = np.arange(g.size) + n
+            rows_f += [r, r]
+            cols_f += [f1, f2]
+            vals_f += [np.full(g.size, w1), np.full(g.size, w2)]
+            ghosts.append(g)
+            n += g.size
+    if not ghosts:
+        empty = np.zeros(0, dtype=np.int64)
+        return (empty, sparse.csr_matrix((0, coarse_field.buffer.size)),
+                sparse.csr_matrix((0, fine_field.buffer.size)))
+    cat = np.concatenate
+    Mc = sparse.csr_matrix((cat(vals_c), (cat(rows_c), cat(cols_c))),
+                           shape=(n, coarse_field.buffer.size))
+    Mf = sparse.csr_matrix((cat(vals_f), (cat(rows_f), cat(cols_f))),
+                           shape=(n, fine_field.buffer.size))
+    return cat(ghosts), Mc, Mf
+
+
 def gathers(field, box: Box) -> list:
     """``(patch, its array slices, slices of box)`` copies that fill ``box`` (global indices)
     from the patches' data boxes first, then from their ghosts; raises if a cell is in none."""
@@ -269,15 +330,38 @@ class CellCoarseFine(CoarseFineGhosts):
 
     def average_down(self, fine_field, coarse_field) -> None:
         """Set every coarse cell the fine level covers to the mean of its fine cells."""
+        key = ("average", fine_field.ghosts, coarse_field.ghosts)
+        op = self._plans.get(key)
+        if op is None:
+            op = self._plans[key] = RowMap(*self._average_matrix(fine_field, coarse_field))
+        op.set(coarse_field.buffer, fine_field.buffer)
+
+    def _average_matrix(self, fine_field, coarse_field):
         r, dim = self.r, self.fine.dim
-        for p, farr, forig in zip(self.fine.patches, fine_field.arrays, fine_field.origins,
-                                  strict=True):
-            vals = farr[p.box.slices(forig)]
+        rows, cols = [], []
+        perm = [2 * a for a in range(dim)] + [2 * a + 1 for a in range(dim)]
+        for k, p in enumerate(self.fine.patches):
+            farr = fine_field.arrays[k]
+            fidx = (fine_field.offsets[k] + np.arange(farr.size).reshape(farr.shape))[
+                p.box.slices(fine_field.origins[k])]
             cbox = p.box.coarsen(r)
-            mean = vals.reshape(tuple(itertools.chain.from_iterable(
-                (m, r) for m in cbox.shape))).mean(axis=tuple(range(1, 2 * dim, 2)))
-            for carr, corig, cp in zip(coarse_field.arrays, coarse_field.origins,
-                                       self.coarse.patches, strict=True):
+            shape = tuple(itertools.chain.from_iterable((m, r) for m in cbox.shape))
+            blocks = fidx.reshape(shape).transpose(perm).reshape(cbox.shape + (r**dim,))
+            for ck, cp in enumerate(self.coarse.patches):
                 inter = data_box(cp, None).intersection(cbox)
-                if not inter.empty:
-                    carr[inter.slices(corig)] = mean[inter.slices(cbox.lo)]
+                if inter.empty:
+                    continue
+                carr = coarse_field.arrays[ck]
+                cidx = (coarse_field.offsets[ck] + np.arange(carr.size).reshape(carr.shape))[
+                    inter.slices(coarse_field.origins[ck])].ravel()
+                rows.append(cidx)
+                cols.append(blocks[inter.slices(cbox.lo)].reshape(-1, r**dim))
+        if not rows:
+            return np.zeros(0, dtype=np.int64), sparse.csr_matrix((0, fine_field.buffer.size))
+        rows = np.concatenate(rows)
+        cols = np.concatenate(cols)
+        n = rows.size
+        A = sparse.csr_matrix((np.full(cols.size, 1.0 / r**dim),
+                               (np.repeat(np.arange(n), r**dim), cols.ravel())),
+                              shape=(n, fine_field.buffer.size))
+        return rows, A

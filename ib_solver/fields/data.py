@@ -30,6 +30,27 @@ from kinematics.validation import ParameterError
 G = 2
 
 
+def buffer_offsets(pads) -> list[int]:
+    """Start of each padded box's entries in a level buffer (C order, patch order), and the
+    total size last."""
+    out = [0]
+    for b in pads:
+        out.append(out[-1] + b.size)
+    return out
+
+
+def _views(buffer, offsets, pads) -> list[np.ndarray]:
+    return [buffer[o:o + b.size].reshape(b.shape) for o, b in zip(offsets, pads, strict=False)]
+
+
+def flat_index(offset: int, shape, origin, box) -> np.ndarray:
+    """Buffer indices (C order over ``box``) of the global entries ``box`` of an array of
+    ``shape`` whose entry 0 is the global index ``origin`` and which starts at ``offset``."""
+    idx = [np.arange(lo - o, hi - o + 1) for lo, hi, o in zip(box.lo, box.hi, origin,
+                                                               strict=True)]
+    return offset + np.ravel_multi_index(np.meshgrid(*idx, indexing="ij"), shape).ravel()
+
+
 class PatchArrays:
     """One location's padded arrays on every patch of a level.
 
@@ -51,7 +72,11 @@ class PatchArrays:
         self.schedule = CopySchedule(level, d, g)
         pads = [data_box(p, d).grow(g) for p in level.patches]
         self.origins = [b.lo for b in pads]
-        self.arrays = [np.zeros(b.shape) for b in pads]
+        # every patch's array is a C-ordered view into one buffer of the level (its entries
+        # in patch order), so that index maps can address the whole level at once
+        self.offsets = buffer_offsets(pads)
+        self.buffer = np.zeros(self.offsets[-1])
+        self.arrays = _views(self.buffer, self.offsets, pads)
         zero = (0,) * level.dim
         self._owned = [level.owned_box(p, d).slices(o)
                        for p, o in zip(level.patches, self.origins, strict=True)]
@@ -82,8 +107,11 @@ class PatchArrays:
         ``changed``: per patch, boxes (global indices) holding every owned entry changed since
         the last fill (see :meth:`~ib_solver.fields.ghosts.CopySchedule.fill`); default all.
         """
-        self.schedule.fill(self.arrays, changed)
-        if self.bc is not None:
+        if changed is None:
+            self.schedule.fill_buffer(self.buffer)
+        else:
+            self.schedule.fill(self.arrays, changed)
+        if self.bc is not None and not self.level.all_periodic:
             for p, a in zip(self.level.patches, self.arrays, strict=True):
                 self.bc.fill(self.level, p, self.d, a, self.ghosts)
 
@@ -118,13 +146,19 @@ class PatchArrays:
         """A copy sharing the level, schedule and rules."""
         new = object.__new__(PatchArrays)
         new.__dict__.update(self.__dict__)
-        new.arrays = [a.copy() for a in self.arrays]
+        new.buffer = self.buffer.copy()
+        new.arrays = [new.buffer[o:o + a.size].reshape(a.shape)
+                      for o, a in zip(self.offsets, self.arrays, strict=False)]
         return new
 
     def assign(self, other: PatchArrays) -> None:
         """Copy ``other``'s values (same level and layout) into this field's arrays."""
-        for a, b in zip(self.arrays, other.arrays, strict=True):
-            a[...] = b
+        self.buffer[...] = other.buffer
+
+    def flat_index(self, k: int, box) -> np.ndarray:
+        """Buffer indices of the entries of patch ``k``'s array at the global indices ``box``
+        (C order over ``box``)."""
+        return flat_index(self.offsets[k], self.arrays[k].shape, self.origins[k], box)
 
 
 class CellField(PatchArrays):

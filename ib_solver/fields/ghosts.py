@@ -24,7 +24,16 @@ from __future__ import annotations
 
 import itertools
 
+import numpy as np
+
 from ib_solver.mesh.box import Box
+
+
+def _flat(offset: int, pad: Box, box: Box) -> np.ndarray:
+    """Buffer indices (C order over ``box``) of the entries ``box`` of the padded ``pad``."""
+    idx = [np.arange(lo - o, hi - o + 1) for lo, hi, o in zip(box.lo, box.hi, pad.lo,
+                                                               strict=True)]
+    return offset + np.ravel_multi_index(np.meshgrid(*idx, indexing="ij"), pad.shape).ravel()
 
 
 def data_box(patch, d) -> Box:
@@ -79,6 +88,23 @@ class CopySchedule:
                     boxes.append((inter, src))
         self.ops = ops
         self.boxes = boxes
+        # the same copies as one gather on the level buffer (see fields.data.PatchArrays)
+        pads = [data_box(p, d).grow(ghosts) for p in level.patches]
+        offsets = [0]
+        for b in pads:
+            offsets.append(offsets[-1] + b.size)
+        dst, src = [], []
+        for (dp, _, sp, _), (dbox, sbox) in zip(ops, boxes, strict=True):
+            dst.append(_flat(offsets[dp], pads[dp], dbox))
+            src.append(_flat(offsets[sp], pads[sp], sbox))
+        self.dst = np.concatenate(dst) if dst else np.zeros(0, dtype=np.int64)
+        self.src = np.concatenate(src) if src else np.zeros(0, dtype=np.int64)
+
+    def fill_buffer(self, buffer) -> None:
+        """Every copy at once, on the level buffer of a field laid out as
+        :class:`~ib_solver.fields.data.PatchArrays`."""
+        if self.dst.size:
+            buffer[self.dst] = buffer[self.src]
 
     def fill(self, arrays, changed=None) -> None:
         """Copy owned values into the non-owned entries; ``arrays[k]`` is patch ``k``'s.

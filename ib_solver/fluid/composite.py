@@ -33,9 +33,11 @@ import itertools
 import numba
 import numpy as np
 import scipy.sparse.linalg as spla
+from scipy import sparse
 
 from ib_solver.fields import CellField, ScalarBC
-from ib_solver.fields.coarse_fine import CellCoarseFine, gather_box, gathers
+from ib_solver.fields.coarse_fine import CellCoarseFine, gathers
+from ib_solver.fields.rowmaps import RowMap
 from ib_solver.fluid.multigrid import Multigrid
 from ib_solver.fluid.operators import as3d, ghost_offsets, laplacian_sum
 from ib_solver.fluid.poisson_fft import FFTPoisson
@@ -76,6 +78,16 @@ def rbgs_colour_kernel(q, f, alpha, beta, h, g0, g, colour, parity):
                 if g0 > 0:
                     s += q[I + 1, J, K] + q[I - 1, J, K]
                 q[I, J, K] = (f[i, j, k] + c * s) * inv
+
+
+def _gather_index(field, plan, shape) -> np.ndarray:
+    """Buffer indices of the entries a :func:`~ib_solver.fields.coarse_fine.gathers` plan
+    copies (an array of ``shape``)."""
+    out = np.empty(shape, dtype=np.int64)
+    for k, src, dst in plan:
+        arr = field.arrays[k]
+        out[dst] = field.offsets[k] + np.arange(arr.size).reshape(arr.shape)[src]
+    return out
 
 
 def _scalar_kinds(domain, bc_lo, bc_hi):
@@ -151,26 +163,38 @@ class CompositeSolver:
                                      self.bc_hi, self.alpha, self.beta, tol=1e-12,
                                      max_cycles=100)
         self._reflux_plans = {}
+        self._index = {}
+        self._prolong = [None] * len(self.levels)
         self.last_info = {}
 
     # ------------------------------------------------------------------ vectors
+    def _valid_index(self, fields):
+        """Per level, the buffer indices of the valid cells of fields laid out as ``fields``
+        (in the order of :meth:`to_vector`), and where each level starts in the vector."""
+        key = tuple(f.ghosts for f in fields)
+        got = self._index.get(key)
+        if got is None:
+            idx, starts = [], [0]
+            for l, f in enumerate(fields):
+                parts = []
+                for k, p in enumerate(self.levels[l].patches):
+                    base = f.offsets[k] + np.arange(f.arrays[k].size).reshape(f.arrays[k].shape)
+                    parts.append(base[p.box.slices(f.origins[k])][self.masks[l][k]])
+                idx.append(np.concatenate(parts))
+                starts.append(starts[-1] + idx[-1].size)
+            got = self._index[key] = (idx, starts)
+        return got
+
     def to_vector(self, fields) -> np.ndarray:
         """The valid-cell values of per-level cell fields, concatenated."""
-        parts = []
-        for l, f in enumerate(fields):
-            for k, p in enumerate(self.levels[l].patches):
-                parts.append(f.arrays[k][p.box.slices(f.origins[k])][self.masks[l][k]])
-        return np.concatenate(parts)
+        idx, _ = self._valid_index(fields)
+        return np.concatenate([f.buffer[i] for f, i in zip(fields, idx, strict=True)])
 
     def from_vector(self, x, fields) -> None:
         """Set the valid cells of per-level cell fields from ``x``."""
-        i = 0
+        idx, starts = self._valid_index(fields)
         for l, f in enumerate(fields):
-            for k, p in enumerate(self.levels[l].patches):
-                m = self.masks[l][k]
-                n = int(m.sum())
-                f.arrays[k][p.box.slices(f.origins[k])][m] = x[i:i + n]
-                i += n
+            f.buffer[idx[l]] = x[starts[l]:starts[l + 1]]
 
     # ------------------------------------------------------------------ operator
     def fill(self, fields, homogeneous_cf: bool = False) -> None:
@@ -195,40 +219,73 @@ class CompositeSolver:
     def apply(self, fields) -> list[list[np.ndarray]]:
         """``(alpha - beta L^c) q`` per level and patch (valid cells meaningful)."""
         self.fill(fields)
-        out = [[np.empty(p.box.shape) for p in lev.patches] for lev in self.levels]
+        bufs, out = [], []
+        for lev in self.levels:
+            offsets = [0]
+            for p in lev.patches:
+                offsets.append(offsets[-1] + p.box.size)
+            buf = np.empty(offsets[-1])
+            bufs.append(buf)
+            out.append([buf[o:o + p.box.size].reshape(p.box.shape)
+                        for o, p in zip(offsets, lev.patches, strict=False)])
         for l in range(len(self.levels)):
             self.level_apply(l, fields[l], out[l])
         for l in range(1, len(self.levels)):
-            self._reflux(l, fields[l], fields[l - 1], out[l - 1])
+            key = (l, fields[l].ghosts, fields[l - 1].ghosts)
+            R = self._reflux_plans.get(key)
+            if R is None:
+                R = self._reflux_plans[key] = RowMap(
+                    None, *self._reflux_matrices(l, fields[l], fields[l - 1]))
+            R.add(bufs[l - 1], fields[l].buffer, fields[l - 1].buffer)
         return out
 
-    def _reflux(self, l, fine, coarse, out) -> None:
-        """Replace the coarse fluxes through the coarse–fine interface of level ``l`` by the
-        mean of the fine fluxes, in the coarse result ``out`` (coarse cells outside)."""
-        plans = self._reflux_plans.get(l)
-        if plans is None:
-            plans = self._reflux_plans[l] = [self._reflux_plan(l, side, fine, coarse)
-                                             for side in self.cf[l].sides]
+    def _reflux_matrices(self, l, fine, coarse):
+        """:meth:`_reflux` as two sparse matrices ``(Rf, Rc)``: the change of the coarse
+        result buffer (cells of level ``l - 1``'s patches in patch order) is
+        ``Rf @ fine.buffer + Rc @ coarse.buffer``."""
         hf, hc = self.levels[l].dx, self.levels[l - 1].dx
-        carrs = coarse.arrays
-        for k, sl_in, sl_out, shape, sign, g_out, g_in, vshape, adds in plans:
+        beta = self.beta
+        lev = self.levels[l - 1]
+        out_off = [0]
+        for p in lev.patches:
+            out_off.append(out_off[-1] + p.box.size)
+        rf, cf_, vf, rc, cc, vc = [], [], [], [], [], []
+        for k, sl_in, sl_out, shape, _sign, g_out, g_in, vshape, adds in (
+                self._reflux_plan(l, side, fine, coarse) for side in self.cf[l].sides):
             arr = fine.arrays[k]
-            fmean = ((arr[sl_in] - arr[sl_out]) * (sign / hf)).reshape(shape).mean(
-                axis=tuple(range(1, len(shape), 2)))
-            qo, qi = np.empty(vshape), np.empty(vshape)
-            for ck, csl, vsl in g_out:
-                qo[vsl] = carrs[ck][csl]
-            for ck, csl, vsl in g_in:
-                qi[vsl] = carrs[ck][csl]
-            # the coarse flux through the same face, positive along +a: sign (qi - qo) / hc;
-            # the outside cell's divergence has this face as its upper (lo side) or lower
-            # (hi side) face: out = alpha q - beta div F
-            corr = (-self.beta / hc) * (fmean - sign * (qi - qo) / hc) * sign
+            base = fine.offsets[k] + np.arange(arr.size).reshape(arr.shape)
+            dim = len(vshape)
+            perm = [2 * b for b in range(dim)] + [2 * b + 1 for b in range(dim)]
+            blk_in = base[sl_in].reshape(shape).transpose(perm).reshape(int(np.prod(vshape)), -1)
+            blk_out = base[sl_out].reshape(shape).transpose(perm).reshape(
+                int(np.prod(vshape)), -1)
+            nb = blk_in.shape[1]
+            qo = _gather_index(coarse, g_out, vshape).ravel()
+            qi = _gather_index(coarse, g_in, vshape).ravel()
+            cells = np.arange(int(np.prod(vshape))).reshape(vshape)
             for ok, osl, vsl in adds:
-                out[ok][osl] += corr[vsl]
+                tgt = (out_off[ok] + np.arange(lev.patches[ok].box.size).reshape(
+                    lev.patches[ok].box.shape)[osl]).ravel()
+                src = cells[vsl].ravel()
+                w = beta / (hc * hf * nb)
+                rf += [np.repeat(tgt, nb), np.repeat(tgt, nb)]
+                cf_ += [blk_in[src].ravel(), blk_out[src].ravel()]
+                vf += [np.full(tgt.size * nb, -w), np.full(tgt.size * nb, w)]
+                rc += [tgt, tgt]
+                cc += [qi[src], qo[src]]
+                vc += [np.full(tgt.size, beta / hc**2), np.full(tgt.size, -beta / hc**2)]
+        n = out_off[-1]
+        cat = np.concatenate
+        if not rf:
+            return (sparse.csr_matrix((n, fine.buffer.size)),
+                    sparse.csr_matrix((n, coarse.buffer.size)))
+        return (sparse.csr_matrix((cat(vf), (cat(rf), cat(cf_))), shape=(n, fine.buffer.size)),
+                sparse.csr_matrix((cat(vc), (cat(rc), cat(cc))), shape=(n, coarse.buffer.size)))
 
     def _reflux_plan(self, l, side, fine, coarse):
-        """The slices and copies :meth:`_reflux` needs for one side (computed once)."""
+        """The slices and copies the refluxing of one side needs (:meth:`_reflux_matrices`):
+        on a coarse face of a coarse–fine interface the coarse flux is replaced by the mean of
+        the fine fluxes through it, in the coarse cell outside."""
         k, a, upper = side
         cf, dim = self.cf[l], self.dim
         r = cf.r
@@ -328,13 +385,27 @@ class CompositeSolver:
 
     def _prolong_add(self, l) -> None:
         """Add the coarse correction, piecewise constant, to every cell of level ``l``."""
-        r = self.cf[l].r
         e, ec = self._e[l], self._e[l - 1]
+        if self._prolong[l] is None:
+            self._prolong[l] = self._prolong_map(l, e, ec)
+        self._prolong[l].add(e.buffer, ec.buffer)
+
+    def _prolong_map(self, l, e, ec) -> RowMap:
+        r = self.cf[l].r
+        rows, cols = [], []
         for k, p in enumerate(self.levels[l].patches):
-            cvals = gather_box(ec, p.box.coarsen(r))
+            fidx = (e.offsets[k] + np.arange(e.arrays[k].size).reshape(e.arrays[k].shape))[
+                p.box.slices(e.origins[k])]
+            cbox = p.box.coarsen(r)
+            cidx = _gather_index(ec, gathers(ec, cbox), cbox.shape)
             for ax in range(self.dim):
-                cvals = np.repeat(cvals, r, axis=ax)
-            e.arrays[k][p.box.slices(e.origins[k])] += cvals
+                cidx = np.repeat(cidx, r, axis=ax)
+            rows.append(fidx.ravel())
+            cols.append(cidx.ravel())
+        rows, cols = np.concatenate(rows), np.concatenate(cols)
+        P = sparse.csr_matrix((np.ones(rows.size), (np.arange(rows.size), cols)),
+                              shape=(rows.size, ec.buffer.size))
+        return RowMap(rows, P)
 
     # ------------------------------------------------------------------ solve
     def solve(self, f_fields, x0=None, tol=None, maxiter=200):
@@ -351,8 +422,8 @@ class CompositeSolver:
             self.fill(q)
             return q, {"iterations": 0, "rel_residual": 0.0}
         n = self.size
-        A = spla.LinearOperator((n, n), matvec=self.matvec)
-        M = spla.LinearOperator((n, n), matvec=self.precondition)
+        A = spla.LinearOperator((n, n), matvec=self.matvec, dtype=float)
+        M = spla.LinearOperator((n, n), matvec=self.precondition, dtype=float)
         count = [0]
 
         def cb(_):

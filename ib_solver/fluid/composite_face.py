@@ -193,9 +193,9 @@ class CompositeFaceHelmholtz:
             self.last_info = {"iterations": 0, "rel_residual": 0.0}
             return np.zeros_like(b)
         n = self.sizes[d]
-        A = spla.LinearOperator((n, n), matvec=lambda v: self.matvec(d, v))
+        A = spla.LinearOperator((n, n), matvec=lambda v: self.matvec(d, v), dtype=float)
         diag = self._diag[d]
-        M = spla.LinearOperator((n, n), matvec=lambda v: v / diag)
+        M = spla.LinearOperator((n, n), matvec=lambda v: v / diag, dtype=float)
         count = [0]
 
         def cb(_):

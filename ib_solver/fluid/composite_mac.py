@@ -23,10 +23,12 @@ from __future__ import annotations
 import itertools
 
 import numpy as np
+from scipy import sparse
 
 from ib_solver.fields import CellField
 from ib_solver.fields.coarse_fine import refinement_ratio
 from ib_solver.fields.ghosts import data_box
+from ib_solver.fields.rowmaps import RowMap
 from ib_solver.fluid.composite import CompositeSolver
 from ib_solver.fluid.measures import patch_divergence
 from ib_solver.fluid.operators import as3d, ghost_offsets, gradient_kernel
@@ -47,11 +49,33 @@ def synchronise_component(fcomp, ccomp) -> None:
     key = (id(ccomp.level), ccomp.ghosts)
     plan = plans.get(key)
     if plan is None or plan[0] is not ccomp.level:
-        plan = plans[key] = (ccomp.level, _sync_plan(fcomp, ccomp))
-    for k, sl, shape, axes, writes in plan[1]:
-        mean = fcomp.arrays[k][sl].reshape(shape).mean(axis=axes)
+        plan = plans[key] = (ccomp.level, _sync_map(fcomp, ccomp, _sync_plan(fcomp, ccomp)))
+    plan[1].set(ccomp.buffer, fcomp.buffer)
+
+
+def _sync_map(fcomp, ccomp, plan) -> RowMap:
+    """:func:`_sync_plan` as one row map from the fine buffer to the coarse one."""
+    rows, cols = [], []
+    for k, sl, shape, _axes, writes in plan:
+        arr = fcomp.arrays[k]
+        fidx = (fcomp.offsets[k] + np.arange(arr.size).reshape(arr.shape))[sl]
+        dim = fidx.ndim
+        perm = [2 * a for a in range(dim)] + [2 * a + 1 for a in range(dim)]
+        cshape = tuple(shape[2 * a] for a in range(dim))
+        blocks = fidx.reshape(shape).transpose(perm).reshape(cshape + (-1,))
         for ck, dst, src in writes:
-            ccomp.arrays[ck][dst] = mean[src]
+            carr = ccomp.arrays[ck]
+            cidx = (ccomp.offsets[ck] + np.arange(carr.size).reshape(carr.shape))[dst]
+            rows.append(cidx.ravel())
+            cols.append(blocks[src].reshape(cidx.size, -1))
+    if not rows:
+        return RowMap(np.zeros(0, dtype=np.int64), sparse.csr_matrix((0, fcomp.buffer.size)))
+    rows, cols = np.concatenate(rows), np.concatenate(cols)
+    nb = cols.shape[1]
+    A = sparse.csr_matrix((np.full(cols.size, 1.0 / nb), (np.repeat(np.arange(rows.size), nb),
+                                                          cols.ravel())),
+                          shape=(rows.size, fcomp.buffer.size))
+    return RowMap(rows, A)
 
 
 def _sync_plan(fcomp, ccomp) -> list:
@@ -135,14 +159,15 @@ class CompositeProjection:
         for f in u:
             f.fill_ghosts()
 
-    def project(self, u):
+    def project(self, u, x0=None):
         """Project the per-level FaceFields ``u`` in place; returns ``phi`` (per level) and
-        the solver's ``{"iterations", "rel_residual"}``."""
+        the solver's ``{"iterations", "rel_residual"}``.  ``x0``: an initial guess of
+        ``phi`` as a valid-cell vector (e.g. the previous step's)."""
         div = self.divergence(u)
         for c in div:           # (0 - 1 L^c) phi = -D^c u
             for a in c.arrays:
                 a *= -1.0
-        phi, info = self.solver.solve(div)
+        phi, info = self.solver.solve(div, x0=x0)
         self.gradient(phi, u)
         self.synchronise(u)
         return phi, info

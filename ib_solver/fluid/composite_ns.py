@@ -113,6 +113,7 @@ class CompositeINSSolver:
         self._n_now = self._history_arrays()
         self._n_prev = None
         self._dt_prev = 0.0
+        self._phi_prev = None
         self.steps = 0
         self.version = 0
         self.last_info = {}
@@ -238,7 +239,9 @@ class CompositeINSSolver:
             self.helmholtz.from_vector(d, x, views)
             fill_composite_face(comps, self.cf)
             info["helmholtz_iterations"].append(self.helmholtz.last_info["iterations"])
-        phi, pinfo = self.projection.project(self.velocities)
+        # warm start: the previous step's increment (it changes slowly from step to step)
+        phi, pinfo = self.projection.project(self.velocities, x0=self._phi_prev)
+        self._phi_prev = self.cell_solver.to_vector(phi)
         info["projection_iterations"] = pinfo["iterations"]
         self.fill_velocity()
         lphi = self.cell_solver.apply(phi)              # -L^c phi'
