@@ -43,6 +43,7 @@ class RowMap:
     def __init__(self, rows, A, B=None):
         self.rows = _NONE_I if rows is None else np.ascontiguousarray(rows, dtype=np.int64)
         A = sparse.csr_matrix(A)
+        self.A, self.B = A, None if B is None else sparse.csr_matrix(B)
         self.n = A.shape[0]
         self._a = (A.indptr.astype(np.int64), A.indices.astype(np.int64), A.data.astype(float))
         if B is not None:

@@ -17,7 +17,9 @@ A constant ``q`` gives zero fluxes, and the volume-weighted sum of ``L^c q`` tel
 boundary fluxes: with periodic or zero-Neumann sides and ``alpha = 0`` the problem is
 singular, solvable when ``sum f dV = 0``, and its solution is returned with zero volume mean.
 
-:class:`CompositeSolver` solves it by restarted GMRES (``scipy.sparse.linalg.gmres``; the
+:class:`CompositeSolver` solves it, on a periodic domain small enough, directly: the operator
+assembled as a sparse matrix (:mod:`ib_solver.fluid.composite_matrix`) and factorised once
+(SuperLU); otherwise by restarted GMRES (``scipy.sparse.linalg.gmres``; the
 operator is not symmetric at the interfaces) preconditioned by one multiplicative FAC V-cycle
 (McCormick 1989): going down, red–black Gauss–Seidel on each fine level (whole level, the
 residual of the finer level averaged onto the cells it covers), its residual averaged onto
@@ -112,10 +114,16 @@ class CompositeSolver:
         Relative residual (2-norm over the valid cells) at which :meth:`solve` stops.
     smooth : int
         Red–black Gauss–Seidel sweeps before and after the coarse correction, per level.
+    direct_limit : int, optional
+        On a periodic domain the operator is assembled as a sparse matrix
+        (:mod:`ib_solver.fluid.composite_matrix`); up to this many unknowns (default 400 000
+        in 2D, 40 000 in 3D) it is factorised once (SuperLU) and every solve is direct, above
+        it GMRES uses the assembled matrix.  0 keeps the matrix-free GMRES of every case.
     """
 
     def __init__(self, hierarchy, bc_lo=None, bc_hi=None, alpha: float = 0.0,
-                 beta: float = 1.0, tol: float = 1e-10, smooth: int = 2):
+                 beta: float = 1.0, tol: float = 1e-10, smooth: int = 2,
+                 direct_limit: int | None = None):
         self.hierarchy = hierarchy
         dom = hierarchy.domain
         self.dim = dom.dim
@@ -164,6 +172,11 @@ class CompositeSolver:
                                      max_cycles=100)
         self._reflux_plans = {}
         self._index = {}
+        self._matrix = None          # the assembled operator (periodic domains)
+        self._lu = None
+        #: unknowns up to which a periodic problem is solved directly (sparse LU)
+        self.direct_limit = direct_limit if direct_limit is not None else (
+            400_000 if self.dim == 2 else 40_000)
         self._prolong = [None] * len(self.levels)
         self.last_info = {}
 
@@ -383,6 +396,28 @@ class CompositeSolver:
             self._smooth_level(l, self._e[l], res[l], self.smooth)
         return self.to_vector(self._e)
 
+    def _direct_solver(self):
+        """The sparse LU factors of the assembled operator (bordered by the volume
+        constraint when singular), built on first use; None when the operator is not
+        assembled (a bounded domain) or too large for a direct solve (``direct_limit``)."""
+        if (self._lu is None and self._matrix is None and self.direct_limit > 0
+                and self.hierarchy.domain.all_periodic):
+            from ib_solver.fluid.composite_matrix import cell_operator
+
+            self._matrix = cell_operator(self)
+            if self.size <= self.direct_limit:
+                A = self._matrix
+                if self.singular:
+                    v = sparse.csr_matrix(self.volumes / self.volumes.sum())
+                    A = sparse.bmat([[A, v.T], [v, None]], format="csc")
+                self._lu = spla.splu(sparse.csc_matrix(A))
+        return self._lu
+
+    def _direct_solve(self, b) -> np.ndarray:
+        if self.singular:
+            return self._lu.solve(np.append(b, 0.0))[:-1]
+        return self._lu.solve(b)
+
     def _prolong_add(self, l) -> None:
         """Add the coarse correction, piecewise constant, to every cell of level ``l``."""
         e, ec = self._e[l], self._e[l - 1]
@@ -429,6 +464,17 @@ class CompositeSolver:
         def cb(_):
             count[0] += 1
 
+        if self._direct_solver() is not None:
+            x = self._direct_solve(b)
+            rel = float(np.linalg.norm(b - self._matrix @ x)) / bn
+            self.last_info = {"iterations": 0, "rel_residual": rel, "direct": True}
+            if rel > max(tol, 1e-9):
+                raise RuntimeError(f"composite direct solve: relative residual {rel:.2e}")
+            self.from_vector(x, q)
+            self.fill(q)
+            return q, self.last_info
+        if self._matrix is not None:
+            A = spla.LinearOperator((n, n), matvec=lambda v: self._matrix @ v, dtype=float)
         x = np.zeros(n) if x0 is None else np.asarray(x0, dtype=float)
         rel = np.inf
         for _ in range(4):   # GMRES stops on its own residual estimate: check the true one
@@ -436,7 +482,7 @@ class CompositeSolver:
                                   maxiter=maxiter, callback=cb, callback_type="pr_norm")
             if self.singular:
                 x = x - np.dot(x, self.volumes) / self.volumes.sum()
-            rel = float(np.linalg.norm(b - self.matvec(x))) / bn
+            rel = float(np.linalg.norm(b - A.matvec(x))) / bn
             if rel <= tol:
                 break
         self.last_info = {"iterations": count[0], "rel_residual": rel}

@@ -105,9 +105,12 @@ class CompositeFaceHelmholtz:
         ``alpha > 0``, ``beta >= 0``.
     tol : float
         Relative residual (2-norm over the valid faces) at which :meth:`solve` stops.
+    assemble : bool
+        Assemble the operator as sparse matrices (:meth:`assemble`) for fast products.
     """
 
-    def __init__(self, hierarchy, alpha: float, beta: float, tol: float = 1e-12):
+    def __init__(self, hierarchy, alpha: float, beta: float, tol: float = 1e-12,
+                 assemble: bool = True):
         dom = hierarchy.domain
         if not dom.all_periodic:
             raise ParameterError("the composite viscous solve supports periodic domains only "
@@ -125,6 +128,9 @@ class CompositeFaceHelmholtz:
         self._out = [[[np.empty(data_box(p, d).shape) for p in lev.patches]
                       for lev in self.levels] for d in range(self.dim)]
         self.set_coefficients(alpha, beta)
+        self._matrices = [None] * self.dim
+        if assemble:
+            self.assemble()
         self.last_info = {}
 
     def set_coefficients(self, alpha: float, beta: float) -> None:
@@ -174,6 +180,21 @@ class CompositeFaceHelmholtz:
                                        self.beta, lev.dx, g0, g)
 
     def matvec(self, d: int, x) -> np.ndarray:
+        """The operator on a valid-face vector: the assembled matrix when there is one."""
+        K = self._matrices[d]
+        if K is not None:
+            return self.alpha * x + self.beta * (K @ x)
+        return self.matvec_free(d, x)
+
+    def assemble(self) -> None:
+        """Assemble ``-L^c`` of every component as a sparse matrix
+        (:func:`~ib_solver.fluid.composite_matrix.face_operator`), used by :meth:`matvec`."""
+        from ib_solver.fluid.composite_matrix import face_operator
+
+        self._matrices = [face_operator(self, d) for d in range(self.dim)]
+
+    def matvec_free(self, d: int, x) -> np.ndarray:
+        """The operator by a ghost fill and the level stencils (no assembled matrix)."""
         q = self._q[d]
         self.from_vector(d, x, self.interiors(q))
         self.fill(q)

@@ -33,10 +33,11 @@ def _hierarchy(n, r, dim, kind, fine_boxes):
     return Hierarchy(dom, [Level(dom), Level(dom, boxes, ratio=r, number=1)])
 
 
-def _solve(n, r, dim, kind, alpha, fine_boxes):
+def _solve(n, r, dim, kind, alpha, fine_boxes, direct_limit=0):
     h = _hierarchy(n, r, dim, kind, fine_boxes)
     side = [kind if kind != "periodic" else "neumann"] * dim
-    s = CompositeSolver(h, bc_lo=side, bc_hi=side, alpha=alpha, beta=1.0, tol=1e-11)
+    s = CompositeSolver(h, bc_lo=side, bc_hi=side, alpha=alpha, beta=1.0, tol=1e-11,
+                        direct_limit=direct_limit)
     lam = -dim * K[kind] ** 2
     f = [CellField(lev, 1) for lev in h.levels]
     for l, lev in enumerate(h.levels):
@@ -78,6 +79,21 @@ def test_manufactured_solution_second_order_in_max_norm(dim, kind, ratio, alpha,
     # the FAC-preconditioned GMRES converges in a number of iterations that does not grow
     assert all(x[1]["rel_residual"] <= 1e-11 for x in res)
     assert res[1][1]["iterations"] <= res[0][1]["iterations"] + 3 <= 40
+
+
+@pytest.mark.parametrize("dim, ratio", [(2, 2), (2, 4), (3, 2)])
+@pytest.mark.parametrize("alpha", [0.0, 40.0])
+def test_the_direct_solve_of_the_assembled_operator_matches_gmres(dim, ratio, alpha):
+    """On a periodic domain the assembled operator is factorised (SuperLU): its solution is
+    GMRES's to the tolerance, and it is second order too."""
+    boxes = [(lo[:dim], hi[:dim]) for lo, hi in EDGE]
+    n = 16 if dim == 2 else 8
+    e_it, _ = _solve(n, ratio, dim, "periodic", alpha, boxes)
+    e_dir, info = _solve(n, ratio, dim, "periodic", alpha, boxes, direct_limit=10**6)
+    assert info["direct"] and info["rel_residual"] <= 1e-12
+    assert abs(e_dir - e_it) <= 1e-9 * e_it
+    e_fine, _ = _solve(2 * n, ratio, dim, "periodic", alpha, boxes, direct_limit=10**6)
+    assert np.log2(e_dir / e_fine) > 1.8
 
 
 def test_coarse_fine_interpolation_is_exact_for_quadratics_and_averaging_conserves():

@@ -212,3 +212,40 @@ def test_taylor_green_with_a_static_refined_patch_is_second_order():
     assert _orders(e2)[0] >= 1.8, e2
     assert _orders(einf)[0] >= 1.8, einf
     assert _orders(pinf)[0] >= 1.5, pinf
+
+
+@pytest.mark.parametrize("dim, r", [(2, 2), (2, 4), (3, 2)])
+def test_the_assembled_operators_are_the_matrix_free_ones(dim, r):
+    """The sparse matrices of :mod:`ib_solver.fluid.composite_matrix` apply the same
+    operators as the ghost fills and stencils, to round-off (cells with refluxing; faces)."""
+    from ib_solver.fluid.composite import CompositeSolver
+    from ib_solver.fluid.composite_matrix import cell_operator
+
+    h = _two_level(dim, 16 if dim == 2 else 8, r)
+    rng = np.random.default_rng(5)
+    S = CompositeSolver(h, alpha=0.3, beta=1.0, direct_limit=0)
+    A = cell_operator(S)
+    x = rng.standard_normal(S.size)
+    ref = S.matvec(x)
+    assert np.abs(A @ x - ref).max() <= 1e-13 * np.abs(ref).max()
+    H = CompositeFaceHelmholtz(h, 0.7, 0.2)
+    for d in range(dim):
+        x = rng.standard_normal(H.sizes[d])
+        ref = H.matvec_free(d, x)
+        assert np.abs(H.matvec(d, x) - ref).max() <= 1e-13 * np.abs(ref).max()
+
+
+def test_the_coarse_fine_matrices_are_the_side_by_side_interpolation():
+    """The sparse row map of the coarse–fine ghosts gives the values of the NumPy side plans
+    (cell and face data)."""
+    h = _two_level(2, 8, 4)
+    rng = np.random.default_rng(2)
+    for d in (None, 0, 1):
+        cf = FaceCoarseFine(h.levels[1], h.levels[0])
+        fine, coarse = (PatchArrays(lev, d, 2) for lev in h.levels)
+        for f in (fine, coarse):
+            f.buffer[...] = rng.standard_normal(f.buffer.size)
+        ref = fine.copy()
+        cf.interpolate(fine, coarse)
+        cf.interpolate_by_plan(ref, coarse)
+        assert np.abs(fine.buffer - ref.buffer).max() <= 1e-14
