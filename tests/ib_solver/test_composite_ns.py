@@ -242,7 +242,7 @@ def test_the_coarse_fine_matrices_are_the_side_by_side_interpolation():
     rng = np.random.default_rng(2)
     for d in (None, 0, 1):
         cf = FaceCoarseFine(h.levels[1], h.levels[0])
-        fine, coarse = (PatchArrays(lev, d, 2) for lev in h.levels)
+        coarse, fine = (PatchArrays(lev, d, 2) for lev in h.levels)
         for f in (fine, coarse):
             f.buffer[...] = rng.standard_normal(f.buffer.size)
         ref = fine.copy()
