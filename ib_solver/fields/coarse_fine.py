@@ -249,29 +249,35 @@ def _as_matrices(plans, fine_field, coarse_field):
         for ck, csl, vsl in sp.gathers:
             arr = coarse_field.arrays[ck]
             slab_idx[vsl] = coarse_field.offsets[ck] + np.arange(arr.size).reshape(arr.shape)[csl]
-        # the tangential interpolation as a Kronecker product of per-axis matrices
-        T = sparse.identity(1, format="csr")
+        # the tangential interpolation: per fine position, the products of the per-axis
+        # node weights (a tensor product over the slab's axes; the normal axis has length 1)
         tang = {axis: (index, w) for axis, index, w in sp.tangential}
-        for b in range(len(sp.shape)):
+        dims = len(sp.shape)
+        node_idx = np.zeros((1, 1), dtype=np.int64)   # (fine positions so far, nodes)
+        node_w = np.ones((1, 1))
+        for b in range(dims):
             if b in tang:
                 index, w = tang[b]
-                m = w[0].size
-                W = sparse.coo_matrix((np.concatenate([wk.ravel() for wk in w]),
-                                       (np.tile(np.arange(m), len(w)),
-                                        np.concatenate([ik.ravel() for ik in index]))),
-                                      shape=(m, sp.shape[b])).tocsr()
+                ib = np.stack([ik.ravel() for ik in index], axis=1)     # (m_b, nodes_b)
+                wb = np.stack([wk.ravel() for wk in w], axis=1)
             else:
-                W = sparse.identity(sp.shape[b], format="csr")
-            T = sparse.kron(T, W, format="csr")
-        T = T.tocoo()
+                ib = np.zeros((1, 1), dtype=np.int64)
+                wb = np.ones((1, 1))
+            node_idx = (node_idx[:, None, :, None] * sp.shape[b]
+                        + ib[None, :, None, :]).reshape(node_idx.shape[0] * ib.shape[0], -1)
+            node_w = (node_w[:, None, :, None] * wb[None, :, None, :]).reshape(
+                node_w.shape[0] * wb.shape[0], -1)
+        T_row = np.repeat(np.arange(node_idx.shape[0]), node_idx.shape[1])
+        T_col = node_idx.ravel()
+        T_val = node_w.ravel()
         arr = fine_field.arrays[sp.patch]
         base = fine_field.offsets[sp.patch] + np.arange(arr.size).reshape(arr.shape)
         f1, f2 = base[sp.f1].ravel(), base[sp.f2].ravel()
         for dst, wc, w1, w2 in sp.layers:
             g = base[dst].ravel()
-            rows_c.append(T.row + n)
-            cols_c.append(slab_idx.ravel()[T.col])
-            vals_c.append(wc * T.data)
+            rows_c.append(T_row + n)
+            cols_c.append(slab_idx.ravel()[T_col])
+            vals_c.append(wc * T_val)
             r = np.arange(g.size) + n
             rows_f += [r, r]
             cols_f += [f1, f2]

@@ -69,7 +69,10 @@ class PatchArrays:
     def __init__(self, level, d, ghosts: int = G, bc=None):
         self.level, self.d, self.ghosts, self.bc = level, d, int(ghosts), bc
         g = self.ghosts
-        self.schedule = CopySchedule(level, d, g)
+        cache = level.__dict__.setdefault("_copy_schedules", {})   # one per layout
+        if (d, g) not in cache:
+            cache[(d, g)] = CopySchedule(level, d, g)
+        self.schedule = cache[(d, g)]
         pads = [data_box(p, d).grow(g) for p in level.patches]
         self.origins = [b.lo for b in pads]
         # every patch's array is a C-ordered view into one buffer of the level (its entries

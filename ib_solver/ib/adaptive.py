@@ -113,7 +113,8 @@ class AdaptiveGrid:
                 t |= vorticity_tags(fluid, l, p.vorticity_thresholds[l])
             tags.append(t)
             total *= r
-        return Hierarchy(domain, make_levels(domain, p.gridding, tags))
+        previous = None if fluid is None else fluid.hierarchy.levels
+        return Hierarchy(domain, make_levels(domain, p.gridding, tags, previous))
 
     def advance(self, dt: float, speed: float, h_finest: float) -> bool:
         """Add a step's CFL number; True when a regrid is due."""

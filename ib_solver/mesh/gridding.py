@@ -70,14 +70,16 @@ class GriddingParameters:
         require_int("amr.max_patch", self.max_size, 2 * self.min_size - 1, None)
 
 
-def make_levels(domain, params: GriddingParameters, tags) -> list[Level]:
+def make_levels(domain, params: GriddingParameters, tags, previous=None) -> list[Level]:
     """The levels (level 0 first) of a properly nested hierarchy on ``domain``.
 
     ``tags[l]`` (``l = 0 .. len(params.ratios) - 1``): boolean mask over level ``l``'s whole
     index box (``domain.n`` times the total ratio of level ``l``), True on the cells of level
     ``l`` that level ``l + 1`` must cover; or None for none.  A level ``l >= 1`` exists only
     if some tag of level ``l - 1`` is set.  Tags may lie anywhere: the coarser levels are made
-    large enough to hold the finer ones.
+    large enough to hold the finer ones.  ``previous`` (optional, the levels of the current
+    hierarchy): a level whose boxes did not change is returned as the same object (so what is
+    kept with it, e.g. its copy schedules, is reused).
     """
     ratios = tuple(int(r) for r in params.ratios)
     nmax = len(ratios)
@@ -120,9 +122,13 @@ def make_levels(domain, params: GriddingParameters, tags) -> list[Level]:
         for b in cboxes:
             region[b.slices((0,) * domain.dim)] = True
         finer_region = buffer_tags(region, params.nesting_buffer + 1, periodic)
-    levels = [Level(domain)]
+    previous = list(previous or [])
+    levels = [previous[0] if previous else Level(domain)]
     for l in range(1, depth + 1):
-        levels.append(Level(domain, boxes[l], ratio=total[l], number=l))
+        if l < len(previous) and list(previous[l].boxes) == list(boxes[l]):
+            levels.append(previous[l])
+        else:
+            levels.append(Level(domain, boxes[l], ratio=total[l], number=l))
     for l in range(1, len(levels)):
         ok = nested_boxes(levels[l].boxes, levels[l - 1].boxes, ratios[l - 1],
                           params.nesting_buffer, levels[l - 1].index_box, periodic)
