@@ -295,6 +295,73 @@ class CompositeINSSolver:
                                            f"u[{d}] on level {l}")
         return speeds
 
+    # ------------------------------------------------------------------ state
+    def state_dict(self) -> dict:
+        """Every piece of state the next :meth:`advance` uses (copies), with the hierarchy:
+        ``"has_prev"``, ``"dt_prev"``, ``"steps"``, ``"phi_prev"`` (the warm start of the
+        projection, empty if none) and ``"levels"``, one mapping per level with ``"ratio"``
+        and ``"patches"``: each patch ``"lo"``, ``"hi"`` (its box), ``"u<d>"`` (the velocity
+        on all its faces, both end faces included), ``"p"`` and, when ``has_prev``,
+        ``"n_prev_<d>"``."""
+        levels = []
+        for l, lev in enumerate(self.levels):
+            patches = []
+            for k, p in enumerate(lev.patches):
+                piece = {"lo": np.array(p.box.lo), "hi": np.array(p.box.hi)}
+                for d in range(self.dim):
+                    piece[f"u{d}"] = self.velocities[l][d].interior(k).copy()
+                    if self._n_prev is not None:
+                        piece[f"n_prev_{d}"] = self._n_prev[l][k][d].copy()
+                pf = self.pressures[l]
+                piece["p"] = pf.arrays[k][p.box.slices(pf.origins[k])].copy()
+                patches.append(piece)
+            levels.append({"ratio": lev.ratio, "patches": patches})
+        return {"has_prev": int(self._n_prev is not None), "dt_prev": float(self._dt_prev),
+                "steps": int(self.steps), "levels": levels,
+                "phi_prev": (np.zeros(0) if self._phi_prev is None else self._phi_prev.copy())}
+
+    def load_state_dict(self, state: dict) -> CompositeINSSolver:
+        """Restore :meth:`state_dict` output; returns the solver holding it: ``self`` when
+        the stored hierarchy is this solver's, else a new solver on the stored hierarchy."""
+        from ib_solver.mesh import Box, Level
+
+        dom = self.hierarchy.domain
+        stored = []
+        for lv in state["levels"]:
+            boxes = [Box(tuple(int(v) for v in np.atleast_1d(pc["lo"])),
+                         tuple(int(v) for v in np.atleast_1d(pc["hi"]))) for pc in lv["patches"]]
+            stored.append((int(np.asarray(lv["ratio"])), boxes))
+        same = len(stored) == len(self.levels) and all(
+            r == lev.ratio and b == list(lev.boxes)
+            for (r, b), lev in zip(stored, self.levels, strict=True))
+        target = self
+        if not same:
+            levels = [Level(dom, b, ratio=r, number=l) for l, (r, b) in enumerate(stored)]
+            target = CompositeINSSolver(Hierarchy(dom, levels), self.rho, self.mu,
+                                        advection=self.advection, cfl=self.cfl,
+                                        viscous_number=self.viscous_number, tol=self.tol)
+        target._load(state)
+        return target
+
+    def _load(self, state: dict) -> None:
+        has_prev = bool(int(np.asarray(state["has_prev"])))
+        self._n_prev = self._history_arrays() if has_prev else None
+        for l, (lev, lv) in enumerate(zip(self.levels, state["levels"], strict=True)):
+            for k, (p, pc) in enumerate(zip(lev.patches, lv["patches"], strict=True)):
+                for d in range(self.dim):
+                    self.velocities[l][d].interior(k)[...] = np.asarray(pc[f"u{d}"])
+                    if has_prev:
+                        self._n_prev[l][k][d][...] = np.asarray(pc[f"n_prev_{d}"])
+                pf = self.pressures[l]
+                pf.arrays[k][p.box.slices(pf.origins[k])] = np.asarray(pc["p"])
+        self.fill_velocity()
+        self.cell_solver.fill(self.pressures)
+        phi = np.asarray(state.get("phi_prev", np.zeros(0)), dtype=float)
+        self._phi_prev = phi.copy() if phi.size else None
+        self._dt_prev = float(np.asarray(state["dt_prev"]))
+        self.steps = int(np.asarray(state["steps"]))
+        self.version += 1
+
     # ------------------------------------------------------------------ measures
     def max_divergence(self) -> float:
         """``max |D^c u|`` over the valid cells [1/s]."""

@@ -418,7 +418,9 @@ class IBIntegrator:
     def load_state_dict(self, d: dict) -> None:
         """Restore :meth:`state_dict` output exactly."""
         self.load_lagrangian_state(d)
-        self.fluid.load_state_dict(d["fluid"])
+        fluid = self.fluid.load_state_dict(d["fluid"])
+        if fluid is not self.fluid:          # an adaptive grid at another hierarchy
+            self.replace_fluid(fluid)
         self._speeds = None
 
     def load_lagrangian_state(self, d: dict, step: int | None = None) -> None:

@@ -47,6 +47,9 @@ def to_tree(sim) -> dict:
         "next": {"field": sim.next_field, "points": sim.next_points, "ckpt": sim.next_ckpt},
         "config_json": json.dumps(sim.config_for_record(), sort_keys=True),
         "init_json": json.dumps(sim.init_from),
+        "adaptive": ({} if sim.adaptive is None else
+                     {"accumulated": float(sim.adaptive.accumulated),
+                      "regrids": int(sim.adaptive.regrids)}),
     }
 
 
@@ -112,6 +115,10 @@ def restore(sim, path) -> int:
     if stored != sim.config_for_record():
         raise ValueError(f"checkpoint {path} was written by a different configuration")
     sim.ib.load_state_dict(integrator_state(tree, path))
+    ad = tree.get("adaptive") or {}
+    if sim.adaptive is not None and ad:
+        sim.adaptive.accumulated = float(np.asarray(ad["accumulated"]))
+        sim.adaptive.regrids = int(np.asarray(ad["regrids"]))
     sim.init_from = json.loads(tree.get("init_json", "null"))
     sim.history = History.from_state(tree["history"])
     sim.field_history = History.from_state(tree["field_history"])

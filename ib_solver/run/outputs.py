@@ -37,13 +37,13 @@ def field_writer(path, level, resume_steps=None) -> vtkhdf.FieldSeriesWriter:
                                 resume_steps=resume_steps)
 
 
-def amr_field_writer(path, hierarchy, ratios) -> vtkhdf.AMRSeriesWriter:
+def amr_field_writer(path, hierarchy, ratios, resume_steps=None) -> vtkhdf.AMRSeriesWriter:
     """The OverlappingAMR field series of an adaptive run (the fields of :func:`field_writer`
     on every level's patches)."""
     dim = hierarchy.domain.dim
     return vtkhdf.AMRSeriesWriter(path, hierarchy.domain.lower, hierarchy.domain.dx, ratios,
                                   {"velocity": dim, "vorticity": 1 if dim == 2 else 3,
-                                   "pressure": 1}, dim)
+                                   "pressure": 1}, dim, resume_steps=resume_steps)
 
 
 def amr_field_frame(fluid) -> list:

@@ -124,7 +124,8 @@ class Simulation:
                                                    resume_steps=n_frames)
             else:
                 self.fields = outputs.amr_field_writer(self.outdir / "fields.vtkhdf",
-                                                       self.hierarchy, cfg["_ratios"])
+                                                       self.hierarchy, cfg["_ratios"],
+                                                       resume_steps=n_frames)
 
     # the fluid, its hierarchy and finest level: the integrator's (a regrid replaces them)
     @property
@@ -141,15 +142,9 @@ class Simulation:
 
     def _refuse_for_amr(self, outdir, restart, init_from) -> None:
         """What an adaptive run cannot do yet: stop before any step."""
-        out = self.cfg["output"]
-        if (out["checkpoint_interval"] > 0 or out["final_state"] or out["state_times"]
-                or init_from is not None):
-            raise ParameterError("amr.levels > 1: checkpoints, kept states and --init-from are "
-                                 "not supported on the adaptive grid yet (set "
-                                 "output.checkpoint_interval = 0, output.final_state = false, "
-                                 "output.state_times = [])")
-        if restart and outdir is not None and (Path(outdir) / "checkpoint.h5").exists():
-            raise ParameterError(f"{outdir}/checkpoint.h5: an adaptive run cannot resume yet")
+        if init_from is not None:
+            raise ParameterError("amr.levels > 1: --init-from (a state of another resolution) "
+                                 "is not supported on the adaptive grid yet")
 
     def _init_from(self, path) -> None:
         from ib_solver.run import sequencing

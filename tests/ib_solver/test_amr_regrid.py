@@ -217,8 +217,61 @@ def test_an_adaptive_eel_run_reports_its_hierarchy():
     ({"amr.regrid_interval": 0.0}, "amr.regrid_interval"),
     ({"amr.efficiency": 1.5}, "amr.efficiency"),
     ({"domain.bc": ["periodic", "wall"]}, "amr.levels > 1 needs domain.bc periodic"),
-    ({"output.checkpoint_interval": 1.0}, "checkpoints, kept states"),
 ])
 def test_bad_amr_settings_are_refused_before_any_step(over, match):
     with pytest.raises(ParameterError, match=match):
         Simulation(validate(_amr_config(**over)))
+
+
+def _read_amr_steps(path):
+    import vtk
+
+    r = vtk.vtkHDFReader()
+    r.SetFileName(str(path))
+    r.UpdateInformation()
+    n = r.GetNumberOfSteps()
+    out = []
+    for s in range(n):
+        r.SetStep(s)
+        r.Update()
+        amr = r.GetOutputDataObject(0)
+        blocks = []
+        for lev in range(amr.GetNumberOfLevels()):
+            for b in range(amr.GetNumberOfBlocks(lev)):
+                ds = amr.GetDataSetAsImageData(lev, b)
+                if ds is not None:
+                    from vtk.util.numpy_support import vtk_to_numpy
+                    blocks.append(vtk_to_numpy(ds.GetCellData().GetArray("velocity")).copy())
+        out.append(blocks)
+    return out
+
+
+def test_an_adaptive_run_resumes_bit_for_bit_across_regrids(tmp_path):
+    """A run killed after several regrids resumes from its checkpoint (on the hierarchy it
+    had) and ends exactly where the uninterrupted run ends; its OverlappingAMR field series
+    reads back in VTK step after step and equals the uninterrupted one."""
+    over = {"time.t_end": 0.12, "output.checkpoint_interval": 0.04,
+            "output.field_interval": 0.03}
+    full = Simulation(_amr_config(**over), outdir=tmp_path / "full")
+    full.run(progress=False)
+    assert full.adaptive.regrids >= 2
+    killed = Simulation(_amr_config(**over), outdir=tmp_path / "cut")
+    steps = full.ib.step_index
+    assert killed.run(progress=False, max_steps=steps - 3) is None
+    resumed = Simulation(_amr_config(**over), outdir=tmp_path / "cut", restart=True)
+    assert 0 < resumed.ib.step_index < steps - 3
+    resumed.run(progress=False)
+    assert resumed.ib.step_index == steps
+    assert resumed.adaptive.regrids == full.adaptive.regrids
+    assert [list(a.boxes) for a in resumed.hierarchy.levels] == \
+        [list(a.boxes) for a in full.hierarchy.levels]
+    for a, b in zip(resumed.fluid.velocities, full.fluid.velocities, strict=True):
+        for d in range(2):
+            assert np.array_equal(a[d].buffer, b[d].buffer)
+    for k in ("centre", "V", "F"):
+        assert np.array_equal(getattr(resumed.ib.states[0], k), getattr(full.ib.states[0], k))
+    A = _read_amr_steps(tmp_path / "full" / "fields.vtkhdf")
+    B = _read_amr_steps(tmp_path / "cut" / "fields.vtkhdf")
+    assert len(A) == len(B) == 5
+    for x, y in zip(A, B, strict=True):
+        assert len(x) == len(y) and all(np.array_equal(p, q) for p, q in zip(x, y, strict=True))
