@@ -408,14 +408,22 @@ class CompositeSolver:
             if self.size <= self.direct_limit:
                 A = self._matrix
                 if self.singular:
-                    v = sparse.csr_matrix(self.volumes / self.volumes.sum())
-                    A = sparse.bmat([[A, v.T], [v, None]], format="csc")
-                self._lu = spla.splu(sparse.csc_matrix(A))
+                    # the solution is fixed up to a constant: pin the first unknown (a cell of
+                    # the coarsest level) to zero -- its equation follows from the others for a
+                    # compatible right-hand side -- and remove the volume mean afterwards
+                    A = A.tocsr(copy=True)
+                    A.data[A.indptr[0]:A.indptr[1]] = 0.0
+                    A = A + sparse.csr_matrix(([1.0], ([0], [0])), shape=A.shape)
+                    A.eliminate_zeros()
+                self._lu = spla.splu(sparse.csc_matrix(A), permc_spec="MMD_AT_PLUS_A")
         return self._lu
 
     def _direct_solve(self, b) -> np.ndarray:
         if self.singular:
-            return self._lu.solve(np.append(b, 0.0))[:-1]
+            b = b.copy()
+            b[0] = 0.0
+            x = self._lu.solve(b)
+            return x - np.dot(x, self.volumes) / self.volumes.sum()
         return self._lu.solve(b)
 
     def _prolong_add(self, l) -> None:

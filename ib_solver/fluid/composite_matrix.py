@@ -24,14 +24,20 @@ from scipy import sparse
 
 
 class _Z:
-    """The concatenation of per-level buffers and the fill steps on it."""
+    """The concatenation of per-level buffers and the fill steps on it: ``T`` is the map from
+    the unknowns to ``z`` so far (``S`` first, then every step applied)."""
 
     def __init__(self, fields):
         self.bases = [0]
         for f in fields:
             self.bases.append(self.bases[-1] + f.buffer.size)
         self.n = self.bases[-1]
-        self.T = sparse.identity(self.n, format="csr")
+        self.T = None
+
+    def scatter(self, rows) -> None:
+        """Start from the unknowns scattered into ``z`` at ``rows``."""
+        self.T = sparse.csr_matrix((np.ones(rows.size), (rows, np.arange(rows.size))),
+                                   shape=(self.n, rows.size))
 
     def replace(self, rows, cols, vals, written) -> None:
         """Apply the step ``z[written] = M z`` (``M`` given by its entries) after the
@@ -40,7 +46,7 @@ class _Z:
         keep[written] = 0.0
         step = sparse.diags(keep, format="csr") + sparse.csr_matrix(
             (vals, (rows, cols)), shape=(self.n, self.n))
-        self.T = step @ self.T
+        self.T = (step @ self.T).tocsr()
 
     def rowmap(self, m, dst_level, x_level, y_level=None) -> None:
         """A :class:`~ib_solver.fields.rowmaps.RowMap` from level buffers to one."""
@@ -99,9 +105,7 @@ def cell_operator(solver) -> sparse.csr_matrix:
     L = len(solver.levels)
     # S: the unknowns into z
     idx, _ = solver._valid_index(fields)
-    s_rows = np.concatenate([i + z.bases[l] for l, i in enumerate(idx)])
-    S = sparse.csr_matrix((np.ones(s_rows.size), (s_rows, np.arange(s_rows.size))),
-                          shape=(z.n, s_rows.size))
+    z.scatter(np.concatenate([i + z.bases[l] for l, i in enumerate(idx)]))
     # fill: average down (finest first), then per level coarse-fine and copies
     for l in range(L - 1, 0, -1):
         cf = solver.cf[l]
@@ -142,7 +146,7 @@ def cell_operator(solver) -> sparse.csr_matrix:
             e.append(off + np.nonzero(solver.masks[l][k].ravel())[0])
             off += p.box.size
     e = np.concatenate(e)
-    return (KR[e] @ z.T @ S).tocsr()
+    return (KR[e] @ z.T).tocsr()
 
 
 def face_operator(helm, d: int) -> sparse.csr_matrix:
@@ -159,9 +163,7 @@ def face_operator(helm, d: int) -> sparse.csr_matrix:
         for k in range(len(f.arrays)):
             base = f.offsets[k] + np.arange(f.arrays[k].size).reshape(f.arrays[k].shape)
             s_rows.append(base[f._interior[k]][helm.masks[d][l][k]] + z.bases[l])
-    s_rows = np.concatenate(s_rows)
-    S = sparse.csr_matrix((np.ones(s_rows.size), (s_rows, np.arange(s_rows.size))),
-                          shape=(z.n, s_rows.size))
+    z.scatter(np.concatenate(s_rows))
     for l in range(L - 1, 0, -1):
         synchronise_component(fields[l], fields[l - 1])
         plan = fields[l]._sync_plans[(id(fields[l - 1].level), fields[l - 1].ghosts)][1]
@@ -187,4 +189,4 @@ def face_operator(helm, d: int) -> sparse.csr_matrix:
             e.append(off + np.nonzero(helm.masks[d][l][k].ravel())[0])
             off += p.box.faces(d).size
     e = np.concatenate(e)
-    return (K[e] @ z.T @ S).tocsr()
+    return (K[e] @ z.T).tocsr()
