@@ -303,7 +303,8 @@ class Simulation:
 
     def progress_line(self, dt: float) -> str:
         """One line on the run so far: time, steps, the last step, cells per level and body
-        0's speed (its mean over the last :meth:`log_period`)."""
+        0's speed (a swimmer: its mean over the last :meth:`log_period`) or the force on it
+        (a fixed or driven body: its mean over that time)."""
         ib = self.ib
         line = (f"t = {ib.t:.4g} s, step {ib.step_index}, dt = {dt:.3e} s, cells per level "
                 f"{self.hierarchy.cells_per_level()}")
@@ -313,8 +314,14 @@ class Simulation:
             T = self.log_period()
             sel = t >= t[-1] - T - 1e-12
             if sel.sum() > 1 and t[-1] - t[sel][0] > 0:
-                m = np.atleast_1d(interval_mean(t, V, t[-1] - min(T, t[-1] - t[0]), t[-1]))
-                line += f", |V| over the last {T:.3g} s = {float(np.linalg.norm(m)):.4g} m/s"
+                t0 = t[-1] - min(T, t[-1] - t[0])
+                if self.bodies[0].kind == "eel":
+                    m = np.atleast_1d(interval_mean(t, V, t0, t[-1]))
+                    line += f", |V| over the last {T:.3g} s = {float(np.linalg.norm(m)):.4g} m/s"
+                else:
+                    F = np.atleast_1d(interval_mean(t, H["b0_F"], t0, t[-1]))
+                    line += (f", force over the last {T:.3g} s = "
+                             f"[{', '.join(f'{f:.4g}' for f in F)}] N")
         return line
 
     def _maybe_regrid(self, dt: float) -> None:

@@ -275,3 +275,14 @@ def test_an_adaptive_run_resumes_bit_for_bit_across_regrids(tmp_path):
     assert len(A) == len(B) == 5
     for x, y in zip(A, B, strict=True):
         assert len(x) == len(y) and all(np.array_equal(p, q) for p, q in zip(x, y, strict=True))
+
+
+def test_without_a_terminal_a_run_logs_one_line_per_period(capsys):
+    """Under a batch scheduler or a workflow rule (stderr not a terminal) the progress bar is
+    off; the run logs time, steps, dt, cells per level and the body's speed instead."""
+    sim = Simulation(_amr_config(**{"time.t_end": 0.04}))
+    sim.log_period = lambda: 0.01
+    sim.run(progress=True)
+    lines = [x for x in capsys.readouterr().err.splitlines() if x.startswith("t = ")]
+    assert len(lines) == 4
+    assert "cells per level [" in lines[-1] and "|V| over the last" in lines[-1]
