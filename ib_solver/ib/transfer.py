@@ -28,6 +28,8 @@ holds; configurations keep bodies a kernel width away from walls, see
 
 from __future__ import annotations
 
+import itertools
+
 import numba
 import numpy as np
 
@@ -273,9 +275,12 @@ class Transfer:
         lo, hi = cell - reach, cell + reach
         need = np.prod(hi - lo + 1, axis=1)
         got = np.zeros(X.shape[0], dtype=np.int64)
+        per = [(-m, 0, m) if m else (0,) for m in self.level.period]
         for b in self._boxes:
-            ext = np.minimum(hi, b[:, 1]) - np.maximum(lo, b[:, 0]) + 1
-            got += np.prod(np.clip(ext, 0, None), axis=1)
+            for s in itertools.product(*per):      # the boxes' periodic images count too
+                off = np.array(s, dtype=np.int64)
+                ext = np.minimum(hi, b[:, 1] + off) - np.maximum(lo, b[:, 0] + off) + 1
+                got += np.prod(np.clip(ext, 0, None), axis=1)
         bad = np.nonzero(got < need)[0]
         if bad.size:
             p = int(bad[0])

@@ -286,3 +286,20 @@ def test_without_a_terminal_a_run_logs_one_line_per_period(capsys):
     lines = [x for x in capsys.readouterr().err.splitlines() if x.startswith("t = ")]
     assert len(lines) == 4
     assert "cells per level [" in lines[-1] and "|V| over the last" in lines[-1]
+
+
+def test_a_body_on_a_fine_level_split_by_the_periodic_boundary_is_inside_it():
+    """A fine region across the periodic boundary is two patches; a point whose stencil
+    reaches across the boundary into the other one is inside the finest level."""
+    dom = _periodic(16)
+    lev = Level(dom, [Box((0, 8), (5, 19)), Box((26, 8), (31, 19))], ratio=2, number=1)
+    tr = Transfer(lev, "IB_4")
+    u = FaceField(lev, 2)
+    for d, comp in enumerate(u):
+        for k in range(len(comp.arrays)):
+            comp.arrays[k][...] = 1.0 + d
+    u.fill_ghosts()
+    X = np.array([[0.01, 0.4], [0.99, 0.45], [-0.02, 0.42]])
+    assert np.allclose(tr.interpolate(u, X), [[1.0, 2.0]] * 3)
+    with pytest.raises(RegridNeeded):
+        tr.interpolate(u, np.array([[0.5, 0.4]]))
