@@ -16,3 +16,15 @@ Lagrangian coupling, which meet through one narrow interface):
 
 Command line: ``python -m ib_solver run --case cylinder-re40 --set resolution=24 --json``.
 """
+
+import os as _os
+
+# One BLAS thread: the composite-grid solves make many vector products of 10^4-10^5 entries
+# (GMRES); a threaded OpenBLAS on a busy 2-core machine made each one about 600 times slower
+# (5.5 ms against 9 us for 46 000 entries, measured with a second run on the other core).  The
+# uniform solver's FFTs have their own threads (``fluid.workers``).  Effective when this package
+# is imported before NumPy (the command line, the workflow); export OPENBLAS_NUM_THREADS=1
+# otherwise.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    _os.environ.setdefault(_var, "1")
+del _os, _var
