@@ -39,9 +39,9 @@ import scipy.sparse.linalg as spla
 
 from ib_solver.fields.coarse_fine import FaceCoarseFine, refinement_ratio
 from ib_solver.fields.data import PatchArrays
+from ib_solver.fields.face_restriction import synchronise_component
 from ib_solver.fields.ghosts import data_box
 from ib_solver.fluid.composite import flux_divergence_kernel
-from ib_solver.fluid.composite_mac import synchronise_component
 from ib_solver.fluid.operators import as3d, ghost_offsets
 from kinematics.validation import ParameterError, require_nonnegative, require_positive
 

@@ -22,6 +22,8 @@ from __future__ import annotations
 import numpy as np
 from scipy import sparse
 
+from ib_solver.fields.face_restriction import synchronise_component
+
 
 class _Z:
     """The concatenation of per-level buffers and the fill steps on it: ``T`` is the map from
@@ -153,8 +155,6 @@ def face_operator(helm, d: int) -> sparse.csr_matrix:
     """``-L^c`` of component ``d`` of a
     :class:`~ib_solver.fluid.composite_face.CompositeFaceHelmholtz` on its valid faces (the
     order of ``to_vector``): the viscous operator is ``alpha I + beta`` times it."""
-    from ib_solver.fluid.composite_mac import synchronise_component
-
     fields = helm._q[d]
     z = _Z(fields)
     L = len(helm.levels)
