@@ -10,6 +10,9 @@ Tagging (IBAMR's ``IBHierarchyIntegrator`` with the constraint IB method, and th
 * **vorticity**: on level ``l`` the cells where ``|omega| > vorticity_thresholds[l]`` (1/s;
   the paper's ``2 f``), from the current velocity; off when no thresholds are given.
 
+Both are switchable (``tag_bodies``, ``vorticity_thresholds``); bodies on an adaptive grid need
+their tags (the transfer stops a run whose points leave the finest level).
+
 Regridding happens when the CFL number accumulated since the last regrid,
 ``sum dt max(|u|, |U_body|) / h_finest``, reaches ``regrid_interval`` (IBAMR: 0.3--0.5), so a
 point moves less than that many finest cells between regrids; if one leaves the finest level
@@ -40,6 +43,7 @@ class AMRParameters:
     regrid_interval: float = 0.5
     vorticity_thresholds: tuple[float, ...] | None = None
     regrid_projection: bool = True
+    tag_bodies: bool = True
 
     def __post_init__(self):
         require_positive("amr.regrid_interval", self.regrid_interval)
@@ -107,7 +111,7 @@ class AdaptiveGrid:
 
         for l, r in enumerate(p.gridding.ratios):
             lev = Level(domain, ratio=total, number=l)
-            t = point_tags(points, lev)
+            t = point_tags(points if p.tag_bodies else [], lev)
             if (p.vorticity_thresholds is not None and fluid is not None
                     and l < fluid.hierarchy.n_levels):
                 t |= vorticity_tags(fluid, l, p.vorticity_thresholds[l])

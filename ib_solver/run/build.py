@@ -49,7 +49,7 @@ def build_adaptive(cfg: dict) -> AdaptiveGrid | None:
                            max_size=am["max_patch"]),
         regrid_interval=float(am["regrid_interval"]),
         vorticity_thresholds=None if th is None else tuple(map(float, th)),
-        regrid_projection=am["regrid_projection"]))
+        regrid_projection=am["regrid_projection"], tag_bodies=am["tag_bodies"]))
 
 
 def build_hierarchy(cfg: dict, adaptive: AdaptiveGrid | None = None, bodies=()) -> Hierarchy:

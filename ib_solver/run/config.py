@@ -35,7 +35,8 @@ Units are SI throughout.
     ``levels - 1`` entries; null: 4 each), ``regrid_interval`` (the CFL number accumulated
     between regrids, > 0; IBAMR uses 0.3-0.5), ``tag_buffer`` (cells of a level added around
     every tag, >= 0), ``nesting_buffer`` (>= 1), ``vorticity_thresholds`` (null, or 1/s per
-    refinable level: cells with ``|omega|`` above it are refined), ``efficiency`` and
+    refinable level: cells with ``|omega|`` above it are refined), ``tag_bodies`` (bool: refine
+    around the bodies' Lagrangian points, default true), ``efficiency`` and
     ``combine`` (Berger–Rigoutsos tolerances, in (0, 1]), ``min_patch`` and ``max_patch``
     (patch length per axis, in cells of the patch's level), ``regrid_projection`` (bool),
     ``tol`` (relative residual of the composite solves).  With ``levels > 1``,
@@ -118,7 +119,7 @@ DEFAULTS: dict[str, Any] = {
     "amr": {"levels": 1, "ratios": None, "regrid_interval": 0.5, "tag_buffer": 2,
             "nesting_buffer": 1, "vorticity_thresholds": None, "efficiency": 0.6,
             "combine": 0.8, "min_patch": 8, "max_patch": 512, "regrid_projection": True,
-            "tol": 1e-10},
+            "tol": 1e-10, "tag_bodies": True},
     "ib": {"kernel": "IB_4", "projection": False, "deformation_velocity_time": "midpoint"},
     "fringe": {"enabled": True, "x0": 20.0, "x1": 24.0, "sigma_max": 5.0},
     "frame": {"enabled": False, "tau": 1.0},
@@ -365,9 +366,9 @@ def _validate_amr(cfg: dict, n: list[int], dim: int) -> list[int]:
     require_range("amr.combine", am["combine"], 0.0, 1.0, lo_open=True)
     mn = require_int("amr.min_patch", am["min_patch"], 1, None)
     require_int("amr.max_patch", am["max_patch"], 2 * mn - 1, None)
-    if not isinstance(am["regrid_projection"], bool):
-        raise ParameterError("amr.regrid_projection must be true or false, got "
-                             f"{am['regrid_projection']!r}")
+    for key in ("regrid_projection", "tag_bodies"):
+        if not isinstance(am[key], bool):
+            raise ParameterError(f"amr.{key} must be true or false, got {am[key]!r}")
     require_range("amr.tol", am["tol"], 0.0, 1e-4, lo_open=True)
     th = am["vorticity_thresholds"]
     if th is not None:
