@@ -5,5 +5,9 @@
 field), ``poisson_fft`` (exact periodic solves), ``multigrid`` and ``bounded`` (the
 projection on bounded domains), ``timestep`` (the step limits, AB2 weights), ``forcing``
 (fringe), ``navier_stokes`` (:class:`INSSolver`, which owns the velocity, the pressure and
-the advection history).
+the advection history).  On a composite (adaptive) grid: ``composite`` (cell Poisson and
+Helmholtz), ``composite_face`` (the viscous solve), ``composite_mac`` (the projection),
+``composite_matrix`` (the operators as sparse matrices), ``composite_ns``
+(:class:`~ib_solver.fluid.composite_ns.CompositeINSSolver`), ``prolongation`` and
+``composite_regrid`` (moving the state onto a new hierarchy).
 """
