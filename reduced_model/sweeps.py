@@ -22,6 +22,16 @@ the preferred curvature ``kappa_j(t)`` of the new runs (with the smooth start of
 
 Points run serially by default; ``workers > 1`` runs them in a process pool (measured in
 ``benchmarks/bench_sweep_parallel.py``).
+
+Steady state (issue 30): by default (``method="march"``) each point is marched from rest
+until its per-period speed settles (:func:`settle`).  ``method="periodic"`` solves for the
+relative periodic orbit directly (:mod:`reduced_model.periodic`: shooting, chord Newton on
+the monodromy, the translation/rotation gauge removed), falls back to marching for a
+point that does not converge, and the sweep result carries each point's convergence
+(residual, iterations), its rotation per period and its Floquet multipliers
+(:attr:`SweepResult.periodic`); the averages are then those of one period marched from
+the orbit, turned to swim along -x (:func:`settle`).  Measured in
+``benchmarks/bench_reduced_periodic.py``.
 """
 
 from __future__ import annotations
@@ -154,8 +164,15 @@ class SweepResult:
     shapes : (n, n_snap, N, 2) last-period body shapes in the body frame (m).
     wall_s : (n,) wall time of each point (s).
     periods_run : (n,) periods simulated per point.
-    last_change : (n,) |change of the per-period U/(L f)| over the last period.
+    last_change : (n,) |change of the per-period U/(L f)| over the last period (marching), or
+        for a converged periodic solve |U/(L f) of the verification period - the orbit's|.
     meta : settings.
+    method : ``"march"`` or ``"periodic"`` (:func:`settle`).
+    periodic : (n,) per-point :meth:`PeriodicResult.summary
+        <reduced_model.periodic.PeriodicResult.summary>` dicts (``converged``,
+        ``residual``, ``iterations``, ``wall_s``, ``U_over_Uw``, ``rotation_rad``,
+        ``max_multiplier``, ...) plus ``fallback`` (marched instead) and ``multipliers``
+        (the 8 largest Floquet multipliers); empty for ``method="march"``.
     """
 
     name: str
@@ -168,12 +185,31 @@ class SweepResult:
     periods_run: np.ndarray
     last_change: np.ndarray
     meta: dict = field(default_factory=dict)
+    method: str = "march"
+    periodic: list = field(default_factory=list)
+
+    @property
+    def periodic_converged(self) -> np.ndarray:
+        """(n,) bool: the point is a converged periodic orbit (False: marched)."""
+        if not self.periodic:
+            return np.zeros(self.values.size, bool)
+        return np.array([bool(d.get("converged")) and not d.get("fallback")
+                         for d in self.periodic])
 
     @property
     def settled(self) -> np.ndarray:
-        """(n,) bool: the last per-period change met the tolerance of the sweep."""
+        """(n,) bool: the last per-period change met the tolerance of the sweep, or the
+        periodic solve converged (no fallback)."""
         tol = self.meta.get("tol", 1e-3)
-        return self.last_change <= tol * np.maximum(np.abs(self.U_over_Uw), 1e-3)
+        ok = self.last_change <= tol * np.maximum(np.abs(self.U_over_Uw), 1e-3)
+        return ok | self.periodic_converged
+
+    @property
+    def max_multiplier(self) -> np.ndarray:
+        """(n,) largest |Floquet multiplier| per point (NaN without a periodic solve)."""
+        if not self.periodic:
+            return np.full(self.values.size, np.nan)
+        return np.array([float(d.get("max_multiplier", np.nan)) for d in self.periodic])
 
     @property
     def i_peak(self) -> int:
@@ -194,10 +230,29 @@ def _period_speeds(res) -> np.ndarray:
     return -np.diff(xc) * res.params.f / res.params.U_w
 
 
+METHODS = ("march", "periodic")
+
+
 def settle(params: ChainParams, actuation, periods: float, samples_per_period: int,
            rtol: float, max_periods: float | None = None, tol: float = 1e-3, chunk: int = 4,
-           model: str = "pm", progress: bool = False):
-    """Simulate from rest until the per-period speed settles.
+           model: str = "pm", progress: bool = False, method: str = "march",
+           periodic=None):
+    """Simulate from rest until the per-period speed settles, or solve for the periodic state.
+
+    ``method="periodic"`` (PM model only): :func:`~reduced_model.periodic.periodic_orbit`
+    with the settings ``periodic`` (a :class:`~reduced_model.periodic.PeriodicSettings`,
+    ``None``: defaults).  If it converges, the returned run is one period marched from the
+    orbit's state, rotated so that the swimmer advances along -x (the convention of
+    :meth:`ChainResult.U_over_Uw`; a march from rest keeps the heading its start-up left,
+    e.g. 4 deg at 10 Hz, and measures cos(4 deg) of the forward speed), with
+    ``samples_per_period`` samples at ``rtol``; its ``stats["periodic"]`` holds the
+    :class:`~reduced_model.periodic.PeriodicResult`; the "periods run" are the solve's cost
+    in periods (:attr:`PeriodicResult.periods_equivalent` plus the recorded one; the
+    monodromies not counted) and the "last change" is
+    ``|U/(L f)|`` of that period minus the orbit's.  If the solve does not converge the
+    point is *not* accepted: a warning is logged, the point is marched as below
+    (``method="march"``), and the last piece carries the failed attempt in
+    ``stats["periodic"]`` with ``stats["periodic_fallback"] = True``.
 
     Runs ``periods`` periods from rest (with the actuation's smooth start), then, while the
     per-period U/(L f) of the last two periods differ by more than
@@ -215,7 +270,22 @@ def settle(params: ChainParams, actuation, periods: float, samples_per_period: i
     """
     import dataclasses
 
+    from kinematics.validation import require_choice
+
     from .simulate import simulate
+
+    require_choice("method", method, METHODS)
+    if method == "periodic":
+        if model != "pm":
+            raise ParameterError(f"method='periodic' needs model='pm', got {model!r}")
+        pr, out = _settle_periodic(params, actuation, samples_per_period, rtol, periodic)
+        if out is not None:
+            return out
+        pieces, total, change, ok = settle(params, actuation, periods, samples_per_period,
+                                           rtol, max_periods, tol, chunk, model, progress)
+        pieces[-1].stats["periodic"] = pr
+        pieces[-1].stats["periodic_fallback"] = True
+        return pieces, total + pr.periods_equivalent, change, ok
 
     res = simulate(params, model=model, actuation=actuation, periods=periods,
                    samples_per_period=samples_per_period, rtol=rtol, progress=progress)
@@ -241,36 +311,85 @@ def settle(params: ChainParams, actuation, periods: float, samples_per_period: i
     return pieces, total, change, not unsettled()
 
 
+def _settle_periodic(params, actuation, samples_per_period, rtol, settings):
+    """The periodic branch of :func:`settle`: ``(PeriodicResult, settle's 4-tuple or None)``."""
+    import logging
+
+    from .periodic import periodic_orbit, steady_actuation
+    from .simulate import simulate
+
+    pr = periodic_orbit(params, actuation, settings)
+    if not pr.converged:
+        logging.getLogger(__name__).warning(
+            "periodic solve not converged (residual %.3g after %d iterations) at f = %g Hz, "
+            "E = %g Pa; falling back to marching", pr.residual, pr.iterations, params.f,
+            params.E)
+        return pr, None
+    # rotate the orbit about the COM so that the swimmer advances along -x
+    d = pr.displacement
+    psi = float(np.pi - np.arctan2(d[1], d[0]))  # R(psi) d = (-|d|, 0)
+    c, s_ = np.cos(psi), np.sin(psi)
+    st = pr.state0.copy()
+    for a, b in ((0, 1), (3, 4)):
+        pa, pb = st[:, a].copy(), st[:, b].copy()
+        st[:, a], st[:, b] = c * pa - s_ * pb, s_ * pa + c * pb
+    st[:, 2] += psi
+    res = simulate(params, model="pm", actuation=steady_actuation(actuation), periods=1,
+                   samples_per_period=samples_per_period, rtol=rtol, initial=st)
+    res.stats["periodic"] = pr
+    res.stats["periodic_fallback"] = False
+    change = float(abs(res.U_over_Uw() - pr.U_over_Uw))
+    return pr, ([res], pr.periods_equivalent + 1.0, change, True)
+
+
 def run_point(params: ChainParams, actuation, periods: float, samples_per_period: int,
               rtol: float, n_snap: int, max_periods: float | None = None, tol: float = 1e-3,
-              chunk: int = 4):
-    """Simulate one PM point until its per-period speed settles (:func:`settle`).
+              chunk: int = 4, method: str = "march", periodic=None):
+    """Simulate one PM point until its per-period speed settles, or solve for its periodic
+    state (``method="periodic"``, with the marching fallback; :func:`settle`).
 
     The averages are those of the last period.
 
     Returns
     -------
-    (U/(Lf), alpha (m/s), shapes, wall s, periods run, last per-period change, result)
+    (U/(Lf), alpha (m/s), shapes, wall s, periods run, last per-period change, result);
+    ``result.stats["periodic"]`` is the periodic solve (``method="periodic"``).
     """
     import time
 
     t0 = time.perf_counter()
     pieces, total, change, _ = settle(params, actuation, periods, samples_per_period, rtol,
-                                      max_periods, tol, chunk)
+                                      max_periods, tol, chunk, method=method,
+                                      periodic=periodic)
     res = pieces[-1]
     return (res.U_over_Uw(), res.alpha(), body_frame_shapes(res, n_snap),
             time.perf_counter() - t0, total, change, res)
 
 
+def _periodic_info(res, n_multipliers: int = 8) -> dict:
+    """Summary of the periodic solve of a run (empty without one)."""
+    pr = res.stats.get("periodic")
+    if pr is None:
+        return {}
+    info = pr.summary()
+    info["fallback"] = bool(res.stats.get("periodic_fallback", False))
+    info["multipliers"] = np.asarray(pr.multipliers[:n_multipliers])
+    return info
+
+
 def _point_worker(args):
     out = run_point(*args)
-    return out[:6]
+    return out[:6] + (_periodic_info(out[6]),)
 
 
 def _sweep(name, base: ChainParams, values, actuation, periods, samples_per_period, rtol,
-           n_snap, workers, progress, max_periods=None, tol=1e-3) -> SweepResult:
+           n_snap, workers, progress, max_periods=None, tol=1e-3, method="march",
+           periodic=None) -> SweepResult:
     from tqdm import tqdm
 
+    from kinematics.validation import require_choice
+
+    require_choice("method", method, METHODS)
     values = np.asarray(values, dtype=float)
     if values.ndim != 1 or values.size < 1:
         raise ParameterError(f"{name} values must be a non-empty 1-D list")
@@ -282,8 +401,8 @@ def _sweep(name, base: ChainParams, values, actuation, periods, samples_per_peri
         raise ParameterError(f"max_periods must be >= periods ({periods!r}), got {max_periods!r}")
     tol = require_positive("tol", tol)
     params = [base.replace(**{name: float(v)}) for v in values]  # validates every value first
-    jobs = [(p, actuation, periods, samples_per_period, rtol, n_snap, max_periods, tol)
-            for p in params]
+    jobs = [(p, actuation, periods, samples_per_period, rtol, n_snap, max_periods, tol, 4,
+             method, periodic) for p in params]
     if workers == 1:
         outs = [_point_worker(j) for j in tqdm(jobs, disable=(not progress) or None,
                                                desc=f"sweep {name}", leave=False)]
@@ -303,14 +422,16 @@ def _sweep(name, base: ChainParams, values, actuation, periods, samples_per_peri
                        last_change=np.array([o[5] for o in outs]),
                        meta={"periods": periods, "max_periods": max_periods, "tol": tol,
                              "samples_per_period": samples_per_period,
-                             "rtol": rtol, "workers": workers,
-                             "actuation": getattr(actuation, "describe", lambda: {})()})
+                             "rtol": rtol, "workers": workers, "method": method,
+                             "actuation": getattr(actuation, "describe", lambda: {})()},
+                       method=method,
+                       periodic=[o[6] for o in outs] if method == "periodic" else [])
 
 
 def frequency_sweep(base: ChainParams, freqs, periods: float = 6, samples_per_period: int = 50,
                     rtol: float = 1e-6, n_snap: int = 8, workers: int = 1,
                     progress: bool = False, max_periods: float | None = None,
-                    tol: float = 1e-3) -> SweepResult:
+                    tol: float = 1e-3, method: str = "march", periodic=None) -> SweepResult:
     """U/(L f) against the forcing frequency f (Fig. 9), travelling wave of amplitude ``base.B``.
 
     Parameters
@@ -319,20 +440,23 @@ def frequency_sweep(base: ChainParams, freqs, periods: float = 6, samples_per_pe
     periods : simulated periods per point (>= 2); the average is over the last one.
     max_periods, tol : continue each point up to ``max_periods`` periods until its
         per-period speed changes by less than ``tol`` (relative), see :func:`run_point`.
+    method, periodic : ``"periodic"`` solves for each point's periodic state instead
+        (:func:`settle`; ``periodic`` a :class:`~reduced_model.periodic.PeriodicSettings`).
     """
     return _sweep("f", base, freqs, TravellingWave(), periods, samples_per_period, rtol,
-                  n_snap, workers, progress, max_periods, tol)
+                  n_snap, workers, progress, max_periods, tol, method, periodic)
 
 
 def stiffness_sweep(base: ChainParams, E_values, actuation=None, periods: float = 6,
                     samples_per_period: int = 50, rtol: float = 1e-6, n_snap: int = 8,
                     workers: int = 1, progress: bool = False, max_periods: float | None = None,
-                    tol: float = 1e-3) -> SweepResult:
+                    tol: float = 1e-3, method: str = "march", periodic=None) -> SweepResult:
     """U/(L f) and alpha against Young's modulus E (Pa) (Fig. 12).
 
     ``actuation`` defaults to the travelling wave (Fig. 12a); pass a
     :class:`FourierCurvature` of the observed optimal kinematics for Fig. 12b.
+    ``method``, ``periodic``: as :func:`frequency_sweep`.
     """
     act = TravellingWave() if actuation is None else actuation
     return _sweep("E", base, E_values, act, periods, samples_per_period, rtol, n_snap,
-                  workers, progress, max_periods, tol)
+                  workers, progress, max_periods, tol, method, periodic)

@@ -1,0 +1,166 @@
+"""Periodic-orbit solver of the PM chain (reduced_model.periodic) against the marching code.
+
+Sweep points (Table 1 body, N = 40, B = 2.5 cm, travelling wave; config/config.yaml
+reduced_model.fig9 / fig12): Fig. 9 at f = 10 Hz (near its peak), Fig. 12 at
+E = 10^4.2 Pa (the fourth of logspace(1e3, 1e7, 11)) at f = 2 Hz, and Fig. 9 at 40 Hz,
+which the 40-period march flags as not settled.  Every expected value comes from
+``sweeps.settle`` / ``simulate`` (marching), never from the periodic solver.
+"""
+
+import numpy as np
+import pytest
+
+from kinematics.validation import ParameterError
+from reduced_model import sweeps
+from reduced_model.actuation import TravellingWave
+from reduced_model.params import TABLE1
+from reduced_model.periodic import PeriodicSettings, gauge_reduce, periodic_orbit
+from reduced_model.simulate import simulate
+
+BASE = TABLE1.replace(N=40, B=0.025)
+
+
+def _march(p, tol):
+    """Marched reference: speed of the last period, its x and |d| forms, the settling error.
+
+    The settling error is the geometric tail of the last per-period changes,
+    ``c_last r / (1 - r)`` with ``r`` the ratio of the last two changes (at most 0.95).
+    """
+    pieces, _, _, ok = sweeps.settle(p, TravellingWave(), 6, 50, 1e-6, 40, tol)
+    us = np.concatenate([sweeps._period_speeds(r) for r in pieces])
+    d = np.abs(np.diff(us))
+    r = min(d[-1] / d[-2], 0.95)
+    res = pieces[-1]
+    sl = res.last_period()
+    w = p.m / p.m.sum()
+    heading = float(res.phi[sl.start] @ w)
+    dx = res.com_x[sl][-1] - res.com_x[sl][0]
+    dy = res.com_y[sl][-1] - res.com_y[sl][0]
+    return {"U": res.U_over_Uw(), "Umag": float(np.hypot(dx, dy) * p.f / p.U_w),
+            "heading": heading, "err": float(d[-1] * r / (1 - r)), "settled": ok}
+
+
+def _check_against_march(pr, ref):
+    assert pr.converged
+    assert pr.residual <= PeriodicSettings().tol
+    # the march's lab-frame x speed (its own start-up heading) and the frame-free speed
+    bound = max(1e-4 * abs(ref["U"]), 2.0 * ref["err"])
+    assert abs(pr.U_over_Uw_x(ref["heading"]) - ref["U"]) <= bound
+    assert abs(pr.U_over_Uw - ref["Umag"]) <= bound
+    assert abs(pr.rotation) < 1e-5  # symmetric straight-line gait
+
+
+def test_fig9_point_10hz_matches_march():
+    p = BASE.replace(f=10.0)
+    ref = _march(p, 1e-4)
+    pr = periodic_orbit(p, TravellingWave(), PeriodicSettings(floquet=False))
+    _check_against_march(pr, ref)
+
+
+def test_fig12_point_matches_march_and_is_stable():
+    p = BASE.replace(E=10 ** 4.2)
+    ref = _march(p, 1e-5)
+    pr = periodic_orbit(p, TravellingWave())
+    _check_against_march(pr, ref)
+    assert pr.floquet_exact
+    assert pr.multipliers.size == 6 * p.N - 3
+    # a stable gait: the march from rest converges to it
+    assert 0.0 < pr.max_multiplier < 1.0
+
+
+def test_fig9_point_40hz_is_a_circling_orbit_of_the_march():
+    """40 Hz: the stable gait turns by ~0.064 rad per period; marching from the solved state
+    (the independent code) repeats it period after period."""
+    p = BASE.replace(f=40.0)
+    pr = periodic_orbit(p, TravellingWave(), PeriodicSettings(floquet=False))
+    assert pr.converged and pr.residual <= PeriodicSettings().tol
+    run = simulate(p, actuation=TravellingWave(ramp=False), periods=3, samples_per_period=50,
+                   rtol=1e-7, initial=pr.state0)
+    n = run.samples_per_period
+    w = p.m / p.m.sum()
+    X, Y, th = run.com_x[::n], run.com_y[::n], run.phi[::n] @ w
+    U = np.hypot(np.diff(X), np.diff(Y)) * p.f / p.U_w
+    np.testing.assert_allclose(U, pr.U_over_Uw, rtol=1e-4)
+    np.testing.assert_allclose(np.diff(th), pr.rotation, rtol=1e-3)
+    assert pr.rotation > 0.05
+
+
+def test_lighthill_drag_point_matches_march():
+    """10-link chain, Lighthill drag, 4 Hz: the march from rest settles slowly (the speed
+    approaches its limit by a factor ~0.957 per period); its geometric (Aitken) limit and a
+    march from the solved state both give the orbit's speed."""
+    p = TABLE1.replace(N=10, drag="lighthill", f=4.0)
+    pr = periodic_orbit(p, TravellingWave())
+    assert pr.converged and pr.residual <= PeriodicSettings().tol
+    # the slow settling mode of the march is the orbit's leading multiplier
+    assert abs(pr.max_multiplier) == pytest.approx(0.957, abs=0.01)
+    run = simulate(p, actuation=TravellingWave(ramp=False), periods=3, samples_per_period=16,
+                   rtol=1e-8, initial=pr.state0)
+    X, Y = run.com_x[::16], run.com_y[::16]
+    np.testing.assert_allclose(np.hypot(np.diff(X), np.diff(Y)) * p.f / p.U_w, pr.U_over_Uw,
+                               rtol=1e-5)
+    pieces, _, _, _ = sweeps.settle(p, TravellingWave(), 40, 16, 1e-7)
+    us = sweeps._period_speeds(pieces[-1])
+    d1, d2 = us[-1] - us[-2], us[-2] - us[-3]
+    r = d1 / d2
+    limit = us[-1] + d1 * r / (1 - r)
+    assert limit == pytest.approx(pr.U_over_Uw, rel=2e-3)
+    assert abs(us[-1] - pr.U_over_Uw) > 10 * abs(limit - pr.U_over_Uw)  # far from settled
+
+
+def test_impossible_case_is_flagged_and_falls_back_to_marching():
+    p = TABLE1.replace(N=10, f=4.0)
+    st = PeriodicSettings(warmup_periods=1, maxiter=1, tol=1e-9)
+    pr = periodic_orbit(p, TravellingWave(), st)
+    assert not pr.converged and pr.residual > st.tol and pr.iterations == 1
+    pieces, total, change, ok = sweeps.settle(p, TravellingWave(), 2, 16, 1e-5, 2, 1e-3,
+                                              method="periodic", periodic=st)
+    marched = sweeps.settle(p, TravellingWave(), 2, 16, 1e-5, 2, 1e-3)
+    assert pieces[-1].stats["periodic_fallback"] is True
+    assert not pieces[-1].stats["periodic"].converged
+    assert pieces[-1].U_over_Uw() == pytest.approx(marched[0][-1].U_over_Uw(), rel=1e-12)
+    assert change == marched[2] and ok == marched[3]
+    info = sweeps._periodic_info(pieces[-1])
+    assert info["fallback"] and not info["converged"]
+
+
+def test_gauge_reduction_removes_rigid_motions():
+    p = TABLE1.replace(N=6)
+    rng = np.random.default_rng(1)
+    y = rng.normal(size=(p.N, 6)) * 0.01
+    w = p.m / p.m.sum()
+    z, *_ = gauge_reduce(y.reshape(-1), w)
+    a, c, s = 0.7, np.cos(0.7), np.sin(0.7)
+    g = y.copy()
+    g[:, 0], g[:, 1] = c * y[:, 0] - s * y[:, 1] + 0.3, s * y[:, 0] + c * y[:, 1] - 0.2
+    g[:, 3], g[:, 4] = c * y[:, 3] - s * y[:, 4], s * y[:, 3] + c * y[:, 4]
+    g[:, 2] += a
+    zg, X, Y, th = gauge_reduce(g.reshape(-1), w)
+    np.testing.assert_allclose(zg, z, atol=1e-14)
+    zz = z.reshape(p.N, 6)
+    np.testing.assert_allclose([zz[:, 0] @ w, zz[:, 1] @ w, zz[:, 2] @ w], 0.0, atol=1e-15)
+
+
+@pytest.mark.parametrize("kw", [{"tol": 0.0}, {"tol": 0.5}, {"maxiter": 0}, {"var_steps": 2},
+                                {"contraction": 1.0}, {"warmup_periods": 0},
+                                {"max_phase": 0.0}, {"max_stall": 0}])
+def test_settings_are_validated(kw):
+    with pytest.raises(ParameterError):
+        PeriodicSettings(**kw)
+
+
+def test_sweep_carries_convergence_and_multipliers():
+    base = TABLE1.replace(N=8)
+    sw = sweeps.frequency_sweep(base, [3.0], periods=2, samples_per_period=16, rtol=1e-5,
+                                n_snap=2, method="periodic",
+                                periodic=PeriodicSettings(warmup_periods=3))
+    assert sw.method == "periodic" and len(sw.periodic) == 1
+    info = sw.periodic[0]
+    assert info["converged"] and not info["fallback"]
+    assert sw.periodic_converged.all() and sw.settled.all()
+    assert info["multipliers"].size == 8 and np.isfinite(sw.max_multiplier).all()
+    # the recorded period is marched from the orbit, turned to swim along -x
+    assert sw.U_over_Uw[0] == pytest.approx(info["U_over_Uw"], rel=1e-4)
+    assert sw.last_change[0] <= 1e-4 * abs(sw.U_over_Uw[0])
+    with pytest.raises(ParameterError):
+        sweeps.frequency_sweep(base, [3.0], method="harmonic")
