@@ -266,6 +266,28 @@ properties:
                 minItems: 2
                 maxItems: 3
                 description: "patches per axis of the single level (null: one)"
+          amr:
+            type: object
+            additionalProperties: false
+            description: "the adaptive grid (ib_solver.run.config; 1 level = uniform)"
+            properties:
+              levels: {type: integer, minimum: 1, maximum: 5}
+              ratios:
+                type: [array, "null"]
+                items: {enum: [2, 4]}
+              regrid_interval: {type: number, exclusiveMinimum: 0}
+              tag_buffer: {type: integer, minimum: 0}
+              nesting_buffer: {type: integer, minimum: 1}
+              vorticity_thresholds:
+                type: [array, "null"]
+                items: {type: number, minimum: 0}
+              efficiency: {type: number, exclusiveMinimum: 0, maximum: 1}
+              combine: {type: number, exclusiveMinimum: 0, maximum: 1}
+              min_patch: {type: integer, minimum: 1}
+              max_patch: {type: integer, minimum: 1}
+              regrid_projection: {type: boolean}
+              tol: {type: number, exclusiveMinimum: 0}
+              tag_bodies: {type: boolean}
           ib:
             type: object
             additionalProperties: false
