@@ -70,18 +70,8 @@ def gather_box(field, box: Box) -> np.ndarray:
     """The values of a padded field on the cells of ``box`` (global indices of its level),
     from any patch's padded array (owned entries or ghosts); raises if a cell is in none."""
     out = np.empty(box.shape)
-    seen = np.zeros(box.shape, dtype=bool)
-    for arr, origin in zip(field.arrays, field.origins, strict=True):
-        pad = Box(tuple(origin), tuple(o + m - 1 for o, m in zip(origin, arr.shape, strict=True)))
-        inter = pad.intersection(box)
-        if inter.empty:
-            continue
-        out[inter.slices(box.lo)] = arr[inter.slices(origin)]
-        seen[inter.slices(box.lo)] = True
-    if not seen.all():
-        raise ParameterError(f"coarse data missing around the fine level (cells of {box} are in "
-                             "no coarse patch or its ghosts): the fine level is not properly "
-                             "nested")
+    for k, src, dst in gathers(field, box):
+        out[dst] = field.arrays[k][src]
     return out
 
 

@@ -82,6 +82,42 @@ def rbgs_colour_kernel(q, f, alpha, beta, h, g0, g, colour, parity):
                 q[I, J, K] = (f[i, j, k] + c * s) * inv
 
 
+def gmres_solve(matvec, b, precondition, x0=None, tol=1e-10, restart=30, maxiter=200,
+                project=None, what="composite solve"):
+    """Restarted GMRES (``scipy.sparse.linalg.gmres``) to the *true* relative residual
+    ``|b - A x| / |b| <= tol`` (GMRES stops on its own estimate: up to four restarts of it).
+
+    ``matvec``, ``precondition``: callables on vectors; ``project`` (optional) is applied to
+    every iterate (e.g. removing a null-space component).  Returns ``x`` and
+    ``{"iterations", "rel_residual"}``; raises ``RuntimeError`` naming ``what`` if the
+    tolerance is not reached.
+    """
+    n = b.size
+    A = spla.LinearOperator((n, n), matvec=matvec, dtype=float)
+    M = spla.LinearOperator((n, n), matvec=precondition, dtype=float)
+    bn = float(np.linalg.norm(b))
+    count = [0]
+
+    def cb(_):
+        count[0] += 1
+
+    x = np.zeros(n) if x0 is None else np.asarray(x0, dtype=float)
+    rel = np.inf
+    for _ in range(4):
+        x, _info = spla.gmres(A, b, x0=x, M=M, rtol=tol, atol=0.0, restart=restart,
+                              maxiter=maxiter, callback=cb, callback_type="pr_norm")
+        if project is not None:
+            x = project(x)
+        rel = float(np.linalg.norm(b - matvec(x))) / bn
+        if rel <= tol:
+            break
+    info = {"iterations": count[0], "rel_residual": rel}
+    if rel > tol:
+        raise RuntimeError(f"{what} did not converge: relative residual {rel:.2e} > {tol:.1e} "
+                           f"after {count[0]} GMRES iterations")
+    return x, info
+
+
 def _gather_index(field, plan, shape) -> np.ndarray:
     """Buffer indices of the entries a :func:`~ib_solver.fields.coarse_fine.gathers` plan
     copies (an array of ``shape``)."""
@@ -464,14 +500,6 @@ class CompositeSolver:
         if bn == 0.0:
             self.fill(q)
             return q, {"iterations": 0, "rel_residual": 0.0}
-        n = self.size
-        A = spla.LinearOperator((n, n), matvec=self.matvec, dtype=float)
-        M = spla.LinearOperator((n, n), matvec=self.precondition, dtype=float)
-        count = [0]
-
-        def cb(_):
-            count[0] += 1
-
         if self._direct_solver() is not None:
             x = self._direct_solve(b)
             rel = float(np.linalg.norm(b - self._matrix @ x)) / bn
@@ -481,22 +509,11 @@ class CompositeSolver:
             self.from_vector(x, q)
             self.fill(q)
             return q, self.last_info
-        if self._matrix is not None:
-            A = spla.LinearOperator((n, n), matvec=lambda v: self._matrix @ v, dtype=float)
-        x = np.zeros(n) if x0 is None else np.asarray(x0, dtype=float)
-        rel = np.inf
-        for _ in range(4):   # GMRES stops on its own residual estimate: check the true one
-            x, _info = spla.gmres(A, b, x0=x, M=M, rtol=tol, atol=0.0, restart=30,
-                                  maxiter=maxiter, callback=cb, callback_type="pr_norm")
-            if self.singular:
-                x = x - np.dot(x, self.volumes) / self.volumes.sum()
-            rel = float(np.linalg.norm(b - A.matvec(x))) / bn
-            if rel <= tol:
-                break
-        self.last_info = {"iterations": count[0], "rel_residual": rel}
-        if rel > tol:
-            raise RuntimeError(f"composite solve did not converge: relative residual {rel:.2e} "
-                               f"> {tol:.1e} after {count[0]} GMRES iterations")
+        matvec = self.matvec if self._matrix is None else (lambda v: self._matrix @ v)
+        project = ((lambda v: v - np.dot(v, self.volumes) / self.volumes.sum())
+                   if self.singular else None)
+        x, self.last_info = gmres_solve(matvec, b, self.precondition, x0, tol, 30, maxiter,
+                                        project)
         self.from_vector(x, q)
         self.fill(q)
         return q, self.last_info

@@ -35,13 +35,12 @@ from __future__ import annotations
 import itertools
 
 import numpy as np
-import scipy.sparse.linalg as spla
 
 from ib_solver.fields.coarse_fine import FaceCoarseFine, refinement_ratio
 from ib_solver.fields.data import PatchArrays
 from ib_solver.fields.face_restriction import synchronise_component
 from ib_solver.fields.ghosts import data_box
-from ib_solver.fluid.composite import flux_divergence_kernel
+from ib_solver.fluid.composite import flux_divergence_kernel, gmres_solve
 from ib_solver.fluid.operators import as3d, ghost_offsets
 from kinematics.validation import ParameterError, require_nonnegative, require_positive
 
@@ -213,26 +212,8 @@ class CompositeFaceHelmholtz:
         if bn == 0.0:
             self.last_info = {"iterations": 0, "rel_residual": 0.0}
             return np.zeros_like(b)
-        n = self.sizes[d]
-        A = spla.LinearOperator((n, n), matvec=lambda v: self.matvec(d, v), dtype=float)
         diag = self._diag[d]
-        M = spla.LinearOperator((n, n), matvec=lambda v: v / diag, dtype=float)
-        count = [0]
-
-        def cb(_):
-            count[0] += 1
-
-        x = np.zeros(n) if x0 is None else self.to_vector(d, x0)
-        rel = np.inf
-        for _ in range(4):   # GMRES stops on its own residual estimate: check the true one
-            x, _info = spla.gmres(A, b, x0=x, M=M, rtol=tol, atol=0.0, restart=40,
-                                  maxiter=maxiter, callback=cb, callback_type="pr_norm")
-            rel = float(np.linalg.norm(b - A.matvec(x))) / bn
-            if rel <= tol:
-                break
-        self.last_info = {"iterations": count[0], "rel_residual": rel}
-        if rel > tol:
-            raise RuntimeError(f"composite viscous solve (u[{d}]) did not converge: relative "
-                               f"residual {rel:.2e} > {tol:.1e} after {count[0]} GMRES "
-                               "iterations")
+        x, self.last_info = gmres_solve(lambda v: self.matvec(d, v), b, lambda v: v / diag,
+                                        None if x0 is None else self.to_vector(d, x0), tol,
+                                        40, maxiter, what=f"composite viscous solve (u[{d}])")
         return x

@@ -367,18 +367,19 @@ class CompositeINSSolver:
         """``max |D^c u|`` over the valid cells [1/s]."""
         return self.projection.max_divergence(self.velocities)
 
+    def _valid_faces(self, d: int):
+        """Component ``d`` on the valid faces and each face's volume ``h^dim`` of its level."""
+        vals = self.helmholtz.to_vector(d, self.helmholtz.interiors(
+            [u[d] for u in self.velocities]))
+        vols = np.concatenate([np.full(int(m.sum()), lev.cell_volume) for lev, ms in
+                               zip(self.levels, self.helmholtz.masks[d], strict=True)
+                               for m in ms])
+        return vals, vols
+
     def momentum(self) -> list[float]:
         """``rho sum u_d dV`` over the valid faces, per component [kg m/s] (each face holds
         the volume ``h^dim`` of its level)."""
-        out = []
-        for d in range(self.dim):
-            vals = self.helmholtz.to_vector(d, self.helmholtz.interiors(
-                [u[d] for u in self.velocities]))
-            vols = np.concatenate([np.full(int(m.sum()), lev.cell_volume) for lev, ms in
-                                   zip(self.levels, self.helmholtz.masks[d], strict=True)
-                                   for m in ms])
-            out.append(float(self.rho * np.dot(vals, vols)))
-        return out
+        return [float(self.rho * np.dot(*self._valid_faces(d))) for d in range(self.dim)]
 
     def enstrophy(self) -> float:
         """``(1/2) sum |omega|^2 dV`` over the valid cells [m^dim / s^2] (the vorticity of
@@ -392,11 +393,7 @@ class CompositeINSSolver:
         """``(rho/2) sum u_d^2 dV`` over the valid faces [J]."""
         e = 0.0
         for d in range(self.dim):
-            vals = self.helmholtz.to_vector(d, self.helmholtz.interiors(
-                [u[d] for u in self.velocities]))
-            vols = np.concatenate([np.full(int(m.sum()), lev.cell_volume) for lev, ms in
-                                   zip(self.levels, self.helmholtz.masks[d], strict=True)
-                                   for m in ms])
+            vals, vols = self._valid_faces(d)
             e += float(np.dot(vals * vals, vols))
         return 0.5 * self.rho * e
 
