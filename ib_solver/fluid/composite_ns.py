@@ -36,17 +36,16 @@ import numpy as np
 from ib_solver.fields import CellField, FaceField, G, VelocityBC
 from ib_solver.fields.coarse_fine import FaceCoarseFine
 from ib_solver.fields.ghosts import data_box
-from ib_solver.fluid.advection import SCHEMES, advection_term
+from ib_solver.fluid.advection import advection_term
 from ib_solver.fluid.composite_face import CompositeFaceHelmholtz, fill_composite_face
 from ib_solver.fluid.composite_mac import CompositeProjection
 from ib_solver.fluid.measures import Curl
+from ib_solver.fluid.navier_stokes import fluid_parameters
 from ib_solver.fluid.operators import as3d, ghost_offsets, gradient_kernel, momentum_rhs_kernel
 from ib_solver.fluid.timestep import SimulationBlowUp, ab2_weights, convective_dt, viscous_dt
 from ib_solver.mesh import Hierarchy
 from kinematics.validation import (
     ParameterError,
-    require_choice,
-    require_nonnegative,
     require_positive,
     require_range,
 )
@@ -94,12 +93,8 @@ class CompositeINSSolver:
         self.hierarchy = hierarchy
         self.levels = hierarchy.levels
         self.dim = dom.dim
-        self.rho = require_positive("rho", rho)
-        self.mu = require_nonnegative("mu", mu)
-        self.advection = require_choice("advection", advection, tuple(SCHEMES))
-        self.cfl = require_range("cfl", cfl, 0.0, 1.0, lo_open=True)
-        self.viscous_number = (None if viscous_number is None
-                               else require_positive("viscous_number", viscous_number))
+        (self.rho, self.mu, self.advection, self.cfl,
+         self.viscous_number) = fluid_parameters(rho, mu, advection, cfl, viscous_number)
         self.tol = require_range("tol", tol, 0.0, 1.0, lo_open=True, hi_open=True)
         self.velocities = [FaceField(lev, G, VelocityBC(dom)) for lev in self.levels]
         self.projection = CompositeProjection(hierarchy, tol=tol)

@@ -77,6 +77,17 @@ from kinematics.validation import (
 _DUMMY = np.zeros((1, 1, 1))
 
 
+def fluid_parameters(rho, mu, advection, cfl, viscous_number):
+    """The checked ``(rho, mu, advection, cfl, viscous_number)`` of a Navier–Stokes solver
+    (:class:`INSSolver` and the composite-grid one): ``rho > 0``, ``mu >= 0``, a scheme of
+    :mod:`ib_solver.fluid.advection`, ``cfl`` in (0, 1], ``viscous_number > 0`` or None."""
+    return (require_positive("rho", rho), require_nonnegative("mu", mu),
+            require_choice("advection", advection, tuple(SCHEMES)),
+            require_range("cfl", cfl, 0.0, 1.0, lo_open=True),
+            None if viscous_number is None else require_positive("viscous_number",
+                                                                 viscous_number))
+
+
 class INSSolver:
     """Incompressible Navier–Stokes solver on one level that covers the domain.
 
@@ -131,12 +142,8 @@ class INSSolver:
         self.level = level
         #: the hierarchy of the one level
         self.hierarchy = hierarchy if hierarchy is not None else Hierarchy(level.domain, [level])
-        self.rho = require_positive("rho", rho)
-        self.mu = require_nonnegative("mu", mu)
-        self.advection = require_choice("advection", advection, tuple(SCHEMES))
-        self.cfl = require_range("cfl", cfl, 0.0, 1.0, lo_open=True)
-        self.viscous_number = (None if viscous_number is None
-                               else require_positive("viscous_number", viscous_number))
+        (self.rho, self.mu, self.advection, self.cfl,
+         self.viscous_number) = fluid_parameters(rho, mu, advection, cfl, viscous_number)
         workers = require_int("workers", workers, 1, None)
         self.mg_tol = require_range("mg_tol", mg_tol, 0.0, 1.0, lo_open=True, hi_open=True)
         self.parallel = bool(parallel)
