@@ -1,25 +1,36 @@
 """The adaptive step against the uniform step on the same swimmer and finest spacing, in one
-process: cells, seconds per step, seconds per cell-step, and the share of the adaptive step
-spent in the composite solves (projection, viscous solves) and in regridding.
+process: cells, seconds per step, seconds per cell-step, regrids, and the share of the
+adaptive time spent in the composite solves (projection, viscous solves) and in regridding.
 
 Usage::
 
     python benchmarks/bench_amr_step.py [--case eel2d-amr] [--uniform eel2d]
-        [--resolution 256] [--warmup-time 0.5] [--steps 20] [--json]
+        [--resolution 256] [--set body.gait=G1 ...] [--warmup-time 0.5 | --restart DIR]
+        [--steps 20] [--reuse-tolerance X | --no-reuse] [--json]
 
-Both runs start from rest and step to ``--warmup-time`` (the adaptive one regrids as it goes,
-so its hierarchy holds the start of the wake), then ``--steps`` further steps are timed.  The
-uniform run is the shipped uniform case at the same ``resolution`` (its finest spacing).
+The adaptive run starts from rest and steps to ``--warmup-time`` (regridding as it goes, so
+its hierarchy holds the start of the wake), or resumes from ``DIR/checkpoint.h5`` (a run of
+``--case`` with the same ``--set`` settings; copied, not changed), so that a developed wake is
+timed; then ``--steps`` further steps are timed, regrids included.  ``--reuse-tolerance`` /
+``--no-reuse`` replace the case's ``amr.reuse_tolerance`` for the timed steps (see
+:mod:`ib_solver.ib.adaptive`).  The uniform run is the shipped uniform case at the same
+``resolution`` (its finest spacing), timed from its fourth step (its cost per step does not
+depend on the flow).
 """
 
 from __future__ import annotations
 
 import argparse
 import cProfile
+import dataclasses
 import io
+import json
 import pstats
+import shutil
 import sys
+import tempfile
 import time
+from pathlib import Path
 
 from ib_solver.run.cases import CASES, get_case
 from ib_solver.run.config import DEFAULTS, apply_overrides, merge
@@ -31,28 +42,54 @@ SHARES = {"projection": "composite_mac.py:project", "viscous": "composite_face.p
           "regrid": "adaptive.py:regrid", "ib": "integrator.py:step"}
 
 
-def _sim(case: str, resolution: float, t_end: float) -> Simulation:
+def _config(case: str, resolution: float, sets: dict) -> dict:
     cfg = merge(DEFAULTS, get_case(case))
-    cfg = apply_overrides(cfg, {"resolution": resolution, "time.t_end": t_end})
-    return Simulation(cfg)
+    return apply_overrides(cfg, {"resolution": resolution, "time.t_end": 1e6, **sets})
 
 
-def measure(case: str, resolution: float, warmup: float, steps: int, profile: bool) -> dict:
-    sim = _sim(case, resolution, 1e6)
-    while sim.ib.t < warmup:
-        sim.run(progress=False, max_steps=1)
-    prof = cProfile.Profile() if profile else None
-    t0 = time.perf_counter()
-    if prof is not None:
-        prof.enable()
-    sim.run(progress=False, max_steps=steps)
-    if prof is not None:
-        prof.disable()
-    wall = time.perf_counter() - t0
+def _parse_sets(items) -> dict:
+    out = {}
+    for item in items:
+        key, _, value = item.partition("=")
+        try:
+            out[key] = json.loads(value)
+        except json.JSONDecodeError:
+            out[key] = value
+    return out
+
+
+def measure(case: str, resolution: float, sets: dict, steps: int, warmup: float = 0.0,
+            restart=None, reuse="case", profile: bool = False) -> dict:
+    cfg = _config(case, resolution, sets)
+    with tempfile.TemporaryDirectory() as tmp:
+        if restart is not None:
+            shutil.copy(Path(restart) / "checkpoint.h5", Path(tmp) / "checkpoint.h5")
+            sim = Simulation(cfg, outdir=tmp, restart=True)
+        else:
+            sim = Simulation(cfg)
+        if sim.adaptive is not None and reuse != "case":
+            sim.adaptive.params = dataclasses.replace(sim.adaptive.params,
+                                                      reuse_tolerance=reuse)
+        sim.run(progress=False, max_steps=3)
+        while sim.ib.t < warmup:
+            sim.run(progress=False, max_steps=1)
+        regrids0 = (sim.adaptive.regrids, sim.adaptive.reused) if sim.adaptive else (0, 0)
+        prof = cProfile.Profile() if profile else None
+        t0 = time.perf_counter()
+        if prof is not None:
+            prof.enable()
+        sim.run(progress=False, max_steps=steps)
+        if prof is not None:
+            prof.disable()
+        wall = time.perf_counter() - t0
     cells = sim.hierarchy.cells_per_level()
     out = {"case": case, "resolution": resolution, "t": sim.ib.t, "steps": steps,
            "cells_per_level": cells, "cells": sum(cells), "s_per_step": wall / steps,
            "s_per_cell_step": wall / steps / sum(cells)}
+    if sim.adaptive is not None:
+        out["new_hierarchies"] = sim.adaptive.regrids - regrids0[0]
+        out["hierarchies_reused"] = sim.adaptive.reused - regrids0[1]
+        out["reuse_tolerance"] = sim.adaptive.params.reuse_tolerance
     if prof is not None:
         s = io.StringIO()
         st = pstats.Stats(prof, stream=s)
@@ -68,12 +105,27 @@ def main(argv=None) -> int:
     ap.add_argument("--case", default="eel2d-amr", choices=sorted(CASES))
     ap.add_argument("--uniform", default="eel2d", choices=sorted(CASES))
     ap.add_argument("--resolution", type=float, default=256.0)
-    ap.add_argument("--warmup-time", type=float, default=0.5)
+    ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                    help="a setting of both runs (JSON value), as for python -m ib_solver run")
+    start = ap.add_mutually_exclusive_group()
+    start.add_argument("--warmup-time", type=float, default=0.5)
+    start.add_argument("--restart", default=None, metavar="DIR",
+                       help="resume the adaptive run from DIR/checkpoint.h5")
     ap.add_argument("--steps", type=int, default=20)
+    reuse = ap.add_mutually_exclusive_group()
+    reuse.add_argument("--reuse-tolerance", type=float, default=None)
+    reuse.add_argument("--no-reuse", action="store_true")
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args(argv)
-    amr = measure(a.case, a.resolution, a.warmup_time, a.steps, profile=True)
-    uni = measure(a.uniform, a.resolution, a.warmup_time, a.steps, profile=False)
+    if a.steps < 1:
+        ap.error(f"--steps must be >= 1, got {a.steps}")
+    sets = _parse_sets(a.set)
+    tol = None if a.no_reuse else (a.reuse_tolerance if a.reuse_tolerance is not None
+                                   else "case")
+    amr = measure(a.case, a.resolution, sets, a.steps,
+                  warmup=0.0 if a.restart else a.warmup_time, restart=a.restart, reuse=tol,
+                  profile=True)
+    uni = measure(a.uniform, a.resolution, sets, a.steps)
     out = {"adaptive": amr, "uniform": uni,
            "step_ratio_uniform_over_adaptive": uni["s_per_step"] / amr["s_per_step"],
            "cell_step_ratio_adaptive_over_uniform": amr["s_per_cell_step"]
@@ -83,6 +135,8 @@ def main(argv=None) -> int:
         lines.append(f"{name} {r['case']} at {r['resolution']:g} per m, t = {r['t']:.3f}: "
                      f"{r['cells']} cells {r['cells_per_level']}, {r['s_per_step']:.4f} s/step, "
                      f"{r['s_per_cell_step'] * 1e9:.0f} ns per cell-step")
+    lines.append(f"adaptive: {amr['new_hierarchies']} new hierarchies, "
+                 f"{amr['hierarchies_reused']} kept (reuse tolerance {amr['reuse_tolerance']})")
     lines.append("adaptive step shares: " + ", ".join(
         f"{k} {amr['share_' + k]:.0%}" for k in SHARES))
     lines.append(f"uniform / adaptive time per step: "

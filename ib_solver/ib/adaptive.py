@@ -19,6 +19,17 @@ point moves less than that many finest cells between regrids; if one leaves the 
 anyway the transfer stops the run (:class:`~ib_solver.ib.transfer.RegridNeeded`).  The fluid
 state moves to the new hierarchy by :func:`~ib_solver.fluid.composite_regrid.regrid_solver`
 (divergence-preserving prolongation, optional regrid projection).
+
+**Reuse** (``reuse_tolerance``, off by default in :class:`AMRParameters`): moving the state and
+rebuilding the solvers (the factorisation of the composite Poisson operator above all) costs
+tens of time steps, while the tags move by about ``regrid_interval`` finest cells between
+regrids.  With a reuse tolerance a regrid keeps the current hierarchy when it is still valid
+for the new tags -- every tag of level ``l`` grown by ``reuse_buffer`` cells lies under level
+``l + 1``, and every Lagrangian point's stencil grown by ``regrid_interval + 1`` finest cells
+lies in the finest level, so no point can leave it before the next regrid -- and holds at most
+``1 + reuse_tolerance`` times the cells of the hierarchy the new tags would give.  A kept
+hierarchy therefore covers everything a new one would refine (with ``reuse_buffer`` instead of
+``tag_buffer`` cells around the tags) and is not much larger.
 """
 
 from __future__ import annotations
@@ -30,9 +41,15 @@ import numpy as np
 from ib_solver.fluid.composite_ns import CompositeINSSolver
 from ib_solver.fluid.composite_regrid import regrid_solver
 from ib_solver.fluid.measures import Curl
-from ib_solver.mesh import Hierarchy
+from ib_solver.mesh import Hierarchy, Level
+from ib_solver.mesh.cluster import buffer_tags
 from ib_solver.mesh.gridding import GriddingParameters, make_levels
-from kinematics.validation import ParameterError, require_nonnegative, require_positive
+from kinematics.validation import (
+    ParameterError,
+    require_int,
+    require_nonnegative,
+    require_positive,
+)
 
 
 @dataclass(frozen=True)
@@ -44,9 +61,14 @@ class AMRParameters:
     vorticity_thresholds: tuple[float, ...] | None = None
     regrid_projection: bool = True
     tag_bodies: bool = True
+    reuse_tolerance: float | None = None
+    reuse_buffer: int = 1
 
     def __post_init__(self):
         require_positive("amr.regrid_interval", self.regrid_interval)
+        if self.reuse_tolerance is not None:
+            require_nonnegative("amr.reuse_tolerance", self.reuse_tolerance)
+        require_int("amr.reuse_buffer", self.reuse_buffer, 0, self.gridding.tag_buffer)
         th = self.vorticity_thresholds
         if th is not None:
             if len(th) != len(self.gridding.ratios):
@@ -96,19 +118,19 @@ class AdaptiveGrid:
         self.params = params
         self.accumulated = 0.0
         self.regrids = 0
+        self.reused = 0
 
     @property
     def max_levels(self) -> int:
         return len(self.params.gridding.ratios) + 1
 
-    def hierarchy(self, domain, points, fluid=None) -> Hierarchy:
-        """The hierarchy for the Lagrangian ``points`` (list of (n, dim) arrays) and, with
-        ``fluid`` and vorticity thresholds, the vorticity of its velocity."""
+    def tags(self, domain, points, fluid=None) -> list[np.ndarray]:
+        """Per level that may be refined, the mask of its tagged cells (over its whole index
+        box): the cells holding a Lagrangian point of ``points`` (list of (n, dim) arrays)
+        and, with ``fluid`` and vorticity thresholds, where its vorticity exceeds them."""
         p = self.params
         total = 1
         tags = []
-        from ib_solver.mesh import Level
-
         for l, r in enumerate(p.gridding.ratios):
             lev = Level(domain, ratio=total, number=l)
             t = point_tags(points if p.tag_bodies else [], lev)
@@ -117,8 +139,43 @@ class AdaptiveGrid:
                 t |= vorticity_tags(fluid, l, p.vorticity_thresholds[l])
             tags.append(t)
             total *= r
+        return tags
+
+    def hierarchy(self, domain, points, fluid=None, tags=None) -> Hierarchy:
+        """The hierarchy for the Lagrangian ``points`` (list of (n, dim) arrays) and, with
+        ``fluid`` and vorticity thresholds, the vorticity of its velocity (or for the
+        masks ``tags`` of :meth:`tags`, if given)."""
+        if tags is None:
+            tags = self.tags(domain, points, fluid)
         previous = None if fluid is None else fluid.hierarchy.levels
-        return Hierarchy(domain, make_levels(domain, p.gridding, tags, previous))
+        return Hierarchy(domain, make_levels(domain, self.params.gridding, tags, previous))
+
+    def reusable(self, old: Hierarchy, new: Hierarchy, tags, points, transfer) -> bool:
+        """Whether a regrid may keep ``old`` instead of ``new`` (the module doc, "Reuse"):
+        same depth, every tag grown by ``reuse_buffer`` under the next finer level of
+        ``old``, every point's stencil grown by ``regrid_interval + 1`` finest cells in
+        ``old``'s finest level (``transfer``: its :class:`~ib_solver.ib.transfer.Transfer`),
+        and at most ``1 + reuse_tolerance`` times ``new``'s cells."""
+        p = self.params
+        if p.reuse_tolerance is None or old.n_levels != new.n_levels:
+            return False
+        if sum(old.cells_per_level()) > (1.0 + p.reuse_tolerance) * sum(new.cells_per_level()):
+            return False
+        periodic = old.domain.periodic
+        for l in range(old.n_levels - 1):
+            r = p.gridding.ratios[l]
+            under = np.zeros(old.levels[l].n, dtype=bool)
+            for b in old.levels[l + 1].boxes:
+                under[b.coarsen(r).slices((0,) * old.domain.dim)] = True
+            grown = buffer_tags(tags[l], p.reuse_buffer, periodic)
+            if np.any(grown & ~under):
+                return False
+        if points and p.tag_bodies:
+            X = np.concatenate(points)
+            extra = int(np.ceil(p.regrid_interval)) + 1
+            if not transfer.stencils_inside(X, extra):
+                return False
+        return True
 
     def advance(self, dt: float, speed: float, h_finest: float) -> bool:
         """Add a step's CFL number; True when a regrid is due."""
@@ -129,12 +186,16 @@ class AdaptiveGrid:
         """Regrid the integrator's fluid for its bodies' current points and its vorticity."""
         fluid = ib.fluid
         points = [ib.points(b, st, ib.t) for b, st in zip(ib.bodies, ib.states, strict=True)]
-        h = self.hierarchy(fluid.hierarchy.domain, points, fluid)
+        tags = self.tags(fluid.hierarchy.domain, points, fluid)
+        h = self.hierarchy(fluid.hierarchy.domain, points, fluid, tags=tags)
         self.accumulated = 0.0
         old = fluid.hierarchy
         if h.n_levels == old.n_levels and all(
                 list(a.boxes) == list(b.boxes) for a, b in zip(h.levels, old.levels, strict=True)):
             return                     # the same patches: nothing to move
+        if self.reusable(old, h, tags, points, ib.transfer):
+            self.reused += 1
+            return
         new = regrid_solver(fluid, h, project=self.params.regrid_projection)
         ib.replace_fluid(new)
         self.regrids += 1

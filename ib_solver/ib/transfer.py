@@ -28,8 +28,6 @@ holds; configurations keep bodies a kernel width away from walls, see
 
 from __future__ import annotations
 
-import itertools
-
 import numba
 import numpy as np
 
@@ -79,6 +77,56 @@ def locate_points(X, lower, h, n, periodic, boxes, patch, shift):
         if found < 0:
             return p
         patch[p] = found
+    return -1
+
+
+@numba.njit(cache=True)
+def first_uncovered_stencil(X, lower, h, reach, shift, patch, boxes, period):
+    """The first point whose stencil (its cell grown by ``reach`` cells per axis) is not
+    covered by the level's boxes and their periodic images, or -1.
+
+    ``shift`` (n_pts, dim) and ``patch`` (n_pts,): as from :func:`locate_points`; ``boxes``
+    (P, dim, 2) cell boxes (disjoint); ``period`` (dim,) cells per periodic axis (0 on a
+    bounded axis).  A stencil inside its own patch is covered at once; otherwise the overlap
+    volumes with every box image are summed (the images are disjoint)."""
+    npts, dim = X.shape
+    lo = np.empty(dim, np.int64)
+    hi = np.empty(dim, np.int64)
+    nimg = 1
+    for a in range(dim):
+        if period[a] > 0:
+            nimg *= 3
+    for p in range(npts):
+        need = 1
+        own = True
+        q = patch[p]
+        for a in range(dim):
+            c = int(np.floor((X[p, a] - lower[a]) / h)) + shift[p, a]
+            lo[a] = c - reach
+            hi[a] = c + reach
+            need *= 2 * reach + 1
+            if lo[a] < boxes[q, a, 0] or hi[a] > boxes[q, a, 1]:
+                own = False
+        if own:
+            continue
+        got = 0
+        for b in range(boxes.shape[0]):
+            for m in range(nimg):
+                code = m
+                vol = 1
+                for a in range(dim):
+                    off = 0
+                    if period[a] > 0:
+                        off = (code % 3 - 1) * period[a]
+                        code //= 3
+                    e = min(hi[a], boxes[b, a, 1] + off) - max(lo[a], boxes[b, a, 0] + off) + 1
+                    if e <= 0:
+                        vol = 0
+                        break
+                    vol *= e
+                got += vol
+        if got < need:
+            return p
     return -1
 
 
@@ -238,6 +286,7 @@ class Transfer:
         self._lower = np.array(level.lower, dtype=float)
         self._n = np.array(level.n, dtype=np.int64)
         self._periodic = np.array(level.periodic, dtype=np.bool_)
+        self._period = np.array(level.period, dtype=np.int64)
 
     def locate(self, X: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
         """Per patch, the indices of the points it owns and every point's periodic shift."""
@@ -265,28 +314,33 @@ class Transfer:
         return [(np.nonzero(patch == k)[0].astype(np.int64), shift)
                 for k in range(len(self.level.patches))]
 
+    def stencils_inside(self, X: np.ndarray, extra: int = 0) -> bool:
+        """Whether every point's stencil grown by ``extra`` cells lies in the level's patches
+        (and, along bounded axes, the point in the domain)."""
+        X = np.ascontiguousarray(X, dtype=np.float64)
+        npts = X.shape[0]
+        if npts == 0 or self.level.covers_domain:
+            return True
+        patch = np.empty(npts, np.int64)
+        shift = np.empty((npts, X.shape[1]), np.int64)
+        if locate_points(X, self._lower, self.level.dx, self._n, self._periodic, self._boxes,
+                         patch, shift) >= 0:
+            return False
+        return first_uncovered_stencil(X, self._lower, self.level.dx,
+                                       self.width // 2 + 1 + int(extra), shift, patch,
+                                       self._boxes, self._period) < 0
+
     def _check_nested(self, X, patch, shift) -> None:
         """On a level that does not cover the domain: every point's stencil (its cell grown
         by half the kernel width plus one) must lie in the level's patches, so that neither
         interpolation nor spreading touches coarse–fine ghosts; else :class:`RegridNeeded`."""
-        h = self.level.dx
         reach = self.width // 2 + 1
-        cell = np.floor((X - self._lower) / h).astype(np.int64) + shift
-        lo, hi = cell - reach, cell + reach
-        need = np.prod(hi - lo + 1, axis=1)
-        got = np.zeros(X.shape[0], dtype=np.int64)
-        per = [(-m, 0, m) if m else (0,) for m in self.level.period]
-        for b in self._boxes:
-            for s in itertools.product(*per):      # the boxes' periodic images count too
-                off = np.array(s, dtype=np.int64)
-                ext = np.minimum(hi, b[:, 1] + off) - np.maximum(lo, b[:, 0] + off) + 1
-                got += np.prod(np.clip(ext, 0, None), axis=1)
-        bad = np.nonzero(got < need)[0]
-        if bad.size:
-            p = int(bad[0])
+        p = first_uncovered_stencil(X, self._lower, self.level.dx, reach, shift, patch,
+                                    self._boxes, self._period)
+        if p >= 0:
             raise RegridNeeded(f"the IB stencil of Lagrangian point {p} at x = {X[p].tolist()} m "
-                               f"leaves the finest level (level {self.level.number}, "
-                               f"{bad.size} points): the adaptive grid did not follow the body "
+                               f"leaves the finest level (level {self.level.number}): the "
+                               "adaptive grid did not follow the body "
                                "(regrid more often or widen amr.tag_buffer)")
 
     def _fail(self, p, X):

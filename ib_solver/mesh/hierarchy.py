@@ -21,6 +21,7 @@ output files use it; patch data and every operator kernel use padded patch array
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -116,9 +117,10 @@ class Level:
     def upper(self) -> tuple[float, ...]:
         return self.domain.upper
 
-    @property
+    @cached_property
     def covers_domain(self) -> bool:
-        """True when the patches hold every cell of the domain at this spacing."""
+        """True when the patches hold every cell of the domain at this spacing (the boxes
+        do not change, so this is computed once)."""
         return self.boxes.covers(self.index_box)
 
     @property

@@ -49,7 +49,10 @@ def build_adaptive(cfg: dict) -> AdaptiveGrid | None:
                            max_size=am["max_patch"]),
         regrid_interval=float(am["regrid_interval"]),
         vorticity_thresholds=None if th is None else tuple(map(float, th)),
-        regrid_projection=am["regrid_projection"], tag_bodies=am["tag_bodies"]))
+        regrid_projection=am["regrid_projection"], tag_bodies=am["tag_bodies"],
+        reuse_tolerance=(None if am["reuse_tolerance"] is None
+                         else float(am["reuse_tolerance"])),
+        reuse_buffer=am["reuse_buffer"]))
 
 
 def build_hierarchy(cfg: dict, adaptive: AdaptiveGrid | None = None, bodies=()) -> Hierarchy:

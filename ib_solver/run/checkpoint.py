@@ -49,7 +49,8 @@ def to_tree(sim) -> dict:
         "init_json": json.dumps(sim.init_from),
         "adaptive": ({} if sim.adaptive is None else
                      {"accumulated": float(sim.adaptive.accumulated),
-                      "regrids": int(sim.adaptive.regrids)}),
+                      "regrids": int(sim.adaptive.regrids),
+                      "reused": int(sim.adaptive.reused)}),
     }
 
 
@@ -119,6 +120,7 @@ def restore(sim, path) -> int:
     if sim.adaptive is not None and ad:
         sim.adaptive.accumulated = float(np.asarray(ad["accumulated"]))
         sim.adaptive.regrids = int(np.asarray(ad["regrids"]))
+        sim.adaptive.reused = int(np.asarray(ad.get("reused", 0)))
     sim.init_from = json.loads(tree.get("init_json", "null"))
     sim.history = History.from_state(tree["history"])
     sim.field_history = History.from_state(tree["field_history"])

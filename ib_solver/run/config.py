@@ -39,6 +39,11 @@ Units are SI throughout.
     around the bodies' Lagrangian points, default true), ``efficiency`` and
     ``combine`` (Berger–Rigoutsos tolerances, in (0, 1]), ``min_patch`` and ``max_patch``
     (patch length per axis, in cells of the patch's level), ``regrid_projection`` (bool),
+    ``reuse_tolerance`` (null: every regrid takes the new patches, as IBAMR; a number >= 0:
+    a regrid keeps the current hierarchy while it still holds every tag grown by
+    ``reuse_buffer`` cells, 0 ... ``tag_buffer``, and every point's stencil with
+    ``regrid_interval + 1`` finest cells to spare, and has at most ``1 + reuse_tolerance``
+    times the new one's cells; see :mod:`ib_solver.ib.adaptive`),
     ``tol`` (relative residual of the composite solves).  With ``levels > 1``,
     ``resolution`` is that of the finest level and the coarsest has ``1 / prod(ratios)`` of
     it; periodic domains only.
@@ -119,7 +124,7 @@ DEFAULTS: dict[str, Any] = {
     "amr": {"levels": 1, "ratios": None, "regrid_interval": 0.5, "tag_buffer": 2,
             "nesting_buffer": 1, "vorticity_thresholds": None, "efficiency": 0.6,
             "combine": 0.8, "min_patch": 8, "max_patch": 512, "regrid_projection": True,
-            "tol": 1e-10, "tag_bodies": True},
+            "tol": 1e-10, "tag_bodies": True, "reuse_tolerance": None, "reuse_buffer": 1},
     "ib": {"kernel": "IB_4", "projection": False, "deformation_velocity_time": "midpoint"},
     "fringe": {"enabled": True, "x0": 20.0, "x1": 24.0, "sigma_max": 5.0},
     "frame": {"enabled": False, "tau": 1.0},
@@ -361,6 +366,9 @@ def _validate_amr(cfg: dict, n: list[int], dim: int) -> list[int]:
     cfg["_ratios"] = ratios          # the ratios in use (null given: 4 each)
     require_positive("amr.regrid_interval", am["regrid_interval"])
     require_int("amr.tag_buffer", am["tag_buffer"], 0, 64)
+    if am["reuse_tolerance"] is not None:
+        require_nonnegative("amr.reuse_tolerance", am["reuse_tolerance"])
+    require_int("amr.reuse_buffer", am["reuse_buffer"], 0, am["tag_buffer"])
     require_int("amr.nesting_buffer", am["nesting_buffer"], 1, 16)
     require_range("amr.efficiency", am["efficiency"], 0.0, 1.0, lo_open=True)
     require_range("amr.combine", am["combine"], 0.0, 1.0, lo_open=True)

@@ -393,6 +393,7 @@ class Simulation:
              "max_divergence": self.fluid.max_divergence()}
         if self.adaptive is not None:
             s["regrids"] = self.adaptive.regrids
+            s["regrids_reused"] = self.adaptive.reused
         if FH:
             s["div_max_final"] = float(FH["div_max"][-1])
             s["kinetic_energy_final"] = float(FH["kinetic_energy"][-1])

@@ -149,10 +149,47 @@ def test_interpolation_and_spreading_are_adjoint_on_a_fine_level():
         tr.interpolate(u, np.array([[0.24, 0.4]]))
 
 
-def _oscillating_run(regrid_interval, t_end=2.5):
+
+def test_the_nesting_check_sees_neighbouring_patches_and_periodic_images():
+    """The stencil check of the finest level against a brute-force coverage mask: stencils
+    that span two touching patches, or a patch and the periodic image of another, are
+    covered; any stencil cell outside every patch makes it fail."""
+    dom = _periodic(16)
+    # level 1 (32 x 32): a strip across x = 0 (two boxes meeting at the periodic edge)
+    # and a box touching the first one in y
+    boxes = [Box((24, 8), (31, 19)), Box((0, 8), (9, 19)), Box((0, 20), (9, 27))]
+    lev = Level(dom, boxes, ratio=2, number=1)
+    tr = Transfer(lev, "IB_4")
+    cover = np.zeros(lev.n, dtype=bool)
+    for b in boxes:
+        cover[b.slices((0, 0))] = True
+    reach = tr.width // 2 + 1
+    rng = np.random.default_rng(5)
+    X = np.column_stack([rng.uniform(-0.3, 0.35, 400), rng.uniform(0.25, 0.9, 400)])
+    n_ok = n_bad = 0
+    for x in X:
+        c = np.floor(x / lev.dx).astype(int)
+        ii = np.arange(c[0] - reach, c[0] + reach + 1) % 32
+        jj = np.arange(c[1] - reach, c[1] + reach + 1) % 32
+        inside = bool(cover[np.ix_(ii, jj)].all())
+        owned = bool(cover[c[0] % 32, c[1] % 32])
+        if not owned:
+            continue
+        if inside:
+            tr.locate(x[None, :])
+            n_ok += 1
+        else:
+            with pytest.raises(RegridNeeded, match="leaves the finest level"):
+                tr.locate(x[None, :])
+            n_bad += 1
+    assert n_ok > 50 and n_bad > 50, (n_ok, n_bad)
+
+
+def _oscillating_run(regrid_interval, t_end=2.5, reuse=None):
     dom = Domain((24, 24), (0.0, 0.0), (12.0, 12.0), ("periodic",) * 2)
     grid = AdaptiveGrid(AMRParameters(GriddingParameters(ratios=(4,), tag_buffer=2),
-                                      regrid_interval=regrid_interval))
+                                      regrid_interval=regrid_interval,
+                                      reuse_tolerance=reuse))
     body = OscillatingCylinder([6.0, 6.0], 1.0, 0.5 / 4, 1.0, 0.25)
     c = body.prescribed(0.0)[0]
     ib = IBIntegrator(CompositeINSSolver(grid.hierarchy(dom, [body.shape(0.0)[0] + c]), 1.0,
@@ -182,6 +219,39 @@ def test_the_force_on_a_body_moving_through_regrids_has_no_jump():
         if 5 <= i < len(dF) - 5:
             around = np.concatenate([dF[i - 5:i - 1], dF[i + 1:i + 5]])
             assert dF[i - 1] <= 1.5 * around.max(), (i, dF[i - 1], around)
+
+
+def test_reusing_a_hierarchy_that_still_holds_the_tags_keeps_the_force():
+    """A regrid with a reuse tolerance keeps the hierarchy while it still holds the moving
+    cylinder (with its margins) and is not much larger than a new one: no more new
+    hierarchies, and the force history of the run that takes every new one."""
+    F, _, grid = _oscillating_run(0.5)
+    G_, _, kept = _oscillating_run(0.5, reuse=0.25)
+    assert kept.reused > 0 and 1 <= kept.regrids <= grid.regrids, (kept.regrids, kept.reused,
+                                                                     grid.regrids)
+    assert len(F) == len(G_)
+    scale = np.abs(F).max()
+    assert np.abs(F - G_).max() <= 0.01 * scale, np.abs(F - G_).max() / scale
+
+
+def test_a_hierarchy_is_reused_only_while_it_holds_the_tags_and_is_not_too_large():
+    dom = _periodic(16)
+    grid = AdaptiveGrid(AMRParameters(GriddingParameters(ratios=(4,), tag_buffer=2),
+                                      reuse_tolerance=0.25))
+    X = np.column_stack([np.linspace(0.3, 0.5, 60), np.full(60, 0.5)])
+    old = grid.hierarchy(dom, [X])
+    tr = Transfer(old.finest, "IB_4")
+
+    def verdict(Y):
+        tags = grid.tags(dom, [Y])
+        return grid.reusable(old, grid.hierarchy(dom, [Y], tags=tags), tags, [Y], tr)
+
+    assert verdict(X)
+    assert verdict(X + [0.0, 0.005])                # a third of a fine cell: still held
+    assert not verdict(X + [0.0, 0.2])              # out of the finest level
+    assert not verdict(X[:15])                      # held, but the old one is too large
+    assert not AdaptiveGrid(AMRParameters(GriddingParameters(ratios=(4,)))).reusable(
+        old, old, grid.tags(dom, [X]), [X], tr)     # no tolerance: never reused
 
 
 def _amr_config(**over):
@@ -216,6 +286,8 @@ def test_an_adaptive_eel_run_reports_its_hierarchy():
     ({"amr.vorticity_thresholds": [1.0]}, "amr.vorticity_thresholds must be null or a list"),
     ({"amr.regrid_interval": 0.0}, "amr.regrid_interval"),
     ({"amr.efficiency": 1.5}, "amr.efficiency"),
+    ({"amr.reuse_tolerance": -0.1}, "amr.reuse_tolerance"),
+    ({"amr.reuse_buffer": 3}, "amr.reuse_buffer"),
     ({"domain.bc": ["periodic", "wall"]}, "amr.levels > 1 needs domain.bc periodic"),
 ])
 def test_bad_amr_settings_are_refused_before_any_step(over, match):

@@ -288,6 +288,8 @@ properties:
               regrid_projection: {type: boolean}
               tol: {type: number, exclusiveMinimum: 0}
               tag_bodies: {type: boolean}
+              reuse_tolerance: {type: [number, "null"], minimum: 0}
+              reuse_buffer: {type: integer, minimum: 0}
           ib:
             type: object
             additionalProperties: false
