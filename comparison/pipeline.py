@@ -114,6 +114,14 @@ def snapshot(run_dir, time: float, tol: float = 1e-6) -> dict:
     return fr
 
 
+def _criterion_error(st: dict) -> float:
+    """The relative error a study's convergence test compares with the tolerance
+    (:func:`comparison.convergence.criterion_test`): the least-squares uncertainty when
+    defined (four or more grids), else the two finest changes' error estimate."""
+    unc = st.get("uncertainty", float("nan"))
+    return float(unc if np.isfinite(unc) else st.get("error_estimate", float("nan")))
+
+
 def compare_target(cfg: dict, alpha_csv, results_json, reduced_h5: dict, resolved_dirs: dict,
                    eel3d_dir, out: dict) -> dict:
     """All tables of the comparison and the convergence figure.
@@ -185,7 +193,8 @@ def compare_target(cfg: dict, alpha_csv, results_json, reduced_h5: dict, resolve
     from .plots import convergence_figure
 
     fig = convergence_figure({st["gait"]: (st["resolutions"], st["values"]) for st in study_rows},
-                             cc.resolved.tolerance)
+                             cc.resolved.tolerance, {st["gait"]: _criterion_error(st)
+                                                     for st in study_rows})
     io.save_figure(fig, out["conv_png"], out["conv_pdf"])
     for r in rows:
         log.info("%s: alpha %.4f U_red %.4f U_res %.4f ratio %.3f", r["gait"],

@@ -1,10 +1,14 @@
 """Figures of the comparison (matplotlib; returned, saved by :mod:`comparison.io`).
 
 * :func:`fig10` -- the paper's Fig. 10: axial ``U`` and lateral ``V`` COM
-  velocity over ``L f`` against ``t f`` per gait, resolved (solid) and
-  reduced (dashed).
-* :func:`fig11` -- the paper's Fig. 11 in 2D: vorticity ``omega / f``
-  contours at ``t = 5/f`` per gait, body points overlaid.
+  velocity over ``L f`` against ``t f`` per gait. The resolved eel (left
+  column) and the chain-link model (right column) get axes of their own: the
+  chain swims an order of magnitude slower and runs several times longer, so
+  on shared axes one of the two is a flat line or a short stub.
+* :func:`fig11` -- the paper's Fig. 11 in 2D: vorticity ``ω / f`` at the
+  snapshot time per gait, cropped to the bodies and their wakes
+  (:func:`crop_window`), on a colour scale taken from the data
+  (:func:`colour_limit`, stated in the colour bar's label).
 * :func:`convergence_figure` -- ``U/(L f)`` of each gait against the resolution.
 """
 
@@ -22,68 +26,194 @@ def _plt():
     return plt
 
 
-def fig10(resolved: dict, reduced: dict, resolution: int, title: str = ""):
-    """``resolved``/``reduced``: {gait: {"tf", "U", "V"}} (arrays)."""
-    plt = _plt()
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-    for k, g in enumerate(resolved):
-        c = f"C{k}"
-        rs, rd = resolved[g], reduced.get(g)
-        ax1.plot(rs["tf"], rs["U"], color=c, label=f"{g} resolved (n={resolution}/L)")
-        ax2.plot(rs["tf"], rs["V"], color=c)
-        if rd is not None:
-            ax1.plot(rd["tf"], rd["U"], "--", color=c, label=f"{g} chain-link")
-            ax2.plot(rd["tf"], rd["V"], "--", color=c)
-    ax1.set_ylabel("U / (L f)")
-    ax2.set_ylabel("V / (L f)")
-    ax2.set_xlabel("t f")
-    ax1.legend(fontsize=7, ncol=2)
-    ax1.set_title(title or "COM velocity: resolved 2D eel vs chain-link model (Fig. 10)")
-    for a in (ax1, ax2):
+def _series_end(runs: dict) -> float:
+    """Largest ``tf`` of ``{gait: {"tf", ...}}`` (0 if empty)."""
+    return max((float(np.max(r["tf"])) for r in runs.values() if len(r["tf"])), default=0.0)
+
+
+def _velocity_column(axes, runs: dict, colours: dict, lw: float) -> None:
+    """``U`` (upper) and ``V`` (lower) of every run of ``runs`` on the two ``axes``."""
+    for g, r in runs.items():
+        axes[0].plot(r["tf"], r["U"], color=colours[g], lw=lw, label=g)
+        axes[1].plot(r["tf"], r["V"], color=colours[g], lw=lw, label=g)
+    axes[0].set_ylabel("U / (L f)")
+    axes[1].set_ylabel("V / (L f)")
+    axes[1].set_xlabel("t f")
+    for a in axes:
         a.grid(alpha=0.3)
-    fig.tight_layout()
+        a.set_xlim(left=0.0)
+
+
+def fig10(resolved: dict, reduced: dict, resolution: int, title: str = ""):
+    """``resolved``/``reduced``: {gait: {"tf", "U", "V"}} (arrays).
+
+    Rows ``U`` and ``V``; left column the resolved 2D eel at ``resolution``
+    cells per L, right column the chain-link model, each column on its own
+    time and velocity axes and one colour per gait in both.
+    The chain's panels shade the time span of the resolved runs. Without
+    reduced runs the figure has the left column only.
+    """
+    plt = _plt()
+    reduced = {g: reduced[g] for g in resolved if reduced.get(g) is not None}
+    ncol = 2 if reduced else 1
+    fig, axes = plt.subplots(2, ncol, figsize=(5.0 * ncol + 0.6, 6.0), sharex="col",
+                             squeeze=False, layout="constrained")
+    colours = {g: f"C{k}" for k, g in enumerate(resolved)}
+    _velocity_column(axes[:, 0], resolved, colours, 1.5)
+    axes[0, 0].set_title(f"resolved 2D eel ({resolution} cells per L)", fontsize=10)
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    if reduced:
+        _velocity_column(axes[:, 1], reduced, colours, 0.8)  # tens of periods: thin
+        axes[0, 1].set_title("chain-link model (its own scales)", fontsize=10)
+        span = "time span of the resolved runs"
+        for a in axes[:, 1]:
+            shade = a.axvspan(0.0, _series_end(resolved), color="0.5", alpha=0.15, lw=0)
+        handles.append(shade)
+        labels.append(span)
+    fig.legend(handles, labels, loc="outside lower center", ncol=min(len(labels), 6),
+               fontsize=8, frameon=False)
+    fig.suptitle(title or "COM velocity per gait (Fig. 10): resolved 2D eel and chain-link model",
+                 fontsize=11)
     return fig
 
 
-def fig11(snapshots: dict, f: float, vmax: float = 10.0, level: float = 4.0):
-    """``snapshots``: {gait: {"data" (nx, ny), "origin", "spacing", "time", "points"}}."""
-    plt = _plt()
-    n = len(snapshots)
-    fig, axes = plt.subplots(n, 1, figsize=(7.5, 2.5 * n + 0.6), squeeze=False,
-                             layout="constrained")
-    im = None
-    for ax, (g, s) in zip(axes[:, 0], snapshots.items(), strict=True):
-        w = np.asarray(s["data"], float) / f
-        nx, ny = w.shape
-        x = s["origin"][0] + s["spacing"] * np.arange(nx)
-        y = s["origin"][1] + s["spacing"] * np.arange(ny)
-        levels = np.linspace(-vmax, vmax, 41)
-        im = ax.contourf(x, y, np.clip(w, -vmax, vmax).T, levels=levels, cmap="RdBu_r")
-        ax.contour(x, y, w.T, levels=[-level, level], colors="k", linewidths=0.4)
+def _vorticity(s: dict, f: float):
+    """Cell-centre coordinates ``x`` (nx,), ``y`` (ny,) (m) and ``ω / f`` (nx, ny) of a snapshot."""
+    w = np.asarray(s["data"], float) / f
+    nx, ny = w.shape
+    x = s["origin"][0] + s["spacing"] * np.arange(nx)
+    y = s["origin"][1] + s["spacing"] * np.arange(ny)
+    return x, y, w
+
+
+def crop_window(snapshots: dict, f: float, level: float, pad: float = 0.25) -> tuple:
+    """``(x0, x1, y0, y1)`` (m) that holds every snapshot's body and wake.
+
+    The box bounds the body points and the cells where ``|ω| / f >= level`` of
+    all snapshots (one window, so the panels compare where each gait is),
+    widened by ``pad`` (m) on each side and clipped to the domain. Without
+    points or such cells it is the whole domain.
+    """
+    xs, ys, dom = [], [], [np.inf, -np.inf, np.inf, -np.inf]
+    for s in snapshots.values():
+        x, y, w = _vorticity(s, f)
+        dom = [min(dom[0], x[0]), max(dom[1], x[-1]), min(dom[2], y[0]), max(dom[3], y[-1])]
+        i, j = np.nonzero(np.abs(w) >= level)
+        xs.append(x[i])
+        ys.append(y[j])
         p = s.get("points")
         if p is not None and len(p):
-            ax.plot(p[:, 0], p[:, 1], ",", color="0.2")
+            xs.append(np.asarray(p, float)[:, 0])
+            ys.append(np.asarray(p, float)[:, 1])
+    xs = np.concatenate(xs) if xs else np.empty(0)
+    ys = np.concatenate(ys) if ys else np.empty(0)
+    if xs.size == 0:
+        return tuple(float(v) for v in dom)
+    return (float(max(dom[0], xs.min() - pad)), float(min(dom[1], xs.max() + pad)),
+            float(max(dom[2], ys.min() - pad)), float(min(dom[3], ys.max() + pad)))
+
+
+_NICE = (1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0)
+
+
+def colour_limit(values: np.ndarray, percentile: float = 95.0) -> float:
+    """Colour limit of ``|ω| / f``: the ``percentile`` of the cells at or above a tenth
+    of the largest ``|values|``, rounded up to 1, 1.5, 2, 2.5, 3, 4, 5, 6 or 8 times a
+    power of ten (1 if all are zero).
+
+    The strongest cells are the boundary layer at the tail; a limit at their
+    maximum would leave the wake pale, so the colour saturates there instead.
+    """
+    a = np.abs(np.asarray(values, float)).ravel()
+    top = a.max() if a.size else 0.0
+    if not np.isfinite(top) or top <= 0:
+        return 1.0
+    v = float(np.percentile(a[a >= 0.1 * top], percentile))
+    e = 10.0 ** np.floor(np.log10(v))
+    return float(next(m for m in _NICE if m * e >= v * (1 - 1e-9)) * e)
+
+
+def _in_window(x, y, w, win):
+    """The part of ``x``, ``y``, ``w`` (nx, ny) inside ``win = (x0, x1, y0, y1)``."""
+    i = (x >= win[0]) & (x <= win[1])
+    j = (y >= win[2]) & (y <= win[3])
+    return x[i], y[j], w[np.ix_(i, j)]
+
+
+def fig11(snapshots: dict, f: float, level: float = 4.0, vmax: float | None = None,
+          pad: float = 0.25):
+    """``snapshots``: {gait: {"data" (nx, ny), "origin", "spacing", "time", "points"}}.
+
+    One panel per gait, cropped to :func:`crop_window` (shared); black
+    contours at ``|ω| / f = level`` (dashed: negative). The colour limit is
+    ``vmax`` when given, else :func:`colour_limit` of every panel's window;
+    the colour bar's label states it and the largest ``|ω| / f`` shown.
+    """
+    plt = _plt()
+    win = crop_window(snapshots, f, level, pad)
+    crops = {g: _in_window(*_vorticity(s, f), win) for g, s in snapshots.items()}
+    allw = np.concatenate([c[2].ravel() for c in crops.values()])
+    wmax = float(np.abs(allw).max()) if allw.size else 0.0
+    vmax = colour_limit(allw) if vmax is None else float(vmax)
+    n = len(snapshots)
+    dx, dy = win[1] - win[0], win[3] - win[2]
+    pw = min(6.0, 2.4 * dx / dy)                 # panel size (in), aspect of the window
+    fig, axes = plt.subplots(n, 1, figsize=(pw + 2.0, n * (pw * dy / dx + 0.4) + 0.7),
+                             squeeze=False, layout="constrained")
+    im = None
+    levels = np.linspace(-vmax, vmax, 41)
+    for ax, (g, s) in zip(axes[:, 0], snapshots.items(), strict=True):
+        x, y, w = crops[g]
+        im = ax.contourf(x, y, np.clip(w, -vmax, vmax).T, levels=levels, cmap="RdBu_r")
+        if np.abs(w).max(initial=0.0) >= level:
+            ax.contour(x, y, w.T, levels=[-level, level], colors="k", linewidths=0.5)
+        p = s.get("points")
+        if p is not None and len(p):
+            ax.plot(p[:, 0], p[:, 1], ".", ms=0.8, color="0.25", alpha=0.6)
+        ax.set_xlim(win[0], win[1])
+        ax.set_ylim(win[2], win[3])
         ax.set_aspect("equal")
-        ax.set_title(f"{g}: vorticity / f at t f = {s['time'] * f:g} (black: |omega|/f = {level:g})",
-                     fontsize=9)
+        ax.set_title(f"{g}: t f = {s['time'] * f:.2f}, largest |ω|/f = "
+                     f"{np.abs(w).max(initial=0.0):.3g}", fontsize=9)
         ax.set_ylabel("y / L")
+        ax.tick_params(labelbottom=ax is axes[-1, 0])
     axes[-1, 0].set_xlabel("x / L")
-    if im is not None:
-        fig.colorbar(im, ax=axes[:, 0].tolist(), shrink=0.9, label="omega / f")
+    clipped = f", largest {wmax:.3g}" if wmax > vmax else ""
+    cb = fig.colorbar(im, ax=axes[:, 0].tolist(), shrink=0.9,
+                      label=f"ω / f (colour limit ±{vmax:g}{clipped})")
+    cb.set_ticks(np.linspace(-vmax, vmax, 5))
+    fig.suptitle(f"Vorticity (Fig. 11, 2D); black: |ω|/f = {level:g}", fontsize=10)
     return fig
 
 
-def convergence_figure(conv: dict, tolerance: float):
-    """``conv``: {gait: (resolutions, U values)}."""
+def convergence_figure(conv: dict, tolerance: float, errors: dict | None = None):
+    """``conv``: {gait: (resolutions, U values)}; ``tolerance``: the grid-convergence
+    tolerance (relative); ``errors``: optional {gait: the finest grid's estimated
+    relative error} (``comparison.convergence.study``), shown in the legend.
+
+    The x ticks are the resolutions run (cells per L).
+    """
+    from matplotlib.ticker import NullLocator
+
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig, ax = plt.subplots(figsize=(6.4, 4.2), layout="constrained")
+    ticks = set()
     for k, (g, (res, U)) in enumerate(conv.items()):
-        ax.plot(res, U, "o-", color=f"C{k}", label=g)
+        label = g
+        err = (errors or {}).get(g)
+        if err is not None and np.isfinite(err):
+            label = f"{g} (estimated error {100 * err:.3g} %)"
+        ax.plot(res, U, "o-", color=f"C{k}", label=label)
+        ticks.update(int(round(r)) for r in res)
     ax.set_xscale("log", base=2)
+    ticks = sorted(ticks)
+    ax.set_xticks(ticks, [str(t) for t in ticks])
+    ax.xaxis.set_minor_locator(NullLocator())
     ax.set_xlabel("resolution (cells per L)")
     ax.set_ylabel("U / (L f), mean over the last period")
-    ax.set_title(f"Grid convergence of the resolved speed (tolerance {tolerance:g})")
+    ax.set_title("Grid convergence of the resolved speed\n"
+                 f"{100 * tolerance:g} % convergence tolerance on the finest grid's estimated "
+                 "error", fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    fig.tight_layout()
     return fig
