@@ -56,6 +56,16 @@ def _cmp_start(wc):
     return [] if st is None else [str(st)]
 
 
+def _cmp_threads(dim):
+    """The FFT threads (fluid.workers) of the resolved runs of this study."""
+    from comparison.resolved import overrides
+
+    if dim == 3:
+        return solver_threads("eel3d", {"common": (config.get("ib_solver") or {}).get("common")})
+    case = "eel2d-frame" if _CMP.resolved.box == "frame" else "eel2d"
+    return solver_threads(case, overrides(config.get("ib_solver"), _CMP.resolved, CMP_RES[0]))
+
+
 rule cmp_reduced:
     input:
         results=rules.optimise.output.json,
@@ -87,6 +97,7 @@ rule cmp_resolved:
         run=lambda wc: _cmp_run_key(wc.gait, int(wc.res)),
         outdir=lambda wc: _cmp_dir(wc.gait, wc.res),
         source_dir=lambda wc: _cmp_dir(wc.gait, CMP_SEQ_FROM) if _cmp_start(wc) else None,
+    threads: _cmp_threads(2)   # fluid.workers: the CPUs of its Slurm job
     resources:
         # cluster requests (profiles/slurm); ignored by local runs
         runtime=lambda wc: _cmp_res_est(int(wc.res))["runtime"],
@@ -120,6 +131,7 @@ rule cmp_eel3d:
     output:
         summary=f"{CMP}/eel3d/G0/summary.json",
         diagnostics=f"{CMP}/eel3d/G0/diagnostics.h5",
+    threads: _cmp_threads(3)
     params:
         run=lambda wc: _cmp_run_key_3d(),
         outdir=f"{CMP}/eel3d/G0",

@@ -49,6 +49,7 @@ for _rule_name, _case in IB_CASES.items():
             case=_case,
             overrides=lambda wc, c=_case: _ib_overrides(c),
             outdir=f"{IBS}/{_case}",
+        threads: solver_threads(_case, _ib_overrides(_case))   # fluid.workers
         log:
             log_path(_rule_name),
         benchmark:
