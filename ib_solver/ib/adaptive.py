@@ -20,10 +20,10 @@ anyway the transfer stops the run (:class:`~ib_solver.ib.transfer.RegridNeeded`)
 state moves to the new hierarchy by :func:`~ib_solver.fluid.composite_regrid.regrid_solver`
 (divergence-preserving prolongation, optional regrid projection).
 
-**Reuse** (``reuse_tolerance``, off by default in :class:`AMRParameters`): moving the state and
-rebuilding the solvers (the factorisation of the composite Poisson operator above all) costs
-tens of time steps, while the tags move by about ``regrid_interval`` finest cells between
-regrids.  With a reuse tolerance a regrid keeps the current hierarchy when it is still valid
+**Reuse** (``reuse_tolerance``; None, the default, takes every new hierarchy, as IBAMR does):
+moving the state and rebuilding the solvers (the factorisation of the composite Poisson
+operator above all) costs tens of time steps, while the tags move by about
+``regrid_interval`` finest cells between regrids.  With a reuse tolerance a regrid keeps the current hierarchy when it is still valid
 for the new tags -- every tag of level ``l`` grown by ``reuse_buffer`` cells lies under level
 ``l + 1``, and every Lagrangian point's stencil grown by ``regrid_interval + 1`` finest cells
 lies in the finest level, so no point can leave it before the next regrid -- and holds at most

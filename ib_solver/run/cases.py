@@ -87,11 +87,15 @@ def _eel(gait: str) -> dict:
 
 def _amr(base: dict, name: str, resolution: float, ratios, thresholds) -> dict:
     """``base`` on the adaptive grid: finest ``resolution``, the ratios and vorticity
-    thresholds given (IBAMR-like tagging and regridding settings otherwise)."""
+    thresholds given (IBAMR-like tagging and regridding settings otherwise, except that a
+    regrid keeps the current hierarchy while it still holds the tags and has at most 25 %
+    more cells than a new one: ``amr.reuse_tolerance`` 0.25, see :mod:`ib_solver.ib.adaptive`;
+    ``--set amr.reuse_tolerance=null`` for IBAMR's every-regrid behaviour)."""
     return {**copy.deepcopy(base), "case": name, "resolution": float(resolution),
             "amr": {"levels": len(ratios) + 1, "ratios": list(ratios),
                     "vorticity_thresholds": list(thresholds), "regrid_interval": 0.5,
-                    "tag_buffer": 2, "efficiency": 0.6, "combine": 0.8}}
+                    "tag_buffer": 2, "efficiency": 0.6, "combine": 0.8,
+                    "reuse_tolerance": 0.25}}
 
 
 CASES: dict[str, dict] = {

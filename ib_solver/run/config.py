@@ -39,7 +39,8 @@ Units are SI throughout.
     around the bodies' Lagrangian points, default true), ``efficiency`` and
     ``combine`` (Berger–Rigoutsos tolerances, in (0, 1]), ``min_patch`` and ``max_patch``
     (patch length per axis, in cells of the patch's level), ``regrid_projection`` (bool),
-    ``reuse_tolerance`` (null: every regrid takes the new patches, as IBAMR; a number >= 0:
+    ``reuse_tolerance`` (null, the default: every regrid takes the new patches, as IBAMR; the
+    shipped adaptive cases use 0.25; a number >= 0:
     a regrid keeps the current hierarchy while it still holds every tag grown by
     ``reuse_buffer`` cells, 0 ... ``tag_buffer``, and every point's stencil with
     ``regrid_interval + 1`` finest cells to spare, and has at most ``1 + reuse_tolerance``

@@ -335,6 +335,7 @@ def test_an_adaptive_run_resumes_bit_for_bit_across_regrids(tmp_path):
     resumed.run(progress=False)
     assert resumed.ib.step_index == steps
     assert resumed.adaptive.regrids == full.adaptive.regrids
+    assert resumed.adaptive.reused == full.adaptive.reused
     assert [list(a.boxes) for a in resumed.hierarchy.levels] == \
         [list(a.boxes) for a in full.hierarchy.levels]
     for a, b in zip(resumed.fluid.velocities, full.fluid.velocities, strict=True):
