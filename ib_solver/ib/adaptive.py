@@ -150,32 +150,40 @@ class AdaptiveGrid:
         previous = None if fluid is None else fluid.hierarchy.levels
         return Hierarchy(domain, make_levels(domain, self.params.gridding, tags, previous))
 
-    def reusable(self, old: Hierarchy, new: Hierarchy, tags, points, transfer) -> bool:
-        """Whether a regrid may keep ``old`` instead of ``new`` (the module doc, "Reuse"):
-        same depth, every tag grown by ``reuse_buffer`` under the next finer level of
-        ``old``, every point's stencil grown by ``regrid_interval + 1`` finest cells in
-        ``old``'s finest level (``transfer``: its :class:`~ib_solver.ib.transfer.Transfer`),
-        and at most ``1 + reuse_tolerance`` times ``new``'s cells."""
+    def holds(self, old: Hierarchy, tags, points, transfer) -> bool:
+        """Whether ``old`` still holds the tags (the module doc, "Reuse"): every tag of level
+        ``l`` grown by ``reuse_buffer`` under level ``l + 1`` of ``old``, and every point's
+        stencil grown by ``regrid_interval + 1`` finest cells in ``old``'s finest level
+        (``transfer``: its :class:`~ib_solver.ib.transfer.Transfer`)."""
         p = self.params
-        if p.reuse_tolerance is None or old.n_levels != new.n_levels:
-            return False
-        if sum(old.cells_per_level()) > (1.0 + p.reuse_tolerance) * sum(new.cells_per_level()):
-            return False
         periodic = old.domain.periodic
-        for l in range(old.n_levels - 1):
+        for l, t in enumerate(tags):
+            if not t.any():
+                continue
+            if l + 1 >= old.n_levels:
+                return False              # tags where old has no finer level
             r = p.gridding.ratios[l]
             under = np.zeros(old.levels[l].n, dtype=bool)
             for b in old.levels[l + 1].boxes:
                 under[b.coarsen(r).slices((0,) * old.domain.dim)] = True
-            grown = buffer_tags(tags[l], p.reuse_buffer, periodic)
-            if np.any(grown & ~under):
+            if np.any(buffer_tags(t, p.reuse_buffer, periodic) & ~under):
                 return False
         if points and p.tag_bodies:
-            X = np.concatenate(points)
             extra = int(np.ceil(p.regrid_interval)) + 1
-            if not transfer.stencils_inside(X, extra):
+            if not transfer.stencils_inside(np.concatenate(points), extra):
                 return False
         return True
+
+    def reusable(self, old: Hierarchy, new: Hierarchy, tags, points, transfer) -> bool:
+        """Whether a regrid may keep ``old`` instead of ``new``: a reuse tolerance is set,
+        both have the same depth, ``old`` :meth:`holds` the tags and has at most
+        ``1 + reuse_tolerance`` times ``new``'s cells."""
+        return (self.params.reuse_tolerance is not None and self._not_too_large(old, new)
+                and self.holds(old, tags, points, transfer))
+
+    def _not_too_large(self, old: Hierarchy, new: Hierarchy) -> bool:
+        return old.n_levels == new.n_levels and sum(old.cells_per_level()) <= (
+            1.0 + self.params.reuse_tolerance) * sum(new.cells_per_level())
 
     def advance(self, dt: float, speed: float, h_finest: float) -> bool:
         """Add a step's CFL number; True when a regrid is due."""
@@ -187,9 +195,9 @@ class AdaptiveGrid:
         fluid = ib.fluid
         points = [ib.points(b, st, ib.t) for b, st in zip(ib.bodies, ib.states, strict=True)]
         tags = self.tags(fluid.hierarchy.domain, points, fluid)
-        h = self.hierarchy(fluid.hierarchy.domain, points, fluid, tags=tags)
         self.accumulated = 0.0
         old = fluid.hierarchy
+        h = self.hierarchy(fluid.hierarchy.domain, points, fluid, tags=tags)
         if h.n_levels == old.n_levels and all(
                 list(a.boxes) == list(b.boxes) for a, b in zip(h.levels, old.levels, strict=True)):
             return                     # the same patches: nothing to move
