@@ -26,12 +26,13 @@ can be changed again with ``--set``.  Set-ups (our choices, see the report):
   :mod:`kinematics.gaits`, named by :func:`eel_case_name`) -- IBAMR's
   eel2d: ``L = 1``, ``rho = 1``, ``mu = 0.785 / 5609``, periodic ``8L x 4L``,
   ``f = 1``, tanh ramp, fluid at rest, no fringe.
-* ``cylinder-re100-amr``, ``eel2d-amr`` -- the adaptive-grid variants (``amr`` block,
-  :mod:`ib_solver.ib.adaptive`): the cylinder at finest ``D/32`` over three levels (ratios 4,
-  4; cells with ``|omega| > 0.5, 1`` per second refined on levels 0, 1); the eel on IBAMR's
-  eel2d hierarchy (coarsest ``32 x 16``, ratio 4, four levels, finest 256 cells per L,
-  thresholds 0.25, 0.5, 1); gait by ``--set body.gait=G1``, the finest spacing by
-  ``--set resolution=...`` (a multiple of the coarsest cells' ``prod(ratios)``).
+* ``cylinder-re100-amr``, ``eel2d-amr``, ``sphere-re100-amr`` -- the adaptive-grid variants
+  (``amr`` block, :mod:`ib_solver.ib.adaptive`): the cylinder at finest ``D/32`` over three
+  levels (ratios 4, 4; cells with ``|omega| > 0.5, 1`` per second refined on levels 0, 1); the
+  eel on IBAMR's eel2d hierarchy (coarsest ``32 x 16``, ratio 4, four levels, finest 256 cells
+  per L, thresholds 0.25, 0.5, 1); gait by ``--set body.gait=G1``; the sphere at finest
+  ``D/16`` over three levels (coarsest ``D/4``, ratios 2, 2, thresholds 0.5, 1).  The finest
+  spacing by ``--set resolution=...`` (a multiple of the coarsest cells' ``prod(ratios)``).
 * ``eel2d-frame`` -- the same eel (gait G0; ``--set body.gait=G1`` etc.) in a
   periodic ``5L x 2L`` box that follows it (``frame.enabled``,
   :class:`ib_solver.ib.frame.FollowingFrame`): the eel is held near
@@ -98,6 +99,21 @@ def _amr(base: dict, name: str, resolution: float, ratios, thresholds) -> dict:
                     "reuse_tolerance": 0.25}}
 
 
+#: the fixed sphere at Re 100 (``sphere-re100``)
+_SPHERE = {
+    "case": "sphere-re100",
+    "dim": 3,
+    "domain": {"lower": [0.0, 0.0, 0.0], "upper": [16.0, 8.0, 8.0],
+               "bc": ["periodic", "periodic", "periodic"]},
+    "resolution": 8.0,
+    "fluid": {"rho": 1.0, "mu": 0.01, "U_inf": [1.0, 0.0, 0.0]},
+    "fringe": {"enabled": True, "x0": 13.0, "x1": 16.0, "sigma_max": 5.0},
+    "body": {"type": "sphere", "centre": [4.0, 4.0, 4.0], "diameter": 1.0},
+    "time": {"t_end": 30.0, "dt_max": 0.05},
+    "analysis": {"U_ref": 1.0, "t_avg": 20.0},
+}
+
+
 CASES: dict[str, dict] = {
     "cylinder-re20": _cylinder(20, 40.0, 30.0),
     "cylinder-re40": _cylinder(40, 50.0, 40.0),
@@ -126,18 +142,7 @@ CASES: dict[str, dict] = {
         "time": {"t_end": 25.0, "dt_max": 0.05},
         "analysis": {"U_ref": 1.0, "t_avg": 10.0},
     },
-    "sphere-re100": {
-        "case": "sphere-re100",
-        "dim": 3,
-        "domain": {"lower": [0.0, 0.0, 0.0], "upper": [16.0, 8.0, 8.0],
-                   "bc": ["periodic", "periodic", "periodic"]},
-        "resolution": 8.0,
-        "fluid": {"rho": 1.0, "mu": 0.01, "U_inf": [1.0, 0.0, 0.0]},
-        "fringe": {"enabled": True, "x0": 13.0, "x1": 16.0, "sigma_max": 5.0},
-        "body": {"type": "sphere", "centre": [4.0, 4.0, 4.0], "diameter": 1.0},
-        "time": {"t_end": 30.0, "dt_max": 0.05},
-        "analysis": {"U_ref": 1.0, "t_avg": 20.0},
-    },
+    "sphere-re100": _SPHERE,
     # 3D curvature-law eel (IBAMR eel3d-like body, elliptical sections) in 8L x 4L x L
     # (the paper's domain); not a validated case -- coarse grids resolve the body poorly.
     "eel3d": {
@@ -160,6 +165,7 @@ CASES: dict[str, dict] = {
     "cylinder-re100-amr": _amr(_cylinder(100, 150.0, 100.0), "cylinder-re100-amr", 32.0,
                                (4, 4), (0.5, 1.0)),
     "eel2d-amr": _amr(_eel("G0"), "eel2d-amr", 256.0, (4, 4, 4), (0.25, 0.5, 1.0)),
+    "sphere-re100-amr": _amr(_SPHERE, "sphere-re100-amr", 16.0, (2, 2), (0.5, 1.0)),
     "eel2d-frame": {
         **_eel("G0"),
         "case": "eel2d-frame",
