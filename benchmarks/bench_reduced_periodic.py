@@ -1,69 +1,108 @@
-"""Periodic-orbit solve against marching per sweep point (reduced_model.periodic, issue 30).
+"""Time per sweep point: periodic-orbit solve against marching to the settling tolerance.
 
 For each point (Table 1 body, N = 40, B = 2.5 cm, travelling wave; the Fig. 9 / Fig. 12
 settings of config/config.yaml: 6 periods, then 4 at a time up to ``--max-periods``
 until the per-period U/(L f) changes by less than ``--tol``, 50 samples per period,
 rtol 1e-6), in one process:
 
-* ``march``: :func:`reduced_model.sweeps.settle` (the sweeps' default);
-* ``periodic``: :func:`reduced_model.periodic.periodic_orbit` with the default settings
-  (with the Floquet multipliers of the converged orbit);
-* ``periodic_no_floquet``: the same without the final monodromy (``floquet=False``).
+* ``base_march``: the baseline's ``sweeps.settle`` (commit ``--baseline``, default HEAD:
+  SciPy's Radau period by period), what the sweeps did before;
+* ``march``: the candidate's ``sweeps.settle`` (the compiled Radau IIA integrator);
+* ``periodic``: the candidate's ``sweeps.run_point(method="periodic")`` -- the orbit
+  (warm-up, Picard, chord Newton, Floquet multipliers) plus the one recorded period the
+  sweeps march from it, i.e. the whole cost of a sweep point;
+* ``base_periodic`` (``--with-base-periodic``): the baseline's ``periodic_orbit``.
 
-Prints wall times, U/(L f) of each, their relative difference (the march's lab-frame x
-speed against :meth:`PeriodicResult.U_over_Uw_x` at the march's heading) and the ratio
-march / periodic.  Points: ``--points f=10 f=40 E=15848.9`` (``f=`` Fig. 9 frequency
-at E = 0.7 MPa, ``E=`` Fig. 12 modulus at f = 2 Hz).
+Prints the CPU and wall times, U/(L f) of each, the relative difference of the march's
+lab-frame speed from the orbit's (:meth:`PeriodicResult.U_over_Uw_x` at the march's
+heading) against the march's own settling error (geometric tail of its last per-period
+changes), and the ratios.  Points: ``--points f=10 f=40 E=15848.9`` (``f=`` a Fig. 9
+frequency at E = 0.7 MPa, ``E=`` a Fig. 12 modulus at f = 2 Hz).
 
     python benchmarks/bench_reduced_periodic.py [--points f=10 E=1e5 ...] [--json]
 """
 
 import argparse
+import os
+import sys
 import time
+from pathlib import Path
 
-import numpy as np
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-from kinematics.cli_output import emit
-from reduced_model import sweeps
-from reduced_model.actuation import TravellingWave
-from reduced_model.params import TABLE1
-from reduced_model.periodic import PeriodicSettings, periodic_orbit
+import numpy as np  # noqa: E402
 
-DEFAULT_POINTS = ["f=10", "f=40", "E=1e3", "E=15848.93", "E=1e7"]
+from kinematics.cli_output import emit  # noqa: E402
+from reduced_model import sweeps  # noqa: E402
+from reduced_model.actuation import TravellingWave  # noqa: E402
+from reduced_model.params import TABLE1  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_reduced_figures import load_baseline  # noqa: E402
+
+DEFAULT_POINTS = ["f=1", "f=10", "f=40", "f=60", "E=1e3", "E=15848.93", "E=1e5", "E=1e7"]
 
 
-def _params(spec: str):
+def _params(mod, spec: str):
     key, _, val = spec.partition("=")
     if key not in ("f", "E") or not val:
         raise SystemExit(f"--points entries must be f=<Hz> or E=<Pa>, got {spec!r}")
-    return TABLE1.replace(N=40, B=0.025, **{key: float(val)})
+    return mod.TABLE1.replace(N=40, B=0.025, **{key: float(val)})
 
 
-def _point(p, max_periods, tol):
-    out = {"f_hz": p.f, "E_pa": p.E}
-    t0 = time.perf_counter()
-    pieces, total, change, ok = sweeps.settle(p, TravellingWave(), 6, 50, 1e-6, max_periods, tol)
-    out["march_s"] = time.perf_counter() - t0
+def _clock(fn):
+    c0, w0 = time.process_time(), time.perf_counter()
+    out = fn()
+    return out, time.process_time() - c0, time.perf_counter() - w0
+
+
+def _march_summary(sw, pieces, total, ok, p):
+    us = np.concatenate([sw._period_speeds(r) for r in pieces])
+    d = np.abs(np.diff(us))
+    r = min(d[-1] / d[-2], 0.99) if d.size > 1 and d[-2] > 0 else 0.99
     res = pieces[-1]
     sl = res.last_period()
     heading = float(res.phi[sl.start] @ (p.m / p.m.sum()))
-    out.update(march_U=res.U_over_Uw(), march_periods=total, march_settled=bool(ok),
-               march_last_change=change)
-    for name, st in (("periodic", PeriodicSettings()),
-                     ("periodic_no_floquet", PeriodicSettings(floquet=False))):
-        t0 = time.perf_counter()
-        pr = periodic_orbit(p, TravellingWave(), st)
-        wall = time.perf_counter() - t0
-        out[f"{name}_s"] = wall
-        out[f"{name}_converged"] = bool(pr.converged)
-        out[f"{name}_residual"] = pr.residual
-        out[f"{name}_iterations"] = pr.iterations
-        out[f"{name}_U"] = pr.U_over_Uw
-        out[f"{name}_U_x"] = pr.U_over_Uw_x(heading)
-        out[f"{name}_rotation_rad"] = pr.rotation
-        out[f"{name}_max_multiplier"] = pr.max_multiplier
-        out[f"march_over_{name}"] = out["march_s"] / wall
-    out["rel_diff_x"] = abs(out["periodic_U_x"] - out["march_U"]) / abs(out["march_U"])
+    return {"U": res.U_over_Uw(), "periods": float(total), "settled": bool(ok),
+            "settling_error": float(d[-1] * r / (1 - r)), "heading": heading}
+
+
+def _point(spec, base, max_periods, tol, with_base_periodic):
+    act = TravellingWave()
+    p = _params(sys.modules["reduced_model.params"], spec)
+    out = {"point": spec}
+    if base is not None:
+        bsw = sys.modules["reduced_model_base.sweeps"]
+        bp = _params(sys.modules["reduced_model_base.params"], spec)
+        bact = sys.modules["reduced_model_base.actuation"].TravellingWave()
+        (pieces, total, _, ok), c, w = _clock(lambda: bsw.settle(bp, bact, 6, 50, 1e-6,
+                                                                 max_periods, tol))
+        out["base_march"] = {"cpu_s": c, "wall_s": w, **_march_summary(bsw, pieces, total, ok, bp)}
+        if with_base_periodic:
+            bper = sys.modules["reduced_model_base.periodic"]
+            pr, c, w = _clock(lambda: bper.periodic_orbit(bp, bact))
+            out["base_periodic"] = {"cpu_s": c, "wall_s": w, "U": pr.U_over_Uw,
+                                    "converged": bool(pr.converged)}
+    (pieces, total, _, ok), c, w = _clock(lambda: sweeps.settle(p, act, 6, 50, 1e-6,
+                                                                max_periods, tol))
+    out["march"] = {"cpu_s": c, "wall_s": w, **_march_summary(sweeps, pieces, total, ok, p)}
+    pt, c, w = _clock(lambda: sweeps.run_point(p, act, 6, 50, 1e-6, 2, max_periods, tol,
+                                               method="periodic"))
+    pr = pt[6].stats["periodic"]
+    out["periodic"] = {"cpu_s": c, "wall_s": w, "U": pr.U_over_Uw, "U_recorded": pt[0],
+                       "converged": bool(pr.converged), "accepted": not pt[6].stats[
+                           "periodic_fallback"], "residual": pr.residual,
+                       "iterations": pr.iterations, "n_monodromy": pr.n_monodromy,
+                       "periods": pr.periods_equivalent, "var_steps": pr.var_steps,
+                       "rotation": pr.rotation, "max_multiplier": pr.max_multiplier,
+                       "escaped": bool(pr.escaped)}
+    m = out["march"]
+    out["rel_diff_march_vs_orbit"] = abs(pr.U_over_Uw_x(m["heading"]) - m["U"]) / abs(m["U"])
+    out["march_rel_settling_error"] = m["settling_error"] / abs(m["U"])
+    out["cpu_march_over_periodic"] = m["cpu_s"] / c
+    if base is not None:
+        out["cpu_base_march_over_periodic"] = out["base_march"]["cpu_s"] / c
+        out["cpu_base_march_over_march"] = out["base_march"]["cpu_s"] / m["cpu_s"]
     return out
 
 
@@ -72,30 +111,38 @@ def main(argv=None) -> None:
     ap.add_argument("--points", nargs="+", default=DEFAULT_POINTS)
     ap.add_argument("--max-periods", type=float, default=40.0)
     ap.add_argument("--tol", type=float, default=1e-3)
+    ap.add_argument("--baseline", default="HEAD")
+    ap.add_argument("--skip-baseline", action="store_true")
+    ap.add_argument("--with-base-periodic", action="store_true")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     a = ap.parse_args(argv)
-    params = [_params(s) for s in a.points]
+    base = None if a.skip_baseline else load_baseline(a.baseline)[0]
+    if base is not None:
+        for sub in ("sweeps", "params", "actuation", "periodic"):
+            __import__(f"reduced_model_base.{sub}")
     # JIT warm-up (compiled kernels are cached on disk; this loads them)
-    periodic_orbit(TABLE1.replace(N=6), TravellingWave(), PeriodicSettings(warmup_periods=1,
-                                                                            maxiter=1))
-    rows = [_point(p, a.max_periods, a.tol) for p in params]
-    lines = []
-    for r in rows:
-        lines.append(
-            f"f={r['f_hz']:g} Hz E={r['E_pa']:.4g} Pa: march {r['march_s']:6.2f} s "
-            f"({r['march_periods']:g} periods, settled={r['march_settled']}, U/(Lf)={r['march_U']:.6f}); "
-            f"periodic {r['periodic_s']:6.2f} s (converged={r['periodic_converged']}, "
-            f"it={r['periodic_iterations']}, res={r['periodic_residual']:.2e}, "
-            f"U/(Lf)={r['periodic_U']:.6f}, x-speed {r['periodic_U_x']:.6f}, "
-            f"rel diff {r['rel_diff_x']:.2e}, rotation {r['periodic_rotation_rad']:.2e} rad/period, "
-            f"|mu|max {r['periodic_max_multiplier']:.4f}); without Floquet "
-            f"{r['periodic_no_floquet_s']:6.2f} s; ratio march/periodic "
-            f"{r['march_over_periodic']:.2f} (no Floquet {r['march_over_periodic_no_floquet']:.2f})")
-    tot = {k: float(np.sum([r[k] for r in rows]))
-           for k in ("march_s", "periodic_s", "periodic_no_floquet_s")}
-    lines.append(f"total: march {tot['march_s']:.2f} s, periodic {tot['periodic_s']:.2f} s, "
-                 f"periodic without Floquet {tot['periodic_no_floquet_s']:.2f} s")
-    emit({"points": rows, "totals_s": tot, "max_periods": a.max_periods, "tol": a.tol},
+    sweeps.run_point(TABLE1.replace(N=6), TravellingWave(), 2, 8, 1e-5, 2, method="periodic")
+    rows, lines = [], []
+    for spec in a.points:
+        r = _point(spec, base, a.max_periods, a.tol, a.with_base_periodic)
+        rows.append(r)
+        m, q = r["march"], r["periodic"]
+        line = (f"{spec:11s} periodic {q['cpu_s']:6.2f} CPU-s (converged={q['converged']}, "
+                f"it={q['iterations']}, monodromies={q['n_monodromy']}, {q['periods']:.0f} periods, "
+                f"U/(Lf)={q['U']:.6f}, |mu|max={q['max_multiplier']:.4f}); march {m['cpu_s']:6.2f} "
+                f"CPU-s ({m['periods']:.0f} periods, settled={m['settled']}, U/(Lf)={m['U']:.6f}, "
+                f"settling error {r['march_rel_settling_error']:.1e}); |march - orbit|/U "
+                f"{r['rel_diff_march_vs_orbit']:.1e}; march/periodic {r['cpu_march_over_periodic']:.2f}")
+        if base is not None:
+            line += (f"; baseline march {r['base_march']['cpu_s']:6.2f} CPU-s, baseline/periodic "
+                     f"{r['cpu_base_march_over_periodic']:.2f}, baseline/march "
+                     f"{r['cpu_base_march_over_march']:.2f}")
+        lines.append(line)
+        print(line, file=sys.stderr, flush=True)
+    tot = {k: float(np.sum([r[k]["cpu_s"] for r in rows]))
+           for k in ("march", "periodic") + (("base_march",) if base is not None else ())}
+    lines.append("total CPU-s: " + ", ".join(f"{k} {v:.2f}" for k, v in tot.items()))
+    emit({"points": rows, "totals_cpu_s": tot, "max_periods": a.max_periods, "tol": a.tol},
          a.json, text="\n".join(lines))
 
 

@@ -294,7 +294,43 @@ def fig8(cfg=None):
 FIG9 = {"preset": "table1", "N": 40, "B": 0.025,
         "freqs": [1, 2, 4, 6, 8, 10, 12, 15, 20, 25, 30, 35, 40, 50, 60],
         "periods": 6, "max_periods": 30, "tol": 1e-3, "samples_per_period": 50, "rtol": 1e-6,
-        "workers": 1, "n_insets": 4}
+        "workers": 1, "n_insets": 4, "method": "periodic"}
+
+
+def _periodic_data(sw: sweeps.SweepResult) -> dict[str, Any]:
+    """Per-point convergence and Floquet multipliers of a periodic sweep (HDF5 group)."""
+    n = sw.values.size
+    info = sw.periodic if sw.periodic else [{} for _ in range(n)]
+
+    def col(key, default=np.nan, dtype=float):
+        return np.array([d.get(key, default) for d in info], dtype=dtype)
+
+    k = max([np.asarray(d.get("multipliers", [])).size for d in info] + [0])
+    mult = np.full((n, k), np.nan, complex)
+    for i, d in enumerate(info):
+        m = np.asarray(d.get("multipliers", []))
+        mult[i, :m.size] = m
+    used = [d.get("method_used", "march") if d else "march" for d in info]
+    return {"method_used": np.array(used, dtype="S8"),
+            "periodic_accepted": sw.periodic_converged.astype(np.int8),
+            "converged": col("converged", False, np.int8),
+            "stable": col("stable", False, np.int8),
+            "residual": col("residual"), "iterations": col("iterations", -1, np.int64),
+            "n_monodromy": col("n_monodromy", -1, np.int64),
+            "n_periods": col("n_periods", -1, np.int64),
+            "warmup_periods": col("warmup_periods", -1, np.int64),
+            "var_steps": col("var_steps", -1, np.int64),
+            "picard_periods": col("picard_periods", -1, np.int64),
+            "floquet_exact": col("floquet_exact", False, np.int8),
+            "floquet_residual": col("floquet_residual"),
+            "tol_used": col("tol_used"), "rtol_used": col("rtol_used"),
+            "warm_started": col("warm_started", False, np.int8),
+            "escaped": col("escaped", False, np.int8),
+            "solve_wall_s": col("wall_s"), "U_over_Uw_orbit": col("U_over_Uw"),
+            "rotation_per_period": col("rotation_rad"),
+            "max_multiplier": col("max_multiplier"),
+            "multipliers_real": mult.real, "multipliers_imag": mult.imag,
+            "units": {"rotation_per_period": "rad", "solve_wall_s": "s"}}
 
 
 def _sweep_data(sw: sweeps.SweepResult, unit: str) -> dict[str, Any]:
@@ -302,9 +338,21 @@ def _sweep_data(sw: sweeps.SweepResult, unit: str) -> dict[str, Any]:
             "alpha_hat": sw.alpha_hat, "shapes": sw.shapes, "wall_s": sw.wall_s,
             "periods_run": sw.periods_run, "last_change": sw.last_change,
             "settled": sw.settled.astype(np.int8),
+            "periodic": _periodic_data(sw),
             "name": sw.name, "meta": {k: v for k, v in sw.meta.items() if k != "actuation"},
             "units": {"values": unit, "U_over_Uw": "1", "alpha": "m/s", "alpha_hat": "1",
                       "shapes": "m", "wall_s": "s"}}
+
+
+def _sweep_summary(sw: sweeps.SweepResult) -> dict[str, Any]:
+    """Convergence counts of a sweep for the log and the summary."""
+    if not sw.periodic:
+        return {"method": sw.method}
+    acc = sw.periodic_converged
+    return {"method": sw.method, "n_periodic": int(acc.sum()), "n_fallback": int((~acc).sum()),
+            "fallback_values": sw.values[~acc].tolist(),
+            "max_residual": float(np.nanmax([d.get("residual", np.nan) for d in sw.periodic])),
+            "max_multiplier": float(np.nanmax(sw.max_multiplier))}
 
 
 def fig9(cfg=None):
@@ -312,13 +360,15 @@ def fig9(cfg=None):
     c = _cfg("fig9", cfg, FIG9)
     p = _preset("fig9", "preset", c["preset"], {"N": c["N"], "B": c["B"]})
     n_ins = require_int("reduced_model.fig9.n_insets", c["n_insets"], 0, 12)
+    method = require_choice("reduced_model.fig9.method", c["method"], sweeps.METHODS)
     sw = sweeps.frequency_sweep(p, c["freqs"], periods=c["periods"],
                                 samples_per_period=c["samples_per_period"], rtol=c["rtol"],
-                                workers=c["workers"], max_periods=c["max_periods"], tol=c["tol"])
+                                workers=c["workers"], max_periods=c["max_periods"], tol=c["tol"],
+                                method=method)
     fpk, upk = sw.peak
     summary = {"peak_f_hz": fpk, "peak_U_over_Uw": upk, "total_wall_s": float(sw.wall_s.sum()),
                "max_periods_run": float(sw.periods_run.max()),
-               "unsettled_f_hz": sw.values[~sw.settled].tolist()}
+               "unsettled_f_hz": sw.values[~sw.settled].tolist(), **_sweep_summary(sw)}
     if not np.all(sw.settled):
         log.warning("fig9: speed not settled within max_periods at f = %s Hz",
                     sw.values[~sw.settled].tolist())
@@ -346,7 +396,7 @@ def fig9(cfg=None):
 
 FIG12 = {"preset": "table1", "N": 40, "B": 0.025, "E_min": 1e3, "E_max": 1e7, "n_E": 11,
          "periods": 6, "max_periods": 30, "tol": 1e-3, "samples_per_period": 50, "rtol": 1e-6,
-         "workers": 1, "n_harmonics": 5}
+         "workers": 1, "n_harmonics": 5, "method": "periodic"}
 
 
 def fig12(cfg=None):
@@ -361,13 +411,15 @@ def fig12(cfg=None):
     n_h = require_int("reduced_model.fig12.n_harmonics", c["n_harmonics"], 1,
                       c["samples_per_period"] // 2 - 1)
     E = np.logspace(math.log10(e_min), math.log10(e_max), n_e)
+    method = require_choice("reduced_model.fig12.method", c["method"], sweeps.METHODS)
     kw = {"periods": c["periods"], "samples_per_period": c["samples_per_period"],
           "rtol": c["rtol"], "workers": c["workers"], "max_periods": c["max_periods"],
-          "tol": c["tol"]}
+          "tol": c["tol"], "method": method}
     sa = sweeps.stiffness_sweep(p, E, **kw)
     e_opt = sa.peak[0]
     opt = sweeps.run_point(p.replace(E=e_opt), TravellingWave(), c["periods"],
-                           c["samples_per_period"], c["rtol"], 2, c["max_periods"], c["tol"])[-1]
+                           c["samples_per_period"], c["rtol"], 2, c["max_periods"], c["tol"],
+                           method=method)[-1]
     coeffs = sweeps.fit_observed_curvature(opt, n_h)
     act = sweeps.FourierCurvature(coeffs)
     sb = sweeps.stiffness_sweep(p, E, actuation=act, **kw)
@@ -378,7 +430,8 @@ def fig12(cfg=None):
                "b_U_over_Uw_at_Emax": float(sb.U_over_Uw[-1]),
                "total_wall_s": float(sa.wall_s.sum() + sb.wall_s.sum()),
                "unsettled_E_a": sa.values[~sa.settled].tolist(),
-               "unsettled_E_b": sb.values[~sb.settled].tolist()}
+               "unsettled_E_b": sb.values[~sb.settled].tolist(),
+               "a_periodic": _sweep_summary(sa), "b_periodic": _sweep_summary(sb)}
     log.info("fig12: %s", summary)
     plt = _plt()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))

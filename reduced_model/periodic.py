@@ -39,7 +39,8 @@ Newton matrix (our choice): the monodromy ``M = dP/dy0`` is integrated from the
 variational equations ``dPhi/dt = J(t, y(t)) Phi`` with the analytic Jacobian ``J`` (the
 base state at the step midpoints from the Radau dense output), by the exponential
 midpoint rule ``Phi <- expm(dt J(t + dt/2)) Phi`` on ``var_steps`` equal steps per period
-(default 80, more at low f, see ``max_phase``): the exponential propagates the stiff
+(default 40, refined by doubling when a fresh matrix contracts poorly, see
+:class:`PeriodicSettings`): the exponential propagates the stiff
 drag modes and the weakly damped penalty-spring oscillations (about 400 Hz for Table 1,
 K = 5000 N/m) exactly for a frozen Jacobian, so few steps suffice.  Measured (N = 40,
 Taylor): at 10 Hz the leading |multipliers| 0.655, 0.576, 0.533 with 80 steps against
@@ -48,10 +49,13 @@ E = 10^4.2 Pa, 0.7707 against 0.7728 from a fourth-order Magnus integrator on 64
 steps.  Radau IIA on 80 equal steps damps the spring modes (|mu|max 0.31 at 10 Hz,
 wrong); fourth-order Magnus on 80 steps gave a spurious multiplier 1.19 for a 10-link
 Lighthill chain at 4 Hz (0.9566 with 320 steps and with the midpoint rule).
-One monodromy costs a few periods of marching; a Newton-Krylov
-iteration with finite-difference directional derivatives costs one period per Krylov
-vector, and the slow modes that make the march take tens of periods are exactly the
-ones GMRES has to resolve, so it promised no saving and no multipliers.  Because the
+With the compiled one-period map (:mod:`reduced_model._radau`) one monodromy (40
+exponentials of the 6N x 6N Jacobian) costs 5-20 periods of marching, so the iteration
+marches first (Picard, ``z <- G(P(z))``) while that contracts fast and reuses one chord
+matrix as long as it contracts; a Newton-Krylov iteration with finite-difference
+directional derivatives costs one period per Krylov vector, and at 10 Hz 50 multipliers
+exceed 0.3 (the weakly damped penalty-spring modes), which GMRES would have to resolve,
+so it promised no saving and no multipliers.  Because the
 Taylor drag has a ``sqrt|v_perp|`` term whose derivative is unbounded where ``v_perp``
 changes sign, the variational integration is only approximate; the iteration is a
 *chord* Newton: the monodromy is reused while the residual drops by at least
@@ -90,9 +94,16 @@ from scipy.linalg import expm, null_space
 from kinematics.validation import ParameterError, require_int, require_positive
 
 from .params import ChainParams
-from .simulate import ChainODE, SimulationError, _atol, simulate
+from .simulate import (
+    ChainODE,
+    SimulationError,
+    _atol,
+    compiled_tables,
+    integrate_compiled,
+    simulate,
+)
 
-__all__ = ["PeriodicResult", "PeriodicSettings", "gauge_reduce", "periodic_orbit",
+__all__ = ["NewtonMatrix", "PeriodicResult", "PeriodicSettings", "gauge_reduce", "periodic_orbit",
            "steady_actuation"]
 
 @dataclass(frozen=True)
@@ -112,18 +123,58 @@ class PeriodicSettings:
     contraction : the chord monodromy is recomputed when the residual drops by less than
         this factor in one step (in (0, 1)).
     var_steps : fewest equal steps per period of the variational integration (>= 4).
+        Measured (Table 1, N = 40, exponential midpoint rule): 20 steps reproduce the
+        leading |multipliers| of 80 steps within 3 % at 1, 2 (E = 10^4.2 Pa) and 10 Hz;
+        but at 2 Hz, E = 10^7 Pa, 24 and 32 steps gave spurious leading multipliers
+        (1.124, 0.927; 40 steps 0.730, 96 steps 0.736) and at E = 10^5 Pa 24 steps a
+        first Newton step that increased the residual; 40 steps converged there with one
+        monodromy.  At 40 Hz (multipliers up to 0.965, a nearly singular ``A - I``) 20
+        steps gave a spurious 1.007 and no convergence -- hence the refinement below.
+    max_var_steps : most variational steps: a monodromy computed at the previous iterate
+        that contracted the residual by less than ``refine_contraction`` (while the
+        residual is above 10 x ``tol``) is recomputed with twice the steps, up to this
+        many (>= ``var_steps``).
+    refine_contraction : see ``max_var_steps`` (in (0, 1)); a fresh matrix contracting by
+        between ``contraction`` and this is kept for the next step.
     max_phase : most phase (rad, > 0) of the fastest penalty-spring oscillation,
         ``omega_s = sqrt(2 K / min m)``, per variational step (sets the steps at low f).
-        Measured at 2 Hz, E = 10^4.2 Pa (Table 1, N = 40, omega_s = 2.5e3 rad/s; with a
-        fourth-order Magnus rule): 15.8 rad per step (80 steps) reproduced the
-        multipliers of 640 steps to 4e-4, 31.5 rad (40 steps) gave a useless Newton
-        matrix (no convergence in 12 iterations).
+        The exponential of the frozen Jacobian propagates that oscillation exactly, so the
+        bound is loose: at 1 Hz (omega_s = 2.5e3 rad/s) 10 steps (250 rad each) gave the
+        multipliers of 40 steps within 1 %.
     max_stall : stop (not converged) after this many iterations without the residual
         dropping below 0.9 x its best (>= 1).
     max_backtracks : halvings of a Newton step that increased the residual (>= 0).
     floquet : recompute the monodromy at the converged orbit for the Floquet multipliers
         (otherwise those of the last Newton matrix, one iterate earlier, flagged
         ``floquet_exact=False``).
+    escape_periods : an orbit found unstable (largest |multiplier| above
+        ``1 + unstable_margin``) is not the state a march reaches; the solve is then
+        repeated once from ``escape_periods`` periods marched from rest (0: not
+        repeated), with twice the variational steps (at most ``max_var_steps``) and twice
+        the patience (``maxiter``, ``max_stall``).  Measured at 40 Hz (Table 1, N = 40): Newton from 6
+        or 40 periods lands on the straight-swimming orbit (|mu|max 1.016, U/(L f) =
+        0.0512, unstable); from 120 periods it finds the stable circling gait (0.02522,
+        0.0644 rad per period) that the 300-period march ends on; from 80 it stalls.
+    unstable_margin : tolerance of the stability test above (> 0); a multiplier above it
+        is first confirmed with a monodromy of twice the variational steps.
+    picard_residual, picard_ratio, max_picard : before the first monodromy the iteration
+        marches (the Picard iteration ``z <- G(P(z))``, one period each) while the
+        residual is above ``picard_residual`` and drops by at least ``picard_ratio`` per
+        period, at most ``max_picard`` periods: a period costs 1/5-1/10 of a monodromy, so
+        marching is the cheaper way down to the Newton basin while it contracts fast
+        (``max_picard=0``: Newton from the warm-up).
+    floquet_reuse_residual : with ``floquet``, the multipliers of the last chord matrix are
+        reported instead of recomputing the monodromy when that matrix was computed at an
+        iterate whose relative residual was at most this (the base state then differs
+        from the orbit by about that much, far less than the variational discretisation
+        error of the multipliers, a few per cent); flagged ``floquet_exact=False`` with
+        ``floquet_residual``.  0: always recompute.
+    conditioning_reference : the distance to the orbit is about ``residual / (1 -
+        |mu|max)``, so once a chord matrix is known ``tol`` and ``rtol`` are multiplied by
+        ``min(1, max(1 - |mu|max, 0.01) / conditioning_reference)`` (0: never).  Measured
+        at 60 Hz (|mu|max 0.9725): with the plain ``tol`` = 3e-5 the orbit's U/(L f) was
+        0.030327, 1.7e-4 above a 400-period march from rest (0.0303217, changing < 1e-6
+        over its last 200 periods).
     """
 
     warmup_periods: int = 6
@@ -131,26 +182,61 @@ class PeriodicSettings:
     maxiter: int = 12
     rtol: float = 1e-6
     contraction: float = 0.5
-    var_steps: int = 80
-    max_phase: float = 12.0
+    refine_contraction: float = 0.8
+    var_steps: int = 40
+    max_var_steps: int = 160
+    max_phase: float = 300.0
     max_stall: int = 3
     max_backtracks: int = 4
     floquet: bool = True
+    escape_periods: int = 120
+    unstable_margin: float = 1e-3
+    picard_residual: float = 2e-3
+    picard_ratio: float = 0.8
+    max_picard: int = 40
+    floquet_reuse_residual: float = 2e-3
+    conditioning_reference: float = 0.3
 
     def __post_init__(self) -> None:
         require_int("warmup_periods", self.warmup_periods, 1, None)
         require_int("maxiter", self.maxiter, 1, None)
         require_int("var_steps", self.var_steps, 4, None)
+        require_int("max_var_steps", self.max_var_steps, self.var_steps, None)
         require_int("max_backtracks", self.max_backtracks, 0, None)
         require_int("max_stall", self.max_stall, 1, None)
         require_positive("max_phase", self.max_phase)
+        require_int("escape_periods", self.escape_periods, 0, None)
+        require_positive("unstable_margin", self.unstable_margin)
+        require_int("max_picard", self.max_picard, 0, None)
+        if not 0.0 <= self.conditioning_reference < 1.0:
+            raise ParameterError("conditioning_reference must be in [0, 1), got "
+                                 f"{self.conditioning_reference!r}")
+        for name in ("picard_residual", "picard_ratio"):
+            require_positive(name, getattr(self, name))
+        if not 0.0 <= self.floquet_reuse_residual < 0.1:
+            raise ParameterError("floquet_reuse_residual must be in [0, 0.1), got "
+                                 f"{self.floquet_reuse_residual!r}")
         for name in ("tol", "rtol"):
             v = require_positive(name, getattr(self, name))
             if v >= 0.1:
                 raise ParameterError(f"{name} must be in (0, 0.1), got {v!r}")
-        c = require_positive("contraction", self.contraction)
-        if c >= 1:
-            raise ParameterError(f"contraction must be in (0, 1), got {c!r}")
+        for name in ("contraction", "refine_contraction"):
+            c = require_positive(name, getattr(self, name))
+            if c >= 1:
+                raise ParameterError(f"{name} must be in (0, 1), got {c!r}")
+
+
+@dataclass
+class NewtonMatrix:
+    """A chord Newton matrix of :func:`periodic_orbit`, reusable at a neighbouring point.
+
+    ``A``: the monodromy restricted to the gauge-free subspace ((6N-3) x (6N-3)),
+    ``inverse``: ``(A - I)^-1``, ``var_steps``: the variational steps it was computed with.
+    """
+
+    A: np.ndarray
+    inverse: np.ndarray
+    var_steps: int
 
 
 @dataclass
@@ -174,6 +260,19 @@ class PeriodicResult:
     floquet_exact : the multipliers are those of the converged orbit.
     history : relative residual after each iteration (the first entry: the warm-up).
     params, actuation : what was solved (the actuation without its smooth start).
+    newton : the last chord matrix (at the converged orbit if ``floquet_exact``), to start
+        a neighbouring point with (:func:`periodic_orbit`'s ``newton``).
+    var_steps : variational steps per period of the last monodromy.
+    escaped : the first orbit found was unstable and this one was solved again from a
+        longer march (``settings.escape_periods``); the counts include both solves.
+    warm_started : started from a neighbouring sweep point's orbit (``sweeps.settle``).
+    picard_periods : periods marched (Picard iterations) before the first monodromy, or
+        after a chord iteration that stalled within 30 x ``tol`` of convergence on a
+        contracting gait (|mu|max < 0.95) (counted in ``n_periods``).
+    floquet_residual : relative residual of the iterate at which the multipliers' monodromy
+        was computed (0 for the converged orbit's, ``floquet_exact``).
+    tol_used, rtol_used : the residual tolerance and the one-period map's rtol at the end
+        (tightened for slowly contracting gaits, ``conditioning_reference``).
     """
 
     converged: bool
@@ -192,6 +291,14 @@ class PeriodicResult:
     params: ChainParams
     actuation: Any
     history: list[float] = field(default_factory=list)
+    newton: NewtonMatrix | None = None
+    var_steps: int = 0
+    escaped: bool = False
+    warm_started: bool = False
+    picard_periods: int = 0
+    floquet_residual: float = float("nan")
+    tol_used: float = float("nan")
+    rtol_used: float = float("nan")
 
     @property
     def periods_equivalent(self) -> float:
@@ -203,6 +310,11 @@ class PeriodicResult:
     def max_multiplier(self) -> float:
         """Largest |Floquet multiplier| (< 1: linearly stable gait); NaN if none."""
         return float(np.abs(self.multipliers[0])) if self.multipliers.size else float("nan")
+
+    @property
+    def stable(self) -> bool:
+        """Linearly stable (largest |multiplier| <= 1 + 1e-3); False without multipliers."""
+        return bool(self.multipliers.size) and self.max_multiplier <= 1.0 + 1e-3
 
     def U_over_Uw_x(self, heading: float) -> float:
         """-x component of the per-period COM displacement times f / U_w, for a lab frame
@@ -220,7 +332,12 @@ class PeriodicResult:
                 "wall_s": float(self.wall_s), "U_over_Uw": float(self.U_over_Uw),
                 "rotation_rad": float(self.rotation),
                 "max_multiplier": self.max_multiplier,
-                "floquet_exact": bool(self.floquet_exact)}
+                "floquet_exact": bool(self.floquet_exact), "var_steps": int(self.var_steps),
+                "stable": self.stable, "escaped": bool(self.escaped),
+                "warm_started": bool(self.warm_started),
+                "picard_periods": int(self.picard_periods),
+                "floquet_residual": float(self.floquet_residual),
+                "tol_used": float(self.tol_used), "rtol_used": float(self.rtol_used)}
 
 
 def steady_actuation(actuation):
@@ -256,6 +373,12 @@ def gauge_reduce(y: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, float, float
     return z.reshape(y.shape), X, Y, th
 
 
+@dataclass
+class _Period:
+    y_end: np.ndarray
+    mids: np.ndarray | None
+
+
 class _Shooter:
     """One-period map, its monodromy and the gauge reduction for one chain."""
 
@@ -267,6 +390,7 @@ class _Shooter:
         omega_s = float(np.sqrt(2.0 * params.K / np.min(params.m)))
         self.var_steps = max(var_steps, int(np.ceil(omega_s / params.f / max_phase)))
         self.ode = ChainODE(params, "pm", actuation)
+        self.tables = compiled_tables(params, "pm", actuation)
         self.T = 1.0 / params.f
         self.rtol = rtol
         self.atol = _atol(params, rtol)
@@ -281,28 +405,44 @@ class _Shooter:
     def norm(self, v: np.ndarray) -> float:
         return float(np.sqrt(np.mean((v / self.scale) ** 2)))
 
-    def period(self, z0: np.ndarray, dense: bool = False):
-        sol = solve_ivp(self.ode.rhs, (0.0, self.T), z0, method="Radau", jac=self.ode.jac,
-                        rtol=self.rtol, atol=self.atol, dense_output=dense)
-        if sol.status != 0 or not np.all(np.isfinite(sol.y[:, -1])):
-            raise SimulationError(f"one-period map failed: {sol.message}")
-        return sol
+    def period(self, z0: np.ndarray, dense: bool = False) -> _Period:
+        """One-period map from ``z0``: the end state and, if ``dense``, the states at the
+        midpoints of the variational steps (compiled Radau IIA when the actuation allows
+        it, SciPy's otherwise)."""
+        if dense:
+            ts = np.linspace(0.0, self.T, self.var_steps + 1)
+            te = np.sort(np.concatenate([ts, 0.5 * (ts[1:] + ts[:-1])]))
+        else:
+            te = np.array([0.0, self.T])
+        if self.tables is not None:
+            ys, _ = integrate_compiled(self.tables, te, z0, self.rtol, self.atol)
+            y_end = ys[-1]
+            mids = ys[1:-1:2] if dense else None
+        else:
+            sol = solve_ivp(self.ode.rhs, (0.0, self.T), z0, method="Radau", jac=self.ode.jac,
+                            rtol=self.rtol, atol=self.atol, t_eval=te)
+            if sol.status != 0 or sol.y.shape[1] != te.size:
+                raise SimulationError(f"one-period map failed: {sol.message}")
+            y_end = sol.y[:, -1]
+            mids = sol.y[:, 1:-1:2].T if dense else None
+        if not np.all(np.isfinite(y_end)):
+            raise SimulationError("one-period map: non-finite state")
+        return _Period(y_end, mids)
 
-    def monodromy(self, sol) -> np.ndarray:
+    def monodromy(self, per: _Period) -> np.ndarray:
         """dP/dy0 from the variational equations ``dPhi/dt = J(t, y(t)) Phi``.
 
         Exponential midpoint rule on ``var_steps`` equal steps:
         ``Phi_{n+1} = expm(dt J(t_n + dt/2)) Phi_n`` (second order; exact for a frozen
         Jacobian, so the stiff drag and penalty-spring modes need not be resolved), with
-        the analytic Jacobian at the base state from the dense output of ``sol``.
+        the analytic Jacobian at the base state at the step midpoints.
         """
-        n6 = sol.y.shape[0]
+        n6 = per.y_end.size
         phi = np.eye(n6)
-        ts = np.linspace(0.0, self.T, self.var_steps + 1)
-        for k in range(ts.size - 1):
-            t0, dt = ts[k], ts[k + 1] - ts[k]
-            tm = t0 + 0.5 * dt
-            phi = expm(dt * self.ode.jac(tm, sol.sol(tm)).toarray()) @ phi
+        dt = self.T / self.var_steps
+        for k in range(self.var_steps):
+            tm = (k + 0.5) * dt
+            phi = expm(dt * self.ode.jac(tm, per.mids[k]).toarray()) @ phi
         if not np.all(np.isfinite(phi)):
             raise SimulationError("non-finite monodromy")
         return phi
@@ -318,7 +458,8 @@ class _Shooter:
 
 
 def periodic_orbit(params: ChainParams, actuation, settings: PeriodicSettings | None = None,
-                   initial: np.ndarray | None = None) -> PeriodicResult:
+                   initial: np.ndarray | None = None, newton: NewtonMatrix | None = None
+                   ) -> PeriodicResult:
     """Relative periodic orbit of the PM chain by shooting with a chord Newton iteration.
 
     Parameters
@@ -328,7 +469,11 @@ def periodic_orbit(params: ChainParams, actuation, settings: PeriodicSettings | 
         the warm-up march only, the orbit is solved for :func:`steady_actuation`).
     settings : :class:`PeriodicSettings` (defaults if ``None``).
     initial : optional (N, 6) first guess at phase 0 (a whole number of periods into a
-        run); default: ``settings.warmup_periods`` marched from rest.
+        run, or the :attr:`PeriodicResult.state0` of a neighbouring sweep point); default:
+        ``settings.warmup_periods`` marched from rest.
+    newton : optional chord matrix to start with (:attr:`PeriodicResult.newton` of a
+        neighbouring sweep point, same N); replaced by a fresh monodromy as soon as it
+        contracts the residual by less than ``settings.contraction``.
 
     Returns
     -------
@@ -342,6 +487,27 @@ def periodic_orbit(params: ChainParams, actuation, settings: PeriodicSettings | 
     st = PeriodicSettings() if settings is None else settings
     if not isinstance(st, PeriodicSettings):
         raise ParameterError("settings must be a PeriodicSettings or None")
+    pr = _solve(params, actuation, st, initial, newton)
+    if (pr.converged and pr.multipliers.size and st.escape_periods > 0
+            and pr.max_multiplier > 1.0 + st.unstable_margin):
+        run = simulate(params, model="pm", actuation=actuation, periods=st.escape_periods,
+                       samples_per_period=4, rtol=min(1e-6, 100 * st.rtol))
+        careful = dataclasses.replace(st, var_steps=min(2 * st.var_steps, st.max_var_steps),
+                                      maxiter=2 * st.maxiter, max_stall=2 * st.max_stall)
+        pr2 = _solve(params, actuation, careful, run.state(-1), None)
+        pr2.escaped = True
+        pr2.wall_s += pr.wall_s
+        pr2.iterations += pr.iterations
+        pr2.n_monodromy += pr.n_monodromy
+        pr2.n_periods += pr.n_periods + pr.warmup_periods
+        pr2.warmup_periods = st.escape_periods
+        pr2.history = pr.history + pr2.history
+        return pr2
+    return pr
+
+
+def _solve(params, actuation, st, initial, newton) -> PeriodicResult:
+    """One chord Newton solve (:func:`periodic_orbit` without the stability retry)."""
     wall = time.perf_counter()
     steady = steady_actuation(actuation)
     if initial is None:
@@ -353,29 +519,56 @@ def periodic_orbit(params: ChainParams, actuation, settings: PeriodicSettings | 
         if y.shape != (params.N, 6):
             raise ParameterError(f"initial must have shape ({params.N}, 6), got {y.shape}")
         y = y.reshape(-1)
-    sh = _Shooter(params, steady, st.rtol, st.var_steps, st.max_phase)
+    n_red = 6 * params.N - 3
+    if newton is not None and (not isinstance(newton, NewtonMatrix)
+                               or newton.inverse.shape != (n_red, n_red)):
+        newton = None
+    var_steps = st.var_steps
+    sh = _Shooter(params, steady, st.rtol, var_steps, st.max_phase)
     Q = sh.Q
     z = gauge_reduce(y, sh.w)[0]
     history: list[float] = []
     n_mono = 0
-    A = None
-    newton_inv = None
+    A = newton.A if newton is not None else None
+    newton_inv = newton.inverse if newton is not None else None
+    fresh = False  # the chord matrix was computed at the previous iterate
     it = 0
     res = float("inf")
     converged = False
     failed = False
     d = np.zeros(2)
     rot = 0.0
-    sol = None
+    per = None
     z_prev = step = None
     n_back = 0
     n_periods = 0
     best, stall = float("inf"), 0
+    n_picard = 0
+    res_A = float("nan")  # residual of the iterate the chord matrix was computed at
+    tol = st.tol
+
+    def condition(A_):
+        """Tighten the tolerance (and P's rtol) for a slowly contracting gait: the distance
+        to the orbit is about residual / (1 - |mu|max)."""
+        nonlocal tol
+        mu_ = float(np.max(np.abs(np.linalg.eigvals(A_))))
+        fac = min(1.0, max(1.0 - mu_, 0.01) / st.conditioning_reference)
+        tol = st.tol * fac
+        rtol_new = max(st.rtol * fac, 1e-9)
+        if rtol_new != sh.rtol:
+            sh.rtol = rtol_new
+            sh.atol = _atol(params, rtol_new)
+
+    def newton_matrix(per_):
+        M = sh.monodromy(per_)
+        A_ = Q.T @ sh.reduce_jacobian(per_.y_end) @ M @ Q
+        return A_, np.linalg.inv(A_ - np.eye(A_.shape[0]))
+
     while True:
         try:
             n_periods += 1
-            sol = sh.period(z, dense=True)
-            z1, X, Y, th = gauge_reduce(sol.y[:, -1], sh.w)
+            per = sh.period(z, dense=True)
+            z1, X, Y, th = gauge_reduce(per.y_end, sh.w)
             F = z1 - z
             res_new = sh.norm(F) / max(sh.norm(z), 1e-300)
         except SimulationError:
@@ -392,11 +585,19 @@ def periodic_orbit(params: ChainParams, actuation, settings: PeriodicSettings | 
             continue
         n_back = 0
         d, rot = np.array([X, Y]), float(th)
-        if res_new <= st.tol:
+        if res_new <= tol:
             res = res_new
             history.append(res)
             converged = True
             break
+        if (A is None and n_picard < st.max_picard and res_new > st.picard_residual
+                and res_new <= st.picard_ratio * res):
+            # march on (Picard): cheaper than a monodromy while it contracts fast
+            n_picard += 1
+            res = res_new
+            history.append(res)
+            z = z1
+            continue
         if res_new < 0.9 * best:
             best, stall = res_new, 0
         elif it > 0:
@@ -404,18 +605,54 @@ def periodic_orbit(params: ChainParams, actuation, settings: PeriodicSettings | 
         if it >= st.maxiter or stall >= st.max_stall:
             res = res_new
             history.append(res)
+            # a chord iteration stalled just above the tolerance (the Taylor drag's
+            # sqrt|v_perp| makes the linearisation inexact): finish by marching when the
+            # gait is contracting, the residual falling by |mu|max per period
+            mu = float(np.max(np.abs(np.linalg.eigvals(A)))) if A is not None else 1.0
+            if mu < 0.95 and res < 30.0 * tol:
+                k_max = int(np.ceil(np.log(tol / res) / np.log(mu))) + 3
+                try:
+                    for _ in range(min(k_max, 30)):
+                        n_periods += 1
+                        n_picard += 1
+                        z = z1
+                        per = sh.period(z, dense=True)
+                        z1, X, Y, th = gauge_reduce(per.y_end, sh.w)
+                        res = sh.norm(z1 - z) / max(sh.norm(z), 1e-300)
+                        history.append(res)
+                        d, rot = np.array([X, Y]), float(th)
+                        if res <= tol:
+                            converged = True
+                            break
+                except SimulationError:
+                    failed = True
             break
-        if A is None or res_new > st.contraction * res:
+        poor = res_new > st.contraction * res and res_new > 3.0 * tol
+        # a fresh matrix (from the previous iterate) that contracted very poorly, far above
+        # the tolerance (where the noise of P does not limit the contraction): the
+        # variational steps are too coarse; one that contracted moderately is kept (a
+        # chord step costs one period, a monodromy 5-20)
+        refine = (fresh and res_new > st.refine_contraction * res and res_new > 10.0 * tol
+                  and sh.var_steps < st.max_var_steps)
+        if A is None or (poor and not fresh) or refine:
+            if refine:
+                sh.var_steps = min(2 * sh.var_steps, st.max_var_steps)
+                per = sh.period(z, dense=True)
+                n_periods += 1
             try:
-                M = sh.monodromy(sol)
-                A = Q.T @ sh.reduce_jacobian(sol.y[:, -1]) @ M @ Q
-                newton_inv = np.linalg.inv(A - np.eye(A.shape[0]))
+                A, newton_inv = newton_matrix(per)
             except (SimulationError, np.linalg.LinAlgError):
                 failed = True
                 res = res_new
                 history.append(res)
                 break
             n_mono += 1
+            fresh = True
+            res_A = res_new
+            if st.conditioning_reference > 0:
+                condition(A)
+        else:
+            fresh = False
         res = res_new
         history.append(res)
         z_prev = z
@@ -423,20 +660,37 @@ def periodic_orbit(params: ChainParams, actuation, settings: PeriodicSettings | 
         z = z + step
         it += 1
     floquet_exact = False
-    if converged and st.floquet and sol is not None:
+    if (converged and st.floquet and per is not None
+            and (A is None or not res_A <= st.floquet_reuse_residual)):
         try:
-            M = sh.monodromy(sol)
-            A = Q.T @ sh.reduce_jacobian(sol.y[:, -1]) @ M @ Q
+            A, newton_inv = newton_matrix(per)
             floquet_exact = True
             n_mono += 1
-        except SimulationError:
+            res_A = 0.0
+        except (SimulationError, np.linalg.LinAlgError):
             pass
+    if converged and per is not None and A is not None and st.unstable_margin > 0:
+        # confirm an apparent instability with twice the variational steps
+        if np.max(np.abs(np.linalg.eigvals(A))) > 1.0 + st.unstable_margin \
+                and sh.var_steps < st.max_var_steps:
+            sh.var_steps = min(2 * sh.var_steps, st.max_var_steps)
+            per = sh.period(z, dense=True)
+            n_periods += 1
+            try:
+                A, newton_inv = newton_matrix(per)
+                floquet_exact = True
+                n_mono += 1
+                res_A = 0.0
+            except (SimulationError, np.linalg.LinAlgError):
+                pass
     mult = np.linalg.eigvals(A) if A is not None else np.zeros(0, complex)
     mult = mult[np.argsort(-np.abs(mult))]
     # head-first sign: displacement against the body axis (the body axis points head -> tail
     # along +x at zero mean heading)
     sign = 1.0 if d[0] <= 0 else -1.0
     U = sign * float(np.hypot(*d)) * params.f / params.U_w
+    nm = (NewtonMatrix(A=A, inverse=newton_inv, var_steps=sh.var_steps)
+          if A is not None and newton_inv is not None else None)
     return PeriodicResult(
         converged=bool(converged and not failed), residual=float(res), iterations=it,
         n_monodromy=n_mono, n_periods=n_periods,
@@ -444,4 +698,5 @@ def periodic_orbit(params: ChainParams, actuation, settings: PeriodicSettings | 
         wall_s=time.perf_counter() - wall,
         state0=z.reshape(params.N, 6), displacement=d, rotation=rot, U_over_Uw=U,
         multipliers=mult, floquet_exact=floquet_exact, params=params, actuation=steady,
-        history=history)
+        history=history, newton=nm, var_steps=sh.var_steps, picard_periods=n_picard,
+        floquet_residual=float(res_A), tol_used=float(tol), rtol_used=float(sh.rtol))

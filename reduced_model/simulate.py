@@ -18,11 +18,18 @@ head end at the origin and at rest (ours); the travelling wave runs toward
 ``-mean(u_com) / (L f)`` (positive head-first). Samples are written at
 ``t_k = k / (f * samples_per_period)``.
 
-Integration (the fast path): a compiled (Numba) right-hand side, the
-analytic block-tridiagonal Jacobian (sparse CSR, 6x6 blocks) and SciPy's
-implicit Radau method, run period by period (progress bar, NaN check). The
-constrained model uses Radau with a finite-difference dense Jacobian of its
-compiled right-hand side (2N + 4 unknowns).
+Integration (``method="auto"``, the default): the compiled Radau IIA integrator of
+:mod:`reduced_model._radau` (the same method as SciPy's ``Radau``, our implementation
+with no Python per step: the analytic block-tridiagonal Jacobian, the Newton systems
+reduced to the velocities and solved by a banded LU; the constrained model with a
+forward-difference dense Jacobian; the external flow of Eqs. 34-37 included) whenever
+the actuation allows it (the travelling wave of Eq. 11 with ``exact=False``, a
+Fourier-series curvature, or no actuation).  Measured (Table 1, N = 40, rtol 1e-6, benchmarks/bench_reduced_periodic.py):
+5-10x faster than SciPy's Radau on the PM chain; U/(L f) agrees with it to ~1e-7-1e-6
+relative (tests/reduced_model/test_radau.py).  Otherwise, or with ``method="Radau"``:
+SciPy's implicit Radau with the same compiled right-hand side and sparse analytic
+Jacobian (CSR, 6x6 blocks), run period by period (progress bar, NaN check); the
+constrained model with a finite-difference dense Jacobian (2N + 4 unknowns).
 """
 
 from __future__ import annotations
@@ -348,6 +355,74 @@ class ConstrainedODE:
         return out
 
 
+# --------------------------------------------------------------------------- compiled path
+def compiled_tables(params: ChainParams, model: str, actuation, external_flow=None):
+    """Arguments of :func:`reduced_model._radau.radau_run` for a chain, or None.
+
+    None when the compiled integrator cannot run it (an actuation without a Fourier
+    representation, :func:`reduced_model._radau.fourier_tables`).
+    """
+    from . import _radau
+
+    tab = _radau.fourier_tables(actuation, params)
+    if tab is None:
+        return None
+    kc, ks, ramp = tab
+    law, p0, p1 = drag_coefficients(params)
+    if external_flow is None:
+        flow = np.array([0.0, 1.0, 0.0, 1.0, 0.0])
+    else:
+        fl = external_flow
+        flow = np.array([fl.A_f, fl.k, fl.omega, fl.sinc_factor(params.h),
+                         fl.moment_factor(params.h)])
+    # positions and their velocities (the rows dx/dt = v), for the half-size Newton systems
+    if model == "constrained":
+        kind, nd = _radau.KIND_CONSTRAINED, params.N + 2
+        pos = np.arange(nd)
+        vel = pos + nd
+        kl = nd - 1
+        code = kern.PM
+    else:
+        kind, kl = _radau.KIND_CHAIN, 5  # 3 unknowns per link, neighbours only
+        pos = (6 * np.arange(params.N)[:, None] + np.arange(3)).reshape(-1)
+        vel = pos + 3
+        code = kern.PM if model == "pm" else kern.LEADING_ORDER
+    return (kind, pos.astype(np.int64), vel.astype(np.int64), kl, code, law, np.ascontiguousarray(params.m, float),
+            np.ascontiguousarray(params.I, float), np.ascontiguousarray(params.EJ, float),
+            np.ascontiguousarray(params.delta_arr, float), float(params.K), float(params.h),
+            p0, p1, np.ascontiguousarray(kc, float), np.ascontiguousarray(ks, float),
+            float(params.f), int(ramp), flow)
+
+
+def integrate_compiled(tables, t_eval: np.ndarray, y0: np.ndarray, rtol: float,
+                       atol: np.ndarray, max_steps: int = 10_000_000,
+                       h_first: float = 0.0) -> tuple[np.ndarray, dict[str, int]]:
+    """Samples (n_eval, n) at ``t_eval`` of the compiled Radau IIA integration from ``y0``.
+
+    ``tables`` from :func:`compiled_tables`.  Raises :class:`SimulationError` on failure.
+    """
+    from . import _radau as R
+
+    kind, pos, vel, kl, code, law, m, I, EJ, dl, K, h, p0, p1, kc, ks, f, ramp, flow = tables
+    t_eval = np.ascontiguousarray(t_eval, float)
+    y0 = np.ascontiguousarray(y0, float)
+    atol = np.ascontiguousarray(np.broadcast_to(atol, y0.shape), float)
+    out = np.empty((t_eval.size, y0.size))
+    st = np.zeros(6, dtype=np.int64)
+    status = R.radau_run(kind, t_eval, y0, float(rtol), atol, float(h_first), int(max_steps),
+                         pos, vel, kl, code, law, m, I, EJ, dl, K, h, p0, p1, kc, ks, f, ramp,
+                         flow,
+                         R.C, R.T, R.TI, R.MU_REAL, R.MU_COMPLEX, R.E, R.VINV, out, st)
+    if status != R.OK:
+        why = {R.FAILED_STEP: "step size underflow or singular Newton matrix",
+               R.NONFINITE: "non-finite state", R.TOO_MANY_STEPS: "too many steps"}[status]
+        raise SimulationError(f"compiled Radau integration failed between t = {t_eval[0]:.6g} s "
+                              f"and {t_eval[-1]:.6g} s: {why}")
+    stats = {"nfev": int(st[0]), "njev": int(st[1]), "nlu": int(st[2]), "nsteps": int(st[3]),
+             "nreject": int(st[4]), "nnewton_fail": int(st[5])}
+    return out, stats
+
+
 # --------------------------------------------------------------------------- simulate
 def _atol(params: ChainParams, rtol: float, n_dof_per_link: int = 6) -> np.ndarray:
     L, f = params.L, params.f
@@ -365,7 +440,7 @@ def simulate(
     rtol: float = 1e-6,
     progress: bool = False,
     initial: np.ndarray | None = None,
-    method: str = "Radau",
+    method: str = "auto",
     atol: float | np.ndarray | None = None,
 ) -> ChainResult:
     """Simulate a chain-link swimmer from rest.
@@ -388,7 +463,11 @@ def simulate(
     initial : optional (N, 6) initial link state (x, y, phi, u, v, omega);
         default straight and at rest (:func:`straight_state`). For the
         constrained model it must satisfy the joint constraints.
-    method : SciPy integrator (``"Radau"`` default, ``"BDF"``, or an explicit one).
+    method : ``"auto"`` (default): the compiled Radau IIA integrator of
+        :mod:`reduced_model._radau` when it can run the case (no external flow; the
+        travelling wave with ``exact=False``, a ``FourierCurvature`` or no actuation),
+        SciPy's ``"Radau"`` otherwise; ``"compiled"`` (that integrator or an error);
+        or a SciPy integrator (``"Radau"``, ``"BDF"``, or an explicit one).
 
     Returns
     -------
@@ -407,6 +486,13 @@ def simulate(
     if links0.shape != (n, 6):
         raise ParameterError(f"initial must have shape ({n}, 6), got {links0.shape}")
 
+    tables = None
+    if method in ("auto", "compiled"):
+        tables = compiled_tables(params, model, act, external_flow)
+        if tables is None and method == "compiled":
+            raise ParameterError("method 'compiled' needs an actuation with a Fourier form "
+                                 "(travelling wave, FourierCurvature, none)")
+        method = "compiled" if tables is not None else "Radau"
     if model == "constrained":
         ode = ConstrainedODE(params, act, external_flow)
         y0 = ode.q_from_links(params, links0)
@@ -435,6 +521,13 @@ def simulate(
     y_cur = y0
     k0 = 0
     try:
+        if tables is not None:  # one compiled call, no Python per step
+            ys[:], cst = integrate_compiled(tables, t_eval, y0, rtol, atol_v)
+            for key in stats:
+                stats[key] += cst[key]
+            stats["nsteps"] = cst["nsteps"]
+            bar.update(n_steps)
+            k0 = n_steps
         while k0 < n_steps:
             k1 = min(k0 + chunk, n_steps)
             te = t_eval[k0 : k1 + 1]

@@ -20,18 +20,22 @@ of the optimal run, Fourier-fitted in time with harmonics ``0 .. n_harmonics`` o
 the preferred curvature ``kappa_j(t)`` of the new runs (with the smooth start of
 :class:`~reduced_model.actuation.TravellingWave`).
 
-Points run serially by default; ``workers > 1`` runs them in a process pool (measured in
-``benchmarks/bench_sweep_parallel.py``).
+Points run serially by default; ``workers > 1`` splits them into that many contiguous
+runs, one per process (measured in ``benchmarks/bench_sweep_parallel.py``).
 
-Steady state (issue 30): by default (``method="march"``) each point is marched from rest
-until its per-period speed settles (:func:`settle`).  ``method="periodic"`` solves for the
-relative periodic orbit directly (:mod:`reduced_model.periodic`: shooting, chord Newton on
+Steady state (issue 30): ``method="march"`` marches each point from rest until its
+per-period speed settles (:func:`settle`).  ``method="periodic"`` (the figures' default,
+``reduced_model._rma_figures``) solves for the relative periodic orbit directly
+(:mod:`reduced_model.periodic`: a short march, shooting with a chord Newton iteration on
 the monodromy, the translation/rotation gauge removed), falls back to marching for a
-point that does not converge, and the sweep result carries each point's convergence
-(residual, iterations), its rotation per period and its Floquet multipliers
+point that does not converge or whose orbit is unstable (flagged, never silently
+accepted), and the sweep result carries each point's convergence (residual, iterations,
+method used), its rotation per period and its Floquet multipliers
 (:attr:`SweepResult.periodic`); the averages are then those of one period marched from
-the orbit, turned to swim along -x (:func:`settle`).  Measured in
-``benchmarks/bench_reduced_periodic.py``.
+the orbit, turned to swim along -x (:func:`settle`).  A point can start from its
+neighbour's orbit and chord matrix (``WARM_START``; off: measured on Fig. 9 it took 5-8
+Newton iterations against 2-3 from a 6-period march from rest, the frequencies being
+far apart).  Measured in ``benchmarks/bench_reduced_periodic.py``.
 """
 
 from __future__ import annotations
@@ -236,7 +240,7 @@ METHODS = ("march", "periodic")
 def settle(params: ChainParams, actuation, periods: float, samples_per_period: int,
            rtol: float, max_periods: float | None = None, tol: float = 1e-3, chunk: int = 4,
            model: str = "pm", progress: bool = False, method: str = "march",
-           periodic=None):
+           periodic=None, warm=None):
     """Simulate from rest until the per-period speed settles, or solve for the periodic state.
 
     ``method="periodic"`` (PM model only): :func:`~reduced_model.periodic.periodic_orbit`
@@ -252,7 +256,14 @@ def settle(params: ChainParams, actuation, periods: float, samples_per_period: i
     ``|U/(L f)|`` of that period minus the orbit's.  If the solve does not converge the
     point is *not* accepted: a warning is logged, the point is marched as below
     (``method="march"``), and the last piece carries the failed attempt in
-    ``stats["periodic"]`` with ``stats["periodic_fallback"] = True``.
+    ``stats["periodic"]`` with ``stats["periodic_fallback"] = True``.  An orbit that
+    converged but is unstable (:attr:`PeriodicResult.stable
+    <reduced_model.periodic.PeriodicResult.stable>` False, after the solver's own retry)
+    is not the state a march reaches and falls back the same way.  ``warm``: optional
+    :attr:`PeriodicResult <reduced_model.periodic.PeriodicResult>` of a neighbouring
+    point (same N) whose orbit (velocities scaled by the frequency ratio) and chord
+    matrix start the solve; if that solve fails it is repeated from rest before falling
+    back.
 
     Runs ``periods`` periods from rest (with the actuation's smooth start), then, while the
     per-period U/(L f) of the last two periods differ by more than
@@ -278,7 +289,7 @@ def settle(params: ChainParams, actuation, periods: float, samples_per_period: i
     if method == "periodic":
         if model != "pm":
             raise ParameterError(f"method='periodic' needs model='pm', got {model!r}")
-        pr, out = _settle_periodic(params, actuation, samples_per_period, rtol, periodic)
+        pr, out = _settle_periodic(params, actuation, samples_per_period, rtol, periodic, warm)
         if out is not None:
             return out
         pieces, total, change, ok = settle(params, actuation, periods, samples_per_period,
@@ -311,19 +322,39 @@ def settle(params: ChainParams, actuation, periods: float, samples_per_period: i
     return pieces, total, change, not unsettled()
 
 
-def _settle_periodic(params, actuation, samples_per_period, rtol, settings):
+def _warm_guess(warm, params: ChainParams):
+    """(initial state, chord matrix) for a solve started from a neighbouring orbit."""
+    if warm is None or not getattr(warm, "converged", False) or warm.params.N != params.N:
+        return None, None
+    st = warm.state0.copy()
+    st[:, 3:] *= params.f / warm.params.f  # same shape, velocities ~ f
+    return st, warm.newton
+
+
+def _settle_periodic(params, actuation, samples_per_period, rtol, settings, warm=None):
     """The periodic branch of :func:`settle`: ``(PeriodicResult, settle's 4-tuple or None)``."""
     import logging
 
     from .periodic import periodic_orbit, steady_actuation
     from .simulate import simulate
 
-    pr = periodic_orbit(params, actuation, settings)
-    if not pr.converged:
+    initial, newton = _warm_guess(warm, params)
+    pr = periodic_orbit(params, actuation, settings, initial=initial, newton=newton)
+    if initial is not None and not (pr.converged and pr.stable):
+        # the neighbour's orbit was a poor start: solve again from rest
+        cost = pr
+        pr = periodic_orbit(params, actuation, settings)
+        pr.wall_s += cost.wall_s
+        pr.n_periods += cost.n_periods
+        pr.n_monodromy += cost.n_monodromy
+        pr.iterations += cost.iterations
+        pr.history = cost.history + pr.history
+    pr.warm_started = initial is not None
+    if not pr.converged or not pr.stable:
         logging.getLogger(__name__).warning(
-            "periodic solve not converged (residual %.3g after %d iterations) at f = %g Hz, "
-            "E = %g Pa; falling back to marching", pr.residual, pr.iterations, params.f,
-            params.E)
+            "periodic solve not accepted (converged=%s, residual %.3g after %d iterations, "
+            "|mu|max %.4g) at f = %g Hz, E = %g Pa; falling back to marching",
+            pr.converged, pr.residual, pr.iterations, pr.max_multiplier, params.f, params.E)
         return pr, None
     # rotate the orbit about the COM so that the swimmer advances along -x
     d = pr.displacement
@@ -344,7 +375,7 @@ def _settle_periodic(params, actuation, samples_per_period, rtol, settings):
 
 def run_point(params: ChainParams, actuation, periods: float, samples_per_period: int,
               rtol: float, n_snap: int, max_periods: float | None = None, tol: float = 1e-3,
-              chunk: int = 4, method: str = "march", periodic=None):
+              chunk: int = 4, method: str = "march", periodic=None, warm=None):
     """Simulate one PM point until its per-period speed settles, or solve for its periodic
     state (``method="periodic"``, with the marching fallback; :func:`settle`).
 
@@ -354,13 +385,14 @@ def run_point(params: ChainParams, actuation, periods: float, samples_per_period
     -------
     (U/(Lf), alpha (m/s), shapes, wall s, periods run, last per-period change, result);
     ``result.stats["periodic"]`` is the periodic solve (``method="periodic"``).
+    ``warm``: a neighbouring point's periodic solve to start from (:func:`settle`).
     """
     import time
 
     t0 = time.perf_counter()
     pieces, total, change, _ = settle(params, actuation, periods, samples_per_period, rtol,
                                       max_periods, tol, chunk, method=method,
-                                      periodic=periodic)
+                                      periodic=periodic, warm=warm)
     res = pieces[-1]
     return (res.U_over_Uw(), res.alpha(), body_frame_shapes(res, n_snap),
             time.perf_counter() - t0, total, change, res)
@@ -373,20 +405,33 @@ def _periodic_info(res, n_multipliers: int = 8) -> dict:
         return {}
     info = pr.summary()
     info["fallback"] = bool(res.stats.get("periodic_fallback", False))
+    info["method_used"] = "march" if info["fallback"] else "periodic"
+    info["warm_started"] = bool(getattr(pr, "warm_started", False))
     info["multipliers"] = np.asarray(pr.multipliers[:n_multipliers])
     return info
 
 
-def _point_worker(args):
-    out = run_point(*args)
-    return out[:6] + (_periodic_info(out[6]),)
+WARM_START = False  # measured: see _chain_worker
+
+
+def _chain_worker(jobs, progress: bool = False, desc: str = "sweep"):
+    """Points in order; with ``method="periodic"`` each starts from the previous point's
+    converged orbit and chord matrix (a warm start, :func:`settle`)."""
+    from tqdm import tqdm
+
+    outs, warm = [], None
+    for job in tqdm(jobs, disable=(not progress) or None, desc=desc, leave=False):
+        out = run_point(*job, warm=warm)
+        pr = out[6].stats.get("periodic")
+        if WARM_START and pr is not None and pr.converged and pr.stable:
+            warm = pr
+        outs.append(out[:6] + (_periodic_info(out[6]),))
+    return outs
 
 
 def _sweep(name, base: ChainParams, values, actuation, periods, samples_per_period, rtol,
            n_snap, workers, progress, max_periods=None, tol=1e-3, method="march",
            periodic=None) -> SweepResult:
-    from tqdm import tqdm
-
     from kinematics.validation import require_choice
 
     require_choice("method", method, METHODS)
@@ -403,13 +448,15 @@ def _sweep(name, base: ChainParams, values, actuation, periods, samples_per_peri
     params = [base.replace(**{name: float(v)}) for v in values]  # validates every value first
     jobs = [(p, actuation, periods, samples_per_period, rtol, n_snap, max_periods, tol, 4,
              method, periodic) for p in params]
-    if workers == 1:
-        outs = [_point_worker(j) for j in tqdm(jobs, disable=(not progress) or None,
-                                               desc=f"sweep {name}", leave=False)]
+    # contiguous runs of points per worker, so that each point can start from its
+    # neighbour's periodic orbit (method="periodic")
+    bounds = np.linspace(0, len(jobs), min(workers, len(jobs)) + 1).round().astype(int)
+    chains = [jobs[a:b] for a, b in zip(bounds[:-1], bounds[1:], strict=True) if b > a]
+    if len(chains) == 1:
+        outs = _chain_worker(jobs, progress, f"sweep {name}")
     else:
-        with ProcessPoolExecutor(max_workers=workers) as ex:
-            outs = list(tqdm(ex.map(_point_worker, jobs), total=len(jobs),
-                             disable=(not progress) or None, desc=f"sweep {name}", leave=False))
+        with ProcessPoolExecutor(max_workers=len(chains)) as ex:
+            outs = [o for chain in ex.map(_chain_worker, chains) for o in chain]
     u = np.array([o[0] for o in outs])
     al = np.array([o[1] for o in outs])
     uw = np.array([p.U_w for p in params])

@@ -35,11 +35,11 @@ log = logging.getLogger(__name__)
 
 DEFAULTS = {
     "fig2": {"N": 40, "amplitudes": [0.025, 0.035], "periods": 8, "samples_per_period": 100,
-             "rtol": 1e-6, "vtk_every": 2},
+             "rtol": 1e-6, "vtk_every": 2, "steady": True},
     "fig3": {"N": 40, "B": 0.00123, "periods": 5, "samples_per_period": 100, "rtol": 1e-6,
              "vtk_every": 2},
     "table3": {"N": 40, "B": 0.025, "E": [0.5e4, 0.7e4, 0.2e5, 0.4e5, 0.9e5, 0.2e6],
-               "periods": 20, "samples_per_period": 200, "rtol": 1e-6},
+               "periods": 20, "samples_per_period": 200, "rtol": 1e-6, "method": "periodic"},
 }
 
 
@@ -102,14 +102,47 @@ def plot_fig2(c, runs):
     return fig
 
 
+def fig2_steady(c) -> dict[str, dict[str, Any]]:
+    """Steady PM speeds of Fig. 2's bodies from the periodic orbit (``steady``)."""
+    from .periodic import periodic_orbit
+
+    out = {}
+    for B in c["amplitudes"]:
+        p = TABLE1.replace(N=int(c["N"]), B=float(B))
+        pr = periodic_orbit(p, TravellingWave())
+        info = pr.summary()
+        info["multipliers"] = np.asarray(pr.multipliers[:8])
+        out[f"B={B:g}/pm"] = info
+        log.info("B=%.4g PM periodic orbit: U/(Lf) = %.6f (converged %s, residual %.2g, "
+                 "|mu|max %.4f)", B, pr.U_over_Uw, pr.converged, pr.residual, pr.max_multiplier)
+    return out
+
+
 def make_fig2(cfg, png, pdf, h5, vtk=None) -> dict[str, float]:
-    """Fig. 2: compute, draw, write PNG, PDF, HDF5 (and the PM chain motion as VTKHDF)."""
+    """Fig. 2: compute, draw, write PNG, PDF, HDF5 (and the PM chain motion as VTKHDF).
+
+    With ``steady`` (default) the PM steady speed of each amplitude is also solved for as
+    a periodic orbit (:func:`reduced_model.periodic.periodic_orbit`): the figure shows the
+    start-up from rest over ``periods`` periods, the orbit is where it is heading.
+    """
     c, runs = fig2_data(cfg)
     summary = {k: r.U_over_Uw() for k, r in runs.items()}
+    steady = fig2_steady(c) if c["steady"] else {}
+    for k, info in steady.items():
+        summary[f"{k} periodic orbit"] = info["U_over_Uw"] if info["converged"] else float("nan")
     fig = plot_fig2(c, runs)
     io.save_figure(fig, png, pdf)
+    tables = {}
+    for k, info in steady.items():
+        tag = k.replace("/", "_")
+        tables[f"periodic_{tag}_multipliers_real"] = info["multipliers"].real
+        tables[f"periodic_{tag}_multipliers_imag"] = info["multipliers"].imag
     io.write_results_h5(h5, {k.replace("/", "_"): r for k, r in runs.items()},
-                        attrs={"figure": "Fig. 2", "config": c, "U_over_Uw": summary})
+                        attrs={"figure": "Fig. 2", "config": c, "U_over_Uw": summary,
+                               "periodic": {k: {kk: vv for kk, vv in v.items()
+                                                if kk != "multipliers"}
+                                            for k, v in steady.items()}},
+                        tables=tables)
     if vtk:
         io.write_chain_vtkhdf(vtk, runs[f"B={c['amplitudes'][0]:g}/pm"], every=c["vtk_every"])
     return summary
@@ -162,15 +195,57 @@ def make_fig3(cfg, png, pdf, h5, vtk=None) -> dict[str, float]:
 
 
 # ------------------------------------------------------------------ Table 3
+def _steady_pm(p, c):
+    """The steady cycle of the PM chain: one period marched from its periodic orbit
+    (``method="periodic"``, :func:`reduced_model.sweeps.settle`, falling back to marching
+    ``periods`` periods from rest, flagged) or ``periods`` periods from rest (``"march"``).
+
+    Returns (ChainResult whose last period is the steady cycle, info dict).
+    """
+    from .sweeps import METHODS, _periodic_info, settle
+
+    method = c.get("method", "march")
+    if method not in METHODS:
+        raise ParameterError(f"method must be one of {METHODS}, got {method!r}")
+    t0 = time.perf_counter()
+    if method == "march":
+        res = _run(p, "pm", c)
+        return res, {"method_used": "march"}
+    pieces, total, change, ok = settle(p, TravellingWave(), c["periods"],
+                                       int(c["samples_per_period"]), float(c["rtol"]),
+                                       method="periodic")
+    res = pieces[-1]
+    info = _periodic_info(res)
+    info["periods_run"] = float(total)
+    log.info("pm periodic N=%d B=%.4g E=%.4g: U/(Lf) = %.6f (%s, residual %.2g, %d iterations, "
+             "|mu|max %.4f, %.1f s)", p.N, p.B, float(np.mean(p.E_arr)), res.U_over_Uw(),
+             info["method_used"], info["residual"], info["iterations"], info["max_multiplier"],
+             time.perf_counter() - t0)
+    return res, info
+
+
+PERIODIC_COLUMNS = ("E", "periodic_accepted", "residual", "iterations", "n_monodromy",
+                    "n_periods", "max_multiplier", "U_over_Uw_orbit", "rotation_rad")
+
+
+def _periodic_row(E, info):
+    if info.get("method_used") == "march" and "residual" not in info:
+        return [E, 0.0] + [np.nan] * (len(PERIODIC_COLUMNS) - 2)
+    return [E, float(info["method_used"] == "periodic"), info["residual"], info["iterations"],
+            info["n_monodromy"], info["n_periods"], info["max_multiplier"], info["U_over_Uw"],
+            info["rotation_rad"]]
+
+
 def table3_data(cfg: dict[str, Any] | None = None):
     c = _cfg("table3", cfg)
     rows = []
     for E in c["E"]:
         p = TABLE1.replace(N=int(c["N"]), B=float(c["B"]), E=float(E))
-        res = _run(p, "pm", c)
+        res, info = _steady_pm(p, c)
         pb = power_budget(res)
         pb["U_over_Uw"] = res.U_over_Uw()
         pb["E"] = float(E)
+        pb["periodic"] = info
         rows.append(pb)
     return c, rows
 
@@ -199,9 +274,19 @@ def make_table3(cfg, csv, h5, png=None, pdf=None) -> list[dict[str, float]]:
     c, rows = table3_data(cfg)
     io.write_csv(csv, TABLE3_COLUMNS, [[r[k] for k in TABLE3_COLUMNS] for r in rows])
     arr = np.array([[r[k] for k in TABLE3_COLUMNS] for r in rows])
+    per = np.array([_periodic_row(r["E"], r["periodic"]) for r in rows], float)
+    mult = [np.asarray(r["periodic"].get("multipliers", np.zeros(0))) for r in rows]
+    k = max([m.size for m in mult] + [1])
+    mu = np.full((len(rows), k), np.nan, complex)
+    for i, m in enumerate(mult):
+        mu[i, :m.size] = m
     io.write_results_h5(h5, {}, attrs={"table": "Table 3", "config": c,
-                                       "columns": list(TABLE3_COLUMNS), "units": "E in Pa, powers in W"},
-                        tables={"table3": arr})
+                                       "columns": list(TABLE3_COLUMNS), "units": "E in Pa, powers in W",
+                                       "periodic_columns": list(PERIODIC_COLUMNS),
+                                       "method_used": [r["periodic"].get("method_used", "march")
+                                                       for r in rows]},
+                        tables={"table3": arr, "periodic": per, "multipliers_real": mu.real,
+                                "multipliers_imag": mu.imag})
     if png or pdf:
         io.save_figure(plot_table3(rows), png, pdf)
     return rows

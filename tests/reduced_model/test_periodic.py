@@ -4,7 +4,11 @@ Sweep points (Table 1 body, N = 40, B = 2.5 cm, travelling wave; config/config.y
 reduced_model.fig9 / fig12): Fig. 9 at f = 10 Hz (near its peak), Fig. 12 at
 E = 10^4.2 Pa (the fourth of logspace(1e3, 1e7, 11)) at f = 2 Hz, and Fig. 9 at 40 Hz,
 which the 40-period march flags as not settled.  Every expected value comes from
-``sweeps.settle`` / ``simulate`` (marching), never from the periodic solver.
+``sweeps.settle`` / ``simulate`` (marching, the compiled integrator, itself checked
+against SciPy's Radau in test_radau.py), never from the periodic solver.  40 Hz is
+compared with (a) a march from the solved state, period after period (fast), and (b) a
+300-period march from rest, its last period's speed and rotation against the orbit's
+within the march's own settling error (slow).
 """
 
 import numpy as np
@@ -57,10 +61,12 @@ def test_fig9_point_10hz_matches_march():
     _check_against_march(pr, ref)
 
 
+@pytest.mark.slow
 def test_fig12_point_matches_march_and_is_stable():
+    """About 15 s (the march reference settles to 1e-5 in ~40 periods at 2 Hz)."""
     p = BASE.replace(E=10 ** 4.2)
     ref = _march(p, 1e-5)
-    pr = periodic_orbit(p, TravellingWave())
+    pr = periodic_orbit(p, TravellingWave(), PeriodicSettings(floquet_reuse_residual=0.0))
     _check_against_march(pr, ref)
     assert pr.floquet_exact
     assert pr.multipliers.size == 6 * p.N - 3
@@ -68,12 +74,15 @@ def test_fig12_point_matches_march_and_is_stable():
     assert 0.0 < pr.max_multiplier < 1.0
 
 
+@pytest.mark.slow
 def test_fig9_point_40hz_is_a_circling_orbit_of_the_march():
-    """40 Hz: the stable gait turns by ~0.064 rad per period; marching from the solved state
-    (the independent code) repeats it period after period."""
+    """40 Hz: the stable gait turns by ~0.064 rad per period (the straight-swimming orbit
+    is unstable, the solver escapes it); marching from the solved state (the independent
+    code) repeats it period after period.  15-60 s (the escape march and a careful solve)."""
     p = BASE.replace(f=40.0)
-    pr = periodic_orbit(p, TravellingWave(), PeriodicSettings(floquet=False))
+    pr = periodic_orbit(p, TravellingWave())
     assert pr.converged and pr.residual <= PeriodicSettings().tol
+    assert pr.stable and pr.escaped
     run = simulate(p, actuation=TravellingWave(ramp=False), periods=3, samples_per_period=50,
                    rtol=1e-7, initial=pr.state0)
     n = run.samples_per_period
@@ -143,7 +152,10 @@ def test_gauge_reduction_removes_rigid_motions():
 
 @pytest.mark.parametrize("kw", [{"tol": 0.0}, {"tol": 0.5}, {"maxiter": 0}, {"var_steps": 2},
                                 {"contraction": 1.0}, {"warmup_periods": 0},
-                                {"max_phase": 0.0}, {"max_stall": 0}])
+                                {"max_phase": 0.0}, {"max_stall": 0},
+                                {"max_var_steps": 10}, {"refine_contraction": 1.0},
+                                {"floquet_reuse_residual": 0.5}, {"max_picard": -1},
+                                {"escape_periods": -1}, {"conditioning_reference": 1.0}])
 def test_settings_are_validated(kw):
     with pytest.raises(ParameterError):
         PeriodicSettings(**kw)
@@ -164,3 +176,58 @@ def test_sweep_carries_convergence_and_multipliers():
     assert sw.last_change[0] <= 1e-4 * abs(sw.U_over_Uw[0])
     with pytest.raises(ParameterError):
         sweeps.frequency_sweep(base, [3.0], method="harmonic")
+
+
+@pytest.mark.slow
+def test_fig9_point_40hz_matches_a_300_period_march():
+    """The march from rest settles on the orbit only after hundreds of periods (leading
+    multiplier 0.965): after 300 periods its per-period speed |d| f / U_w and rotation
+    match the orbit's within the march's own settling error.  20-80 s."""
+    p = BASE.replace(f=40.0)
+    pr = periodic_orbit(p, TravellingWave())
+    run = simulate(p, periods=300, samples_per_period=4, rtol=1e-6)
+    w = p.m / p.m.sum()
+    X, Y, th = run.com_x[::4], run.com_y[::4], run.phi[::4] @ w
+    U = np.hypot(np.diff(X), np.diff(Y)) * p.f / p.U_w
+    d = np.abs(np.diff(U))
+    r = min(d[-1] / d[-2], 0.99)
+    err = d[-1] * r / (1 - r)  # geometric tail of the remaining change
+    assert abs(U[-1] - pr.U_over_Uw) <= max(2 * err, 1e-4 * pr.U_over_Uw)
+    assert abs(np.diff(th)[-1] - pr.rotation) <= 0.02 * pr.rotation
+
+
+def test_unstable_orbit_is_not_accepted_by_the_sweep(monkeypatch):
+    """A converged but unstable orbit falls back to marching, flagged."""
+    from reduced_model import periodic
+
+    p = TABLE1.replace(N=8, f=3.0)
+    real = periodic.periodic_orbit
+
+    def unstable(*a, **k):
+        pr = real(*a, **k)
+        pr.multipliers = np.concatenate([[1.5 + 0j], pr.multipliers[1:]])
+        return pr
+
+    monkeypatch.setattr(periodic, "periodic_orbit", unstable)
+    st = PeriodicSettings(warmup_periods=3)
+    pieces, *_ = sweeps.settle(p, TravellingWave(), 2, 16, 1e-5, 2, 1e-3, method="periodic",
+                               periodic=st)
+    info = sweeps._periodic_info(pieces[-1])
+    assert info["converged"] and not info["stable"]
+    assert info["fallback"] and info["method_used"] == "march"
+
+
+def test_warm_started_sweep_matches_cold():
+    """Warm start from the neighbouring point's orbit and chord matrix: same orbits."""
+    base = TABLE1.replace(N=8)
+    kw = {"periods": 2, "samples_per_period": 16, "rtol": 1e-6, "n_snap": 2,
+          "method": "periodic", "periodic": PeriodicSettings(warmup_periods=3)}
+    cold = sweeps.stiffness_sweep(base, [2e5, 3e5], **kw)
+    try:
+        sweeps.WARM_START = True
+        warm = sweeps.stiffness_sweep(base, [2e5, 3e5], **kw)
+    finally:
+        sweeps.WARM_START = False
+    assert warm.periodic[1]["warm_started"] and not cold.periodic[1]["warm_started"]
+    assert warm.periodic_converged.all() and cold.periodic_converged.all()
+    np.testing.assert_allclose(warm.U_over_Uw, cold.U_over_Uw, rtol=1e-4)

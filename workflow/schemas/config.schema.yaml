@@ -87,6 +87,7 @@ properties:
           samples_per_period: {type: integer, minimum: 4}
           rtol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.1}
           vtk_every: {type: integer, minimum: 1}
+          steady: {type: boolean, description: "also solve the PM steady speed as a periodic orbit"}
       fig3:
         type: object
         description: 'Fig. 3: Table 2 body, Lighthill drag, constrained / PM / leading-order; B in m.'
@@ -109,6 +110,7 @@ properties:
           periods: {type: number, minimum: 2}
           samples_per_period: {type: integer, minimum: 4}
           rtol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.1}
+          method: {type: string, enum: [march, periodic], description: "steady cycle: one period from the periodic orbit (default, falls back to marching `periods`, flagged) or `periods` marched from rest"}
       fig4:
         type: object
         description: 'Rigid link under F0 cos(Omega t) and tau0 cos(Omega t + theta) (Fig. 4). SI units.'
@@ -187,6 +189,7 @@ properties:
           rtol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.1}
           workers: {type: integer, minimum: 1, maximum: 64}
           n_insets: {type: integer, minimum: 0, maximum: 12}
+          method: {type: string, enum: [march, periodic], description: "steady state: periodic orbit (default, falls back to marching, flagged) or march"}
       fig12:
         type: object
         description: 'U/(L f) and alpha against E (Pa), log-spaced (Fig. 12).'
@@ -205,6 +208,7 @@ properties:
           rtol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.1}
           workers: {type: integer, minimum: 1, maximum: 64}
           n_harmonics: {type: integer, minimum: 1}
+          method: {type: string, enum: [march, periodic], description: "steady state: periodic orbit (default, falls back to marching, flagged) or march"}
   ib_solver:
     type: object
     description: >
