@@ -11,7 +11,8 @@ Usage::
 The adaptive run starts from rest and steps to ``--warmup-time`` (regridding as it goes, so
 its hierarchy holds the start of the wake), or resumes from ``DIR/checkpoint.h5`` (a run of
 ``--case`` with the same ``--set`` settings; copied, not changed), so that a developed wake is
-timed; then ``--steps`` further steps are timed, regrids included.  ``--reuse-tolerance`` /
+timed; then ``--steps`` further steps are timed, regrids included, and the shares come from
+``--steps`` more steps under the profiler (not timed).  ``--reuse-tolerance`` /
 ``--no-reuse`` replace the case's ``amr.reuse_tolerance`` for the timed steps (see
 :mod:`ib_solver.ib.adaptive`).  The uniform run is the shipped uniform case at the same
 ``resolution`` (its finest spacing), timed from its fourth step (its cost per step does not
@@ -74,14 +75,17 @@ def measure(case: str, resolution: float, sets: dict, steps: int, warmup: float 
         while sim.ib.t < warmup:
             sim.run(progress=False, max_steps=1)
         regrids0 = (sim.adaptive.regrids, sim.adaptive.reused) if sim.adaptive else (0, 0)
-        prof = cProfile.Profile() if profile else None
         t0 = time.perf_counter()
-        if prof is not None:
-            prof.enable()
         sim.run(progress=False, max_steps=steps)
-        if prof is not None:
-            prof.disable()
         wall = time.perf_counter() - t0
+        prof = None
+        if profile:                 # the shares from the next steps (the profiler slows them)
+            prof = cProfile.Profile()
+            t1 = time.perf_counter()
+            prof.enable()
+            sim.run(progress=False, max_steps=steps)
+            prof.disable()
+            prof_wall = time.perf_counter() - t1
     cells = sim.hierarchy.cells_per_level()
     out = {"case": case, "resolution": resolution, "t": sim.ib.t, "steps": steps,
            "cells_per_level": cells, "cells": sum(cells), "s_per_step": wall / steps,
@@ -96,7 +100,7 @@ def measure(case: str, resolution: float, sets: dict, steps: int, warmup: float 
         for name, key in SHARES.items():
             tot = sum(v[3] for k, v in st.stats.items() if f"{k[0].split('/')[-1]}:{k[2]}"
                       == key)
-            out[f"share_{name}"] = tot / wall
+            out[f"share_{name}"] = tot / prof_wall
     return out
 
 
