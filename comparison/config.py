@@ -166,6 +166,16 @@ class ReducedSettings:
     rtol : integrator tolerance.
     max_kappa_error : largest accepted rms(kappa - kappa_target)/rms(kappa_target)
         over the last period (the body must follow kappa).
+    periodic : also solve for the chain's periodic swimming state
+        (:func:`reduced_model.periodic.periodic_orbit`, PM model only) from the end of the
+        march and take ``U_mean`` from it (:func:`comparison.reduced.run_reduced`); the
+        march still gives the time series of Fig. 10, and is the fallback (flagged) when
+        the orbit does not converge or is unstable.  Off by default: measured (G0, the
+        default block) the orbit converges from the march's end (residual 1e-7, U/(L f)
+        within the march's settling error) but its Floquet multipliers are unreliable for
+        this stiff Taylor-drag chain (|mu|max 2.49 with the 274 variational steps the
+        solver chose, 0.9065 with 40-640 steps, the march's own approach ratio 0.906), so
+        it is rejected as unstable and falls back, at ~12 s extra.
     """
 
     model: str = "pm"
@@ -182,6 +192,7 @@ class ReducedSettings:
     samples_per_period: int = 50
     rtol: float = 1.0e-6
     max_kappa_error: float = 0.15
+    periodic: bool = False
 
     def __post_init__(self):
         p = "comparison.reduced."
@@ -199,6 +210,8 @@ class ReducedSettings:
         require_int(p + "samples_per_period", self.samples_per_period, 8, None)
         require_range(p + "rtol", self.rtol, 0.0, 0.1, lo_open=True, hi_open=True)
         require_positive(p + "max_kappa_error", self.max_kappa_error)
+        if not isinstance(self.periodic, bool):
+            raise ParameterError(f"{p}periodic must be true or false, got {self.periodic!r}")
 
 
 @dataclass(frozen=True)

@@ -25,6 +25,18 @@ only the resolved model for the gaits):
   ``rms(kappa - kappa_target) / rms(kappa_target)`` over the last period,
   which must stay below ``max_kappa_error``; damping ``delta_i = EJ t_d``.
 
+Steady speed (``comparison.reduced.periodic``, default off, PM model): after the march,
+the relative periodic orbit of the chain (:func:`reduced_model.periodic.periodic_orbit`,
+shooting with a chord Newton iteration) is solved from the march's last state, and
+``U_mean``/``V_mean`` are its per-period COM displacement in the march's lab frame (the
+heading the start-up left, :meth:`PeriodicResult.U_over_Uw_x
+<reduced_model.periodic.PeriodicResult.U_over_Uw_x>`), so they are the marched
+quantities without the march's settling error; ``U_mean_march``/``V_mean_march`` keep the
+marched ones.  An orbit that does not converge or is unstable is not used: the marched
+values stay, ``U_method`` is ``"march"`` and ``periodic_fallback`` True (a warning is
+logged).  The time series (Fig. 10) and ``alpha_run``, ``U_eq24``, ``kappa_error`` are
+always the march's.
+
 Outputs per gait: the COM velocity ``U = -u_com/(L f)`` (positive head-first:
 the chain swims toward -x, :mod:`reduced_model.simulate`), ``V = v_com/(L f)``
 against ``t f``; the mean speed over the last period
@@ -46,6 +58,7 @@ from kinematics.body import ibamr_eel_halfwidth
 from kinematics.curvature_law import Gait
 from reduced_model.actuation import CurvatureLawActuation
 from reduced_model.params import ChainParams
+from reduced_model.periodic import PeriodicSettings, periodic_orbit
 from reduced_model.simulate import SimulationError
 from reduced_model.sweeps import settle
 
@@ -99,7 +112,16 @@ def run_reduced(gait: Gait, settings: ReducedSettings, L: float = 1.0, f: float 
     on past ``settings.periods`` until the speed settles
     (:func:`reduced_model.sweeps.settle` with ``settings.tol``,
     ``settings.max_periods``): with Taylor drag the chain takes tens of periods
-    to reach its swimming speed.
+    to reach its swimming speed.  With ``settings.periodic`` (module docstring)
+    ``U_mean``, ``V_mean`` come from the periodic orbit when it converged and is
+    stable; always recorded: ``U_method`` (``"periodic"`` or ``"march"``),
+    ``U_mean_march``, ``V_mean_march``, ``periodic_fallback`` (an attempted orbit
+    was rejected) and, when an orbit was attempted, ``periodic_converged``,
+    ``periodic_residual`` (relative periodicity residual), ``periodic_iterations``,
+    ``periodic_periods`` (one-period maps integrated), ``max_multiplier`` (largest
+    Floquet |multiplier|), ``floquet_multipliers`` (the 8 largest, complex),
+    ``U_periodic`` (speed along the swimming direction, ``|d| f / U_w``),
+    ``periodic_rotation`` (heading change per period, rad), ``periodic_wall_s``.
 
     Raises
     ------
@@ -132,12 +154,57 @@ def run_reduced(gait: Gait, settings: ReducedSettings, L: float = 1.0, f: float 
     Uw = params.U_w
     light = params.replace(drag="lighthill")
     U24 = dataclasses.replace(res, params=light).alpha_eq24()
-    return {
+    U_march = float(res.U_over_Uw())
+    V_march = float(res.steady_lateral_speed() / Uw)
+    out = {
         "t": t_all, "tf": t_all * f, "U": -u_all / Uw, "V": v_all / Uw,
         "periods_run": float(total), "settle_change": float(change), "settled": settled,
-        "U_mean": float(res.U_over_Uw()), "V_mean": float(res.steady_lateral_speed() / Uw),
+        "U_mean": U_march, "V_mean": V_march, "U_mean_march": U_march,
+        "V_mean_march": V_march, "U_method": "march", "periodic_fallback": False,
         "alpha_run": float(-res.alpha() / Uw), "U_eq24": float(-U24 / Uw),
         "kappa_error": err,
         "wall_s": float(sum(pc.stats.get("wall_s", np.nan) for pc in pieces)),
         "rho_body": float(params.rho_body), "EJ": float(settings.EJ), "N": int(params.N),
     }
+    if settings.periodic and settings.model == "pm":
+        out.update(periodic_speed(params, act, settings, pieces, gait))
+    return out
+
+
+def periodic_speed(params: ChainParams, act, settings: ReducedSettings, pieces, gait) -> dict:
+    """The periodic-orbit entries of :func:`run_reduced` (its docstring).
+
+    The solve starts from the march's last state when that state is at phase 0 of the
+    actuation (a continuation piece, or a whole number of ``settings.periods``), from
+    :class:`~reduced_model.periodic.PeriodicSettings`' warm-up march otherwise; its
+    tolerance is ``max(3e-5, 30 rtol)`` (above the noise of the one-period map) and the
+    one-period map runs at ``settings.rtol``.
+    """
+    res = pieces[-1]
+    at_phase0 = len(pieces) > 1 or float(settings.periods).is_integer()
+    # escape_periods=0: the solve starts from the end of a march that settled already, so
+    # the solver's own longer march from rest for an unstable orbit would repeat it
+    st = PeriodicSettings(rtol=settings.rtol, tol=max(3e-5, 30.0 * settings.rtol),
+                          escape_periods=0)
+    pr = periodic_orbit(params, act, st, initial=res.state(-1) if at_phase0 else None)
+    # the march's frame: mean heading at the start of its last period
+    k0 = res.last_period().start
+    w = params.m / params.m.sum()
+    heading = float(res.phi[k0] @ w)
+    c, s_ = np.cos(heading), np.sin(heading)
+    dy = s_ * pr.displacement[0] + c * pr.displacement[1]
+    info = {"periodic_converged": bool(pr.converged), "periodic_residual": float(pr.residual),
+            "periodic_iterations": int(pr.iterations), "periodic_periods": int(pr.n_periods),
+            "max_multiplier": float(pr.max_multiplier),
+            "floquet_multipliers": np.asarray(pr.multipliers[:8], complex),
+            "U_periodic": float(pr.U_over_Uw), "periodic_rotation": float(pr.rotation),
+            "periodic_wall_s": float(pr.wall_s)}
+    if pr.converged and pr.stable:
+        info.update(U_mean=pr.U_over_Uw_x(heading), V_mean=float(dy * params.f / params.U_w),
+                    U_method="periodic", periodic_fallback=False)
+    else:
+        log.warning("gait %s: periodic orbit not used (converged=%s, residual %.3g, "
+                    "|mu|max %.4g); U_mean from the march", getattr(gait, "params", gait),
+                    pr.converged, pr.residual, pr.max_multiplier)
+        info.update(U_method="march", periodic_fallback=True)
+    return info

@@ -552,11 +552,15 @@ def radau_run(kind, t_eval, y0, rtol, atol, h_first, max_steps, pos, vel, kl,
 def fourier_tables(actuation, params):
     """(kc, ks, ramp) of an actuation for :func:`kappa_fourier`, or None if it has none.
 
-    The travelling wave of Eq. 11 (``exact=False``: ``-B k^2 cos(k s_j - 2 pi f t)``),
-    :class:`~reduced_model.sweeps.FourierCurvature` and no actuation are represented
-    exactly; the others (the exact curvature, the curvature law of Eq. 55) are not.
+    Represented exactly: the travelling wave of Eq. 11 (``exact=False``:
+    ``-B k^2 cos(k s_j - 2 pi f t)``), :class:`~reduced_model.sweeps.FourierCurvature`,
+    no actuation, and the curvature law of Eq. 55
+    (:class:`~reduced_model.actuation.CurvatureLawActuation`): one harmonic per joint,
+    ``K(s_j) sin(2 pi f t - phi_j) = K(s_j) (cos(phi_j) sin(2 pi f t) - sin(phi_j)
+    cos(2 pi f t))`` with ``phi_j = 2 pi s_j tau_tail / L``, times its ``tanh(pi f t)``
+    start (ramp kind 2).  Not represented: the exact curvature of the travelling wave.
     """
-    from .actuation import NoActuation, TravellingWave, _wave_trig
+    from .actuation import CurvatureLawActuation, NoActuation, TravellingWave, _law, _wave_trig
 
     nj = params.N - 1
     if isinstance(actuation, TravellingWave):
@@ -572,6 +576,16 @@ def fourier_tables(actuation, params):
         return kc, ks, RAMP_SMOOTH if actuation.ramp else RAMP_NONE
     if isinstance(actuation, NoActuation):
         return np.zeros((nj, 1)), np.zeros((nj, 1)), RAMP_NONE
+    if isinstance(actuation, CurvatureLawActuation):
+        law = _law(actuation.gait, params.L, params.f, False)
+        s = params.h * np.arange(1, params.N)  # the joints (actuation.joint_arclength)
+        amp = law.amplitude(s)
+        ph = 2.0 * np.pi * s * law.gait.tau_tail / law.L
+        kc = np.zeros((nj, 2))
+        ks = np.zeros((nj, 2))
+        kc[:, 1] = -amp * np.sin(ph)
+        ks[:, 1] = amp * np.cos(ph)
+        return kc, ks, RAMP_TANH if actuation.ramp else RAMP_NONE
     coeffs = getattr(actuation, "coeffs", None)
     if type(actuation).__name__ == "FourierCurvature" and coeffs is not None:
         c = np.asarray(coeffs, complex)

@@ -24,7 +24,8 @@ with no Python per step: the analytic block-tridiagonal Jacobian, the Newton sys
 reduced to the velocities and solved by a banded LU; the constrained model with a
 forward-difference dense Jacobian; the external flow of Eqs. 34-37 included) whenever
 the actuation allows it (the travelling wave of Eq. 11 with ``exact=False``, a
-Fourier-series curvature, or no actuation).  Measured (Table 1, N = 40, rtol 1e-6, benchmarks/bench_reduced_periodic.py):
+Fourier-series curvature, the curvature law of Eq. 55 with its tanh start, or no
+actuation).  Measured (Table 1, N = 40, rtol 1e-6, benchmarks/bench_reduced_periodic.py):
 5-10x faster than SciPy's Radau on the PM chain; U/(L f) agrees with it to ~1e-7-1e-6
 relative (tests/reduced_model/test_radau.py).  Otherwise, or with ``method="Radau"``:
 SciPy's implicit Radau with the same compiled right-hand side and sparse analytic
@@ -465,7 +466,8 @@ def simulate(
         constrained model it must satisfy the joint constraints.
     method : ``"auto"`` (default): the compiled Radau IIA integrator of
         :mod:`reduced_model._radau` when it can run the case (no external flow; the
-        travelling wave with ``exact=False``, a ``FourierCurvature`` or no actuation),
+        travelling wave with ``exact=False``, a ``FourierCurvature``, the curvature law
+        ``CurvatureLawActuation`` or no actuation),
         SciPy's ``"Radau"`` otherwise; ``"compiled"`` (that integrator or an error);
         or a SciPy integrator (``"Radau"``, ``"BDF"``, or an explicit one).
 
@@ -491,7 +493,7 @@ def simulate(
         tables = compiled_tables(params, model, act, external_flow)
         if tables is None and method == "compiled":
             raise ParameterError("method 'compiled' needs an actuation with a Fourier form "
-                                 "(travelling wave, FourierCurvature, none)")
+                                 "(travelling wave, FourierCurvature, curvature law, none)")
         method = "compiled" if tables is not None else "Radau"
     if model == "constrained":
         ode = ConstrainedODE(params, act, external_flow)

@@ -439,3 +439,24 @@ def test_run_key_keeps_an_end_time_given_in_the_overrides():
     assert a != b
     assert resolved.overrides(None, ResolvedSettings(overrides={"time.t_end": 3.0}),
                               64)["case"]["time.t_end"] == 3.0
+
+
+def test_reduced_run_records_the_periodic_orbit_or_its_fallback():
+    """comparison.reduced.periodic: U_mean from the orbit (agreeing with the march to its
+    settling error) or, flagged, from the march; the series stays the march's."""
+    from comparison.config import ReducedSettings
+
+    kw = dict(N=8, periods=4, max_periods=40, tol=1e-3, samples_per_period=16, rtol=1e-6,
+              max_kappa_error=10.0)
+    r = reduced.run_reduced(GAITS["G0"], ReducedSettings(**kw, periodic=True), progress=False)
+    m = reduced.run_reduced(GAITS["G0"], ReducedSettings(**kw), progress=False)
+    assert m["U_method"] == "march" and "periodic_residual" not in m
+    np.testing.assert_array_equal(r["U"], m["U"])
+    assert r["U_mean_march"] == m["U_mean"]
+    assert np.isfinite(r["periodic_residual"]) and np.isfinite(r["max_multiplier"])
+    if r["U_method"] == "periodic":
+        assert not r["periodic_fallback"] and r["periodic_converged"]
+        assert r["U_mean"] == pytest.approx(r["U_mean_march"],
+                                            abs=20 * r["settle_change"] + 1e-9)
+    else:
+        assert r["periodic_fallback"] and r["U_mean"] == r["U_mean_march"]

@@ -9,6 +9,7 @@ integrator to its tolerance: against SciPy's Radau on the same equations
 import numpy as np
 import pytest
 
+from kinematics.gaits import NAMED_GAITS, resolve
 from kinematics.validation import ParameterError
 from reduced_model import _radau as R
 from reduced_model.actuation import CurvatureLawActuation, NoActuation, TravellingWave
@@ -88,10 +89,51 @@ def test_fourier_actuation_matches_python(act):
 def test_actuations_without_fourier_form_use_scipy():
     p = TABLE1.replace(N=8)
     assert R.fourier_tables(TravellingWave(exact=True), p) is None
-    assert R.fourier_tables(CurvatureLawActuation("G0"), p) is None
-    assert compiled_tables(p, "pm", CurvatureLawActuation("G0")) is None
+    assert compiled_tables(p, "pm", TravellingWave(exact=True)) is None
     with pytest.raises(ParameterError):
         simulate(p, actuation=TravellingWave(exact=True), periods=1, method="compiled")
+
+
+# G2 and Gglobal exist only after an optimisation: an in-bounds stand-in of its results
+# (one of them at the bounds, where the smoke optimisations end)
+_OPT = {"named_gaits": {
+    "G2": {"params": {"K0": 0.0, "K1": 0.0, "K2": 2 * np.pi, "K3": 0.0, "tau_tail": 1.4}},
+    "Gglobal": {"params": {"K0": 3.1, "K1": 0.7, "K2": 4.9, "K3": 6.0, "tau_tail": 1.66}}}}
+
+
+@pytest.mark.parametrize("name", NAMED_GAITS)
+@pytest.mark.parametrize("ramp", [True, False])
+def test_curvature_law_is_one_harmonic_with_the_tanh_start(name, ramp):
+    """Eq. 55 at the joints is exactly a one-harmonic Fourier table times tanh(pi f t)."""
+    gait = resolve(name, results=_OPT)
+    act = CurvatureLawActuation(gait, ramp=ramp)
+    p = TABLE1.replace(N=40, L=0.8, f=1.7)
+    kc, ks, ramp_kind = R.fourier_tables(act, p)
+    assert kc.shape == ks.shape == (p.N - 1, 2)
+    assert ramp_kind == (R.RAMP_TANH if ramp else R.RAMP_NONE)
+    out = np.zeros(p.N - 1)
+    for t in (0.0, 0.013, 0.1, 0.37, 0.5, 1.3, 7.77):
+        R.kappa_fourier(t, kc, ks, p.f, ramp_kind, out)
+        ref = act.kappa(p, t)
+        np.testing.assert_allclose(out, ref, rtol=0, atol=1e-13 * np.abs(ref).max() + 1e-300)
+        if ramp and t == 0.0:
+            assert not np.any(out)
+
+
+def test_curvature_law_runs_compiled_and_matches_scipy():
+    """simulate(method="auto") takes the compiled path for the curvature law and agrees
+    with SciPy's Radau (method="Radau") to the integrator tolerance."""
+    p = TABLE1.replace(N=10, f=2.0)
+    act = CurvatureLawActuation("G1")
+    kw = {"periods": 2, "samples_per_period": 20, "rtol": 1e-7, "actuation": act}
+    a = simulate(p, "pm", **kw)
+    b = simulate(p, "pm", method="Radau", **kw)
+    assert "nsteps" in a.stats and "nsteps" not in b.stats
+    ua, ub = _com_speeds(a), _com_speeds(b)
+    np.testing.assert_allclose(ua, ub, rtol=2e-5, atol=1e-6 * np.abs(ub).max())
+    for name in ("x", "phi", "u", "omega"):
+        va, vb = getattr(a, name), getattr(b, name)
+        np.testing.assert_allclose(va, vb, atol=2e-5 * np.abs(vb).max())
 
 
 @pytest.mark.parametrize("model, with_flow", [("pm", False), ("leading-order", False),
