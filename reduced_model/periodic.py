@@ -660,15 +660,21 @@ def _solve(params, actuation, st, initial, newton) -> PeriodicResult:
         z = z + step
         it += 1
     floquet_exact = False
+
+    def exact_monodromy(per_):
+        """The Newton matrix (and so the multipliers) at the orbit itself, if it can be made."""
+        nonlocal A, newton_inv, floquet_exact, n_mono, res_A
+        try:
+            A, newton_inv = newton_matrix(per_)
+        except (SimulationError, np.linalg.LinAlgError):
+            return
+        floquet_exact = True
+        n_mono += 1
+        res_A = 0.0
+
     if (converged and st.floquet and per is not None
             and (A is None or not res_A <= st.floquet_reuse_residual)):
-        try:
-            A, newton_inv = newton_matrix(per)
-            floquet_exact = True
-            n_mono += 1
-            res_A = 0.0
-        except (SimulationError, np.linalg.LinAlgError):
-            pass
+        exact_monodromy(per)
     if converged and per is not None and A is not None and st.unstable_margin > 0:
         # confirm an apparent instability with twice the variational steps
         if np.max(np.abs(np.linalg.eigvals(A))) > 1.0 + st.unstable_margin \
@@ -676,13 +682,7 @@ def _solve(params, actuation, st, initial, newton) -> PeriodicResult:
             sh.var_steps = min(2 * sh.var_steps, st.max_var_steps)
             per = sh.period(z, dense=True)
             n_periods += 1
-            try:
-                A, newton_inv = newton_matrix(per)
-                floquet_exact = True
-                n_mono += 1
-                res_A = 0.0
-            except (SimulationError, np.linalg.LinAlgError):
-                pass
+            exact_monodromy(per)
     mult = np.linalg.eigvals(A) if A is not None else np.zeros(0, complex)
     mult = mult[np.argsort(-np.abs(mult))]
     # head-first sign: displacement against the body axis (the body axis points head -> tail
