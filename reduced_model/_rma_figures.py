@@ -278,7 +278,9 @@ def fig8(cfg=None):
     log.info("fig8: %s", summary)
     plt = _plt()
     fig, ax = plt.subplots(figsize=(5, 3.6))
-    ax.bar(np.arange(1, n_modes + 1), elastic / elastic.max(), color="C0")
+    modes = np.arange(1, n_modes + 1)
+    ax.bar(modes, elastic / elastic.max(), color="C0")
+    ax.set_xticks(modes)  # mode numbers are integers: one tick per bar, no 0.5 steps
     ax.set_xlabel("Euler-Bernoulli mode number")
     ax.set_ylabel("weight (normalised)")
     data = {"coefficients": {"t": t, "coeffs": coeffs, "residual": resid, "amplitude": amp,
@@ -437,14 +439,19 @@ def fig12(cfg=None):
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     for ax, sw, lab in ((axes[0], sa, "(a) travelling-wave $\\kappa_i$"),
                         (axes[1], sb, "(b) $\\kappa_i$ = kinematics observed at the optimum of (a)")):
-        ax.semilogx(sw.values, sw.U_over_Uw, "-s", color="C0", ms=4)
+        (hu,) = ax.semilogx(sw.values, sw.U_over_Uw, "-s", color="C0", ms=4,
+                            label=r"$U/U_{\rm w}$, left axis (filled squares, solid line)")
         ax.set_xlabel("Young's modulus E (Pa)")
         ax.set_ylabel(r"$U/U_{\rm w}$", color="C0")
         tw = ax.twinx()
-        tw.semilogx(sw.values, sw.alpha_hat, "--s", color="C3", ms=4, mfc="none")
+        (ha,) = tw.semilogx(sw.values, sw.alpha_hat, "--s", color="C3", ms=4, mfc="none",
+                            label=r"$\alpha/(Lf)$, right axis (open squares, dashed line)")
         tw.set_ylabel(r"$\alpha/(Lf) = -\sum\langle v_i\phi_i\rangle/(N L f)$", color="C3")
         ax.set_title(lab, loc="left", fontsize=9)
-    fig.tight_layout()
+    # filled vs open markers encode the quantity (swimming speed vs alpha), not a run status
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
+    fig.legend([hu, ha], [hu.get_label(), ha.get_label()], loc="lower center", ncol=2,
+               fontsize=9, frameon=False)
     data = {"a": _sweep_data(sa, "Pa"), "b": _sweep_data(sb, "Pa"),
             "observed_kappa": {"E_opt": e_opt, "coeffs_real": coeffs.real, "coeffs_imag": coeffs.imag,
                                "units": {"E_opt": "Pa", "coeffs_real": "1/m", "coeffs_imag": "1/m"}},

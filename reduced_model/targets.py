@@ -97,8 +97,10 @@ def plot_fig2(c, runs):
         ax.set_xlabel("t f")
         ax.axhline(0, color="0.8", lw=0.5)
     axes[0, 0].set_ylabel("COM velocity / U$_w$")
-    axes[0, -1].legend(fontsize=7, loc="lower right")
-    fig.tight_layout()
+    # one figure-level legend below the panels: it covers no curve of any panel
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.tight_layout(rect=(0, 0.09, 1, 1))
+    fig.legend(handles, labels, loc="lower center", ncol=4, fontsize=9, frameon=False)
     return fig
 
 
