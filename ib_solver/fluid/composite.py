@@ -134,6 +134,12 @@ def _scalar_kinds(domain, bc_lo, bc_hi):
     return lo, hi
 
 
+#: the default smoothing sweeps of the FAC V-cycle, per level and leg
+SMOOTH = 3
+#: the default unknowns up to which a periodic problem is factorised, per dimension
+DIRECT_LIMIT = {2: 400_000, 3: 0}
+
+
 class CompositeSolver:
     """``(alpha - beta L^c) q = f`` on the valid cells of a hierarchy (module docstring).
 
@@ -148,18 +154,27 @@ class CompositeSolver:
         ``alpha >= 0``, ``beta > 0``.
     tol : float
         Relative residual (2-norm over the valid cells) at which :meth:`solve` stops.
-    smooth : int
-        Red–black Gauss–Seidel sweeps before and after the coarse correction, per level.
+    smooth : int, optional
+        Red–black Gauss–Seidel sweeps before and after the coarse correction, per level
+        (3: the 3D eel's projection at L/64 takes 12 GMRES iterations instead of 18 with 2,
+        and its step 0.32 s instead of 0.51 s; 4 and 6 sweeps cost more than they save).
+        Default :data:`SMOOTH`.
     direct_limit : int, optional
         On a periodic domain the operator is assembled as a sparse matrix
-        (:mod:`ib_solver.fluid.composite_matrix`); up to this many unknowns (default 400 000
-        in 2D, 40 000 in 3D) it is factorised once (SuperLU) and every solve is direct, above
-        it GMRES uses the assembled matrix.  0 keeps the matrix-free GMRES of every case.
+        (:mod:`ib_solver.fluid.composite_matrix`); up to this many unknowns (default
+        :data:`DIRECT_LIMIT`: 400 000 in 2D, 0 in 3D) it is factorised once (SuperLU) and
+        every solve is direct, above it GMRES uses the assembled matrix.  0: GMRES in every
+        case.  In 3D the fill-in makes the factorisation cost more than it saves (1.4 s for
+        the 23 000 cells of the 3D eel at L/32, whose hierarchy changes every few regrids
+        early on; ``benchmarks/bench_composite_poisson.py``).
+    assemble : bool
+        Assemble the operator on a periodic domain (GMRES multiplies by the matrix, faster
+        than the ghost fills and stencils of :meth:`matvec`); False keeps GMRES matrix-free.
     """
 
     def __init__(self, hierarchy, bc_lo=None, bc_hi=None, alpha: float = 0.0,
-                 beta: float = 1.0, tol: float = 1e-10, smooth: int = 2,
-                 direct_limit: int | None = None):
+                 beta: float = 1.0, tol: float = 1e-10, smooth: int | None = None,
+                 direct_limit: int | None = None, assemble: bool = True):
         self.hierarchy = hierarchy
         dom = hierarchy.domain
         self.dim = dom.dim
@@ -170,7 +185,7 @@ class CompositeSolver:
         self.alpha = require_nonnegative("alpha", alpha)
         self.beta = require_positive("beta", beta)
         self.tol = tol
-        self.smooth = smooth
+        self.smooth = SMOOTH if smooth is None else smooth
         self.levels = hierarchy.levels
         self.cf = [None] + [CellCoarseFine(self.levels[l], self.levels[l - 1])
                             for l in range(1, len(self.levels))]
@@ -210,9 +225,10 @@ class CompositeSolver:
         self._index = {}
         self._matrix = None          # the assembled operator (periodic domains)
         self._lu = None
+        self.assemble = bool(assemble)
         #: unknowns up to which a periodic problem is solved directly (sparse LU)
-        self.direct_limit = direct_limit if direct_limit is not None else (
-            400_000 if self.dim == 2 else 40_000)
+        self.direct_limit = (DIRECT_LIMIT[self.dim] if direct_limit is None
+                             else direct_limit)
         self._prolong = [None] * len(self.levels)
         self.last_info = {}
 
@@ -432,26 +448,30 @@ class CompositeSolver:
             self._smooth_level(l, self._e[l], res[l], self.smooth)
         return self.to_vector(self._e)
 
-    def _direct_solver(self):
-        """The sparse LU factors of the assembled operator (bordered by the volume
-        constraint when singular), built on first use; None when the operator is not
-        assembled (a bounded domain) or too large for a direct solve (``direct_limit``)."""
-        if (self._lu is None and self._matrix is None and self.direct_limit > 0
-                and self.hierarchy.domain.all_periodic):
+    def _assembled(self):
+        """The operator as a sparse matrix (:mod:`ib_solver.fluid.composite_matrix`), built on
+        first use; None on a bounded domain or when ``assemble`` is off (matrix-free)."""
+        if self._matrix is None and self.assemble and self.hierarchy.domain.all_periodic:
             from ib_solver.fluid.composite_matrix import cell_operator
 
             self._matrix = cell_operator(self)
-            if self.size <= self.direct_limit:
-                A = self._matrix
-                if self.singular:
-                    # the solution is fixed up to a constant: pin the first unknown (a cell of
-                    # the coarsest level) to zero -- its equation follows from the others for a
-                    # compatible right-hand side -- and remove the volume mean afterwards
-                    A = A.tocsr(copy=True)
-                    A.data[A.indptr[0]:A.indptr[1]] = 0.0
-                    A = A + sparse.csr_matrix(([1.0], ([0], [0])), shape=A.shape)
-                    A.eliminate_zeros()
-                self._lu = spla.splu(sparse.csc_matrix(A), permc_spec="MMD_AT_PLUS_A")
+        return self._matrix
+
+    def _direct_solver(self):
+        """The sparse LU factors of the assembled operator (bordered by the volume
+        constraint when singular), built on first use; None when the operator is not
+        assembled or too large for a direct solve (``direct_limit``)."""
+        if self._lu is None and self.size <= self.direct_limit and self._assembled() is not None:
+            A = self._matrix
+            if self.singular:
+                # the solution is fixed up to a constant: pin the first unknown (a cell of
+                # the coarsest level) to zero -- its equation follows from the others for a
+                # compatible right-hand side -- and remove the volume mean afterwards
+                A = A.tocsr(copy=True)
+                A.data[A.indptr[0]:A.indptr[1]] = 0.0
+                A = A + sparse.csr_matrix(([1.0], ([0], [0])), shape=A.shape)
+                A.eliminate_zeros()
+            self._lu = spla.splu(sparse.csc_matrix(A), permc_spec="MMD_AT_PLUS_A")
         return self._lu
 
     def _direct_solve(self, b) -> np.ndarray:
@@ -509,7 +529,8 @@ class CompositeSolver:
             self.from_vector(x, q)
             self.fill(q)
             return q, self.last_info
-        matvec = self.matvec if self._matrix is None else (lambda v: self._matrix @ v)
+        A = self._assembled()
+        matvec = self.matvec if A is None else A.dot
         project = ((lambda v: v - np.dot(v, self.volumes) / self.volumes.sum())
                    if self.singular else None)
         x, self.last_info = gmres_solve(matvec, b, self.precondition, x0, tol, 30, maxiter,

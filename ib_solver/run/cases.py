@@ -33,6 +33,15 @@ can be changed again with ``--set``.  Set-ups (our choices, see the report):
   per L, thresholds 0.25, 0.5, 1); gait by ``--set body.gait=G1``; the sphere at finest
   ``D/16`` over three levels (coarsest ``D/4``, ratios 2, 2, thresholds 0.5, 1).  The finest
   spacing by ``--set resolution=...`` (a multiple of the coarsest cells' ``prod(ratios)``).
+* ``eel3d-amr`` -- the 3D eel of ``eel3d`` on the paper's hierarchy with cubic cells:
+  coarsest ``L/4`` (``32 x 16 x 4``; the paper's ``32 x 16 x 8`` has cells of
+  ``0.25 x 0.25 x 0.125`` L, which this solver does not support), ratios 4, 4, 2, four
+  levels, finest ``L/128`` in every direction (the paper's finest is ``L/128`` in x and y,
+  ``L/256`` in z), cells with ``|omega| > 2f`` refined on levels 0-2 as in the paper; gait
+  by ``--set body.gait=G1``.  The finest spacing is ``resolution`` (cells per L), with
+  ``amr.levels`` and ``amr.ratios`` giving the coarsest ``L/4`` again: ``--set resolution=64
+  --set amr.levels=3 --set amr.ratios=[4,4] --set amr.vorticity_thresholds=[2,2]`` for
+  ``L/64``, ``resolution=32``, ``amr.ratios=[4,2]`` for ``L/32``.
 * ``eel2d-frame`` -- the same eel (gait G0; ``--set body.gait=G1`` etc.) in a
   periodic ``5L x 2L`` box that follows it (``frame.enabled``,
   :class:`ib_solver.ib.frame.FollowingFrame`): the eel is held near
@@ -114,6 +123,23 @@ _SPHERE = {
 }
 
 
+#: the 3D curvature-law eel (IBAMR eel3d-like body: elliptical sections) in 8L x 4L x L (the
+#: paper's domain) on a uniform grid (``eel3d``); coarse uniform grids resolve the body poorly
+_EEL3D = {
+    "case": "eel3d",
+    "dim": 3,
+    "domain": {"lower": [0.0, 0.0, 0.0], "upper": [8.0, 4.0, 1.0],
+               "bc": ["periodic", "periodic", "periodic"]},
+    "resolution": 16.0,
+    "fluid": {"rho": 1.0, "mu": 0.785 / 5609.0, "U_inf": [0.0, 0.0, 0.0]},
+    "fringe": {"enabled": False},
+    "body": {"type": "eel", "centre": [5.0, 2.0, 0.5], "gait": "G0", "length": 1.0,
+             "tail_beat_frequency": 1.0, "ramp": True, "profile": "ibamr"},
+    "time": {"t_end": 6.0, "dt_max": 0.01},
+    "analysis": {"U_ref": 1.0, "t_avg": 5.0},
+}
+
+
 CASES: dict[str, dict] = {
     "cylinder-re20": _cylinder(20, 40.0, 30.0),
     "cylinder-re40": _cylinder(40, 50.0, 40.0),
@@ -143,21 +169,7 @@ CASES: dict[str, dict] = {
         "analysis": {"U_ref": 1.0, "t_avg": 10.0},
     },
     "sphere-re100": _SPHERE,
-    # 3D curvature-law eel (IBAMR eel3d-like body, elliptical sections) in 8L x 4L x L
-    # (the paper's domain); not a validated case -- coarse grids resolve the body poorly.
-    "eel3d": {
-        "case": "eel3d",
-        "dim": 3,
-        "domain": {"lower": [0.0, 0.0, 0.0], "upper": [8.0, 4.0, 1.0],
-                   "bc": ["periodic", "periodic", "periodic"]},
-        "resolution": 16.0,
-        "fluid": {"rho": 1.0, "mu": 0.785 / 5609.0, "U_inf": [0.0, 0.0, 0.0]},
-        "fringe": {"enabled": False},
-        "body": {"type": "eel", "centre": [5.0, 2.0, 0.5], "gait": "G0", "length": 1.0,
-                 "tail_beat_frequency": 1.0, "ramp": True, "profile": "ibamr"},
-        "time": {"t_end": 6.0, "dt_max": 0.01},
-        "analysis": {"U_ref": 1.0, "t_avg": 5.0},
-    },
+    "eel3d": _EEL3D,
     **{eel_case_name(g): _eel(g) for g in NAMED_GAITS},
     # the adaptive variants: cylinder at finest D/32 (coarsest D/2, ratios 4, 4); IBAMR's
     # eel2d hierarchy (coarsest 32 x 16, ratio 4, 4 levels: finest 256 cells per L; its
@@ -166,6 +178,9 @@ CASES: dict[str, dict] = {
                                (4, 4), (0.5, 1.0)),
     "eel2d-amr": _amr(_eel("G0"), "eel2d-amr", 256.0, (4, 4, 4), (0.25, 0.5, 1.0)),
     "sphere-re100-amr": _amr(_SPHERE, "sphere-re100-amr", 16.0, (2, 2), (0.5, 1.0)),
+    # the paper's 3D hierarchy with cubic cells: coarsest L/4 (32 x 16 x 4), ratios 4, 4, 2,
+    # finest L/128, |omega| > 2f tagged on levels 0-2
+    "eel3d-amr": _amr(_EEL3D, "eel3d-amr", 128.0, (4, 4, 2), (2.0, 2.0, 2.0)),
     "eel2d-frame": {
         **_eel("G0"),
         "case": "eel2d-frame",

@@ -33,11 +33,11 @@ def _hierarchy(n, r, dim, kind, fine_boxes):
     return Hierarchy(dom, [Level(dom), Level(dom, boxes, ratio=r, number=1)])
 
 
-def _solve(n, r, dim, kind, alpha, fine_boxes, direct_limit=0):
+def _solve(n, r, dim, kind, alpha, fine_boxes, direct_limit=0, assemble=True):
     h = _hierarchy(n, r, dim, kind, fine_boxes)
     side = [kind if kind != "periodic" else "neumann"] * dim
     s = CompositeSolver(h, bc_lo=side, bc_hi=side, alpha=alpha, beta=1.0, tol=1e-11,
-                        direct_limit=direct_limit)
+                        direct_limit=direct_limit, assemble=assemble)
     lam = -dim * K[kind] ** 2
     f = [CellField(lev, 1) for lev in h.levels]
     for l, lev in enumerate(h.levels):
@@ -85,10 +85,13 @@ def test_manufactured_solution_second_order_in_max_norm(dim, kind, ratio, alpha,
 @pytest.mark.parametrize("alpha", [0.0, 40.0])
 def test_the_direct_solve_of_the_assembled_operator_matches_gmres(dim, ratio, alpha):
     """On a periodic domain the assembled operator is factorised (SuperLU): its solution is
-    GMRES's to the tolerance, and it is second order too."""
+    GMRES's (matrix-free, and on the assembled matrix) to the tolerance, and it is second
+    order too."""
     boxes = [(lo[:dim], hi[:dim]) for lo, hi in EDGE]
     n = 16 if dim == 2 else 8
-    e_it, _ = _solve(n, ratio, dim, "periodic", alpha, boxes)
+    e_it, _ = _solve(n, ratio, dim, "periodic", alpha, boxes, assemble=False)
+    e_mat, info = _solve(n, ratio, dim, "periodic", alpha, boxes)
+    assert "direct" not in info and abs(e_mat - e_it) <= 1e-9 * e_it
     e_dir, info = _solve(n, ratio, dim, "periodic", alpha, boxes, direct_limit=10**6)
     assert info["direct"] and info["rel_residual"] <= 1e-12
     assert abs(e_dir - e_it) <= 1e-9 * e_it

@@ -1,0 +1,108 @@
+"""The composite Poisson solver's settings on the 3D eel's adaptive grid: the defaults
+before and after 2026-12-20 in one process, timed over the same steps, with the ratio.
+
+Usage::
+
+    python benchmarks/bench_composite_poisson.py [--resolution 64] [--warmup-time 0.1]
+        [--steps 20] [--json]
+
+The eel (``eel3d-amr``, gait G0; finest ``L/resolution``, coarsest ``L/4``: ratios 4, 2
+at L/32, 4, 4 at L/64, 4, 4, 2 at L/128) steps from rest to ``--warmup-time`` and is
+checkpointed; each setting then resumes from that checkpoint and is timed over the same
+``--steps`` steps (regrids included, so the factorisations of new hierarchies count):
+
+* ``before``: 2 smoothing sweeps per level and leg, the operator factorised (SuperLU) up to
+  40 000 unknowns in 3D (the defaults until 2026-12-20);
+* ``after``: 3 sweeps, GMRES on the assembled matrix, no factorisation in 3D (the defaults
+  now: :data:`ib_solver.fluid.composite.SMOOTH`, :data:`~ib_solver.fluid.composite.DIRECT_LIMIT`).
+
+Reported per setting: seconds per step, the projection's GMRES iterations in the last step, new
+and kept hierarchies; the ratio ``before / after`` of the time per step.
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import ib_solver.fluid.composite as composite
+from ib_solver.run import checkpoint
+from ib_solver.run.cases import get_case
+from ib_solver.run.config import DEFAULTS, apply_overrides, merge
+from ib_solver.run.simulation import Simulation
+from kinematics.cli_output import emit
+
+SETTINGS = {"before": {"smooth": 2, "direct_limit": {2: 400_000, 3: 40_000}},
+            "after": {"smooth": composite.SMOOTH, "direct_limit": dict(composite.DIRECT_LIMIT)}}
+RATIOS = {32: [4, 2], 64: [4, 4], 128: [4, 4, 2]}
+
+
+def _config(resolution: float) -> dict:
+    ratios = RATIOS[int(resolution)]
+    cfg = merge(DEFAULTS, get_case("eel3d-amr"))
+    return apply_overrides(cfg, {"resolution": resolution, "amr.levels": len(ratios) + 1,
+                                 "amr.ratios": ratios,
+                                 "amr.vorticity_thresholds": [2.0] * len(ratios),
+                                 "time.t_end": 1e6, "output.checkpoint_interval": 1e6,
+                                 "output.field_interval": 0, "output.points_interval": 0})
+
+
+def measure(cfg: dict, start: Path, name: str, steps: int) -> dict:
+    s = SETTINGS[name]
+    saved = composite.SMOOTH, dict(composite.DIRECT_LIMIT)
+    composite.SMOOTH, composite.DIRECT_LIMIT = s["smooth"], dict(s["direct_limit"])
+    try:
+        with tempfile.TemporaryDirectory() as tmp:
+            shutil.copy(start / "checkpoint.h5", Path(tmp) / "checkpoint.h5")
+            sim = Simulation(cfg, outdir=tmp, restart=True)
+            r0 = (sim.adaptive.regrids, sim.adaptive.reused)
+            t0 = time.perf_counter()
+            sim.run(progress=False, max_steps=steps)
+            wall = time.perf_counter() - t0
+            its = sim.fluid.last_info.get("projection_iterations", 0)
+    finally:
+        composite.SMOOTH, composite.DIRECT_LIMIT = saved
+    return {"s_per_step": wall / steps, "projection_iterations_last": its,
+            "new_hierarchies": sim.adaptive.regrids - r0[0],
+            "hierarchies_kept": sim.adaptive.reused - r0[1], "t": sim.ib.t,
+            "cells_per_level": sim.hierarchy.cells_per_level()}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--resolution", type=float, default=64.0, choices=(32.0, 64.0, 128.0))
+    ap.add_argument("--warmup-time", type=float, default=0.1)
+    ap.add_argument("--steps", type=int, default=20)
+    ap.add_argument("--json", action="store_true")
+    a = ap.parse_args(argv)
+    if a.steps < 1:
+        ap.error(f"--steps must be >= 1, got {a.steps}")
+    if not 0.0 <= a.warmup_time <= 6.0:
+        ap.error(f"--warmup-time must be in [0, 6], got {a.warmup_time}")
+    cfg = _config(a.resolution)
+    with tempfile.TemporaryDirectory() as tmp:
+        sim = Simulation(cfg, outdir=tmp)
+        while sim.ib.t < a.warmup_time:
+            sim.run(progress=False, max_steps=5)
+        checkpoint.save(sim, Path(tmp) / "checkpoint.h5")
+        out = {"resolution": a.resolution, "t_start": sim.ib.t, "steps": a.steps}
+        for name in SETTINGS:
+            out[name] = measure(cfg, Path(tmp), name, a.steps)
+    out["ratio_before_over_after"] = out["before"]["s_per_step"] / out["after"]["s_per_step"]
+    lines = [f"3D eel, finest L/{a.resolution:g}, {a.steps} steps from t = {out['t_start']:.3f}"]
+    for name in SETTINGS:
+        r = out[name]
+        lines.append(f"{name:7s} {r['s_per_step']:.4f} s/step, {r['projection_iterations_last']}"
+                     f" projection iterations in the last step, {r['new_hierarchies']} new / "
+                     f"{r['hierarchies_kept']} kept hierarchies, cells {r['cells_per_level']}")
+    lines.append(f"before / after time per step: {out['ratio_before_over_after']:.2f}")
+    emit(out, a.json, "\n".join(lines))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
