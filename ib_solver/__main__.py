@@ -33,7 +33,8 @@ def main(argv=None) -> int:
                    help="resume from OUT/checkpoint.h5 when it exists")
     r.add_argument("--init-from", default=None, metavar="CHECKPOINT",
                    help="start from the state of the same run at another resolution "
-                        "(a checkpoint.h5 or final_state.h5; periodic domains only)")
+                        "(a checkpoint.h5 or final_state.h5; periodic domains only; on the "
+                        "adaptive grid, a run with fewer levels: the new run adds levels)")
     r.add_argument("--json", action="store_true", help="one JSON object on stdout")
     c = sub.add_parser("cases", help="list shipped cases")
     c.add_argument("--json", action="store_true")

@@ -22,6 +22,14 @@ solve projects it.  The Lagrangian points are rebuilt at the new spacing from
 the body's kinematics.  The diagnostics history starts again at ``t0``, so the
 run's per-period speeds are those of the new grid only.
 
+On the adaptive grid (:func:`load_into_adaptive`) the new run adds finer levels to the
+source's hierarchy: the two share the coarsest level and the source's refinement ratios
+(``amr.ratios`` of the source a leading part of the new run's), so the source's
+hierarchy and its per-patch state are restored as they were and a regrid at the start
+builds the new finer levels for the bodies' points and the vorticity there, prolonging
+the velocity divergence-preservingly and projecting (:mod:`ib_solver.fluid.composite_regrid`,
+as any regrid does).  Nothing is interpolated where the source had cells.
+
 Only fully periodic domains are supported, and the two configurations must be
 the same apart from the resolution, the output and run-control settings and the
 discretisation's time step (``fluid.cfl``, ``time.dt_max``), advection scheme and time
@@ -50,6 +58,8 @@ from kinematics.validation import ParameterError
 FREE_KEYS = ("resolution", "output", "mesh.patches", "fluid.workers", "fluid.cfl",
              "fluid.viscous_number", "fluid.advection",
              "ib.deformation_velocity_time", "time.dt_max", "time.cfl_hard")
+# and on the adaptive grid: the levels added (checked against the source's separately)
+AMR_FREE_KEYS = ("amr.levels", "amr.ratios", "amr.vorticity_thresholds")
 
 
 def _drop(cfg: dict, dotted: str) -> None:
@@ -98,6 +108,73 @@ def linear_resample(src: PatchArrays, src_origin, src_h: float, dst_origin, dst_
     return out
 
 
+def _source(sim, path, free) -> tuple:
+    """The checkpoint tree at ``path``, its validated configuration (run control back at
+    the defaults, ``time.t_end`` the new run's), its integrator state and time; refused
+    (naming ``init_from``) if the configurations differ in more than ``free`` or the state
+    is not before the new run's ``time.t_end``."""
+    from ib_solver.run.checkpoint import integrator_state
+    from ib_solver.run.config import DEFAULTS, merge, recorded, validate
+
+    tree = io.read_checkpoint(path)
+    try:
+        stored = recorded(tree["config_json"])
+    except ParameterError as e:
+        raise ParameterError(f"init_from {path}: the source run's configuration has {e}") from e
+    a, b = copy.deepcopy(stored), sim.config_for_record()
+    for k in free:
+        _drop(a, k)
+        _drop(b, k)
+    diff = _differences(a, b)
+    if diff:
+        raise ParameterError(f"init_from {path}: the source run's configuration differs in "
+                             f"{', '.join(diff)} (only {', '.join(free)} may differ)")
+    src_cfg = merge(DEFAULTS, stored)      # the run-control keys back, at their defaults
+    src_cfg["time"]["t_end"] = float(sim.cfg["time"]["t_end"])
+    src_cfg = validate(src_cfg)
+    state = integrator_state(tree, path)
+    t0 = float(state["t"])
+    t_end = float(sim.cfg["time"]["t_end"])
+    if not t0 < t_end:
+        raise ParameterError(f"init_from {path}: the source state is at t = {t0:g} s, "
+                             f"not before time.t_end = {t_end:g} s")
+    return tree, src_cfg, state, t0
+
+
+def load_into_adaptive(sim, path) -> dict:
+    """Set the adaptive ``sim``'s state from the checkpoint at ``path``: an adaptive run of
+    the same configuration with fewer levels (module docstring).
+
+    Returns ``{"path", "t", "resolution"}`` of the source.  Raises ``ParameterError``
+    (naming ``init_from``) when the configurations differ in more than :data:`FREE_KEYS`
+    and :data:`AMR_FREE_KEYS`, the source is uniform, its levels are not the new run's
+    coarsest ones (the same coarsest cells, its ratios leading the new ratios, fewer
+    levels), or it is not before ``time.t_end``.
+    """
+    _, src_cfg, state, t0 = _source(sim, path, FREE_KEYS + AMR_FREE_KEYS)
+    cfg = sim.cfg
+    src_r, new_r = list(src_cfg["_ratios"]), list(cfg["_ratios"])
+    src_levels = int(src_cfg["amr"]["levels"])
+    if src_levels < 2:
+        raise ParameterError(f"init_from {path}: the source run is on a uniform grid "
+                             "(amr.levels 1); an adaptive run starts from an adaptive state")
+    src_coarse = float(src_cfg["resolution"]) / float(np.prod(src_r))
+    new_coarse = float(cfg["resolution"]) / float(np.prod(new_r))
+    if not (src_levels < int(cfg["amr"]["levels"]) and new_r[:len(src_r)] == src_r
+            and abs(src_coarse - new_coarse) <= 1e-9 * new_coarse):
+        raise ParameterError(
+            f"init_from {path}: the source's levels must be the new run's coarsest ones: "
+            f"the same coarsest level (source {src_coarse:g}, new {new_coarse:g} cells per "
+            f"m), amr.ratios {src_r} leading the new {new_r}, and fewer levels (source "
+            f"{src_levels}, new {cfg['amr']['levels']})")
+    ib = sim.ib
+    ib.load_lagrangian_state(state, step=0)
+    ib.replace_fluid(ib.fluid.load_state_dict(state["fluid"]))
+    sim.adaptive.accumulated = 0.0
+    sim.adaptive.regrid(ib)
+    return {"path": str(path), "t": t0, "resolution": float(src_cfg["resolution"])}
+
+
 def load_into(sim, path) -> dict:
     """Set ``sim``'s integrator state from the checkpoint at ``path`` (another resolution).
 
@@ -107,35 +184,13 @@ def load_into(sim, path) -> dict:
     """
     from ib_solver.fields.layout import join_patches
     from ib_solver.run.build import build_domain
-    from ib_solver.run.checkpoint import integrator_state
-    from ib_solver.run.config import DEFAULTS, merge, recorded, validate
 
     grid = sim.grid
     if not grid.all_periodic:
         raise ParameterError(f"init_from needs a periodic domain (domain.bc all 'periodic'), "
                              f"got {list(grid.bc)!r}")
-    tree = io.read_checkpoint(path)
-    try:
-        stored = recorded(tree["config_json"])
-    except ParameterError as e:
-        raise ParameterError(f"init_from {path}: the source run's configuration has {e}") from e
-    a, b = copy.deepcopy(stored), sim.config_for_record()
-    for k in FREE_KEYS:
-        _drop(a, k)
-        _drop(b, k)
-    diff = _differences(a, b)
-    if diff:
-        raise ParameterError(f"init_from {path}: the source run's configuration differs in "
-                             f"{', '.join(diff)} (only {', '.join(FREE_KEYS)} may differ)")
-    src_cfg = merge(DEFAULTS, stored)      # the run-control keys back, at their defaults
-    src_cfg["time"]["t_end"] = float(sim.cfg["time"]["t_end"])
-    src = Level(build_domain(validate(src_cfg)))
-    state = integrator_state(tree, path)
-    t0 = float(state["t"])
-    t_end = float(sim.cfg["time"]["t_end"])
-    if not t0 < t_end:
-        raise ParameterError(f"init_from {path}: the source state is at t = {t0:g} s, "
-                             f"not before time.t_end = {t_end:g} s")
+    tree, src_cfg, state, t0 = _source(sim, path, FREE_KEYS)
+    src = Level(build_domain(src_cfg))
     fl = state["fluid"]
     has_prev = int(np.asarray(fl.get("has_prev", 0)))
     dim = grid.dim

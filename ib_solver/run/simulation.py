@@ -50,7 +50,6 @@ from ib_solver.run.summaries import (
     swimmer_summary,
     wake_length,
 )
-from kinematics.validation import ParameterError
 
 
 class Simulation:
@@ -79,7 +78,6 @@ class Simulation:
         if self.adaptive is None:
             self.ib.initialize(initial_velocity(cfg, self.grid))
         else:
-            self._refuse_for_amr(outdir, restart, init_from)
             self.ib.initialize(initial_velocity_function(cfg))
         self.init_from = None
         self.history = History()
@@ -140,16 +138,11 @@ class Simulation:
     def grid(self):
         return self.ib.fluid.level
 
-    def _refuse_for_amr(self, outdir, restart, init_from) -> None:
-        """What an adaptive run cannot do yet: stop before any step."""
-        if init_from is not None:
-            raise ParameterError("amr.levels > 1: --init-from (a state of another resolution) "
-                                 "is not supported on the adaptive grid yet")
-
     def _init_from(self, path) -> None:
         from ib_solver.run import sequencing
 
-        self.init_from = sequencing.load_into(self, path)
+        load = sequencing.load_into if self.adaptive is None else sequencing.load_into_adaptive
+        self.init_from = load(self, path)
         t0, out = self.ib.t, self.cfg["output"]
         # the output schedule continues from t0: frames from t0 on, checkpoints after it
         for name, key, after in (("next_field", "field_interval", False),
@@ -398,6 +391,8 @@ class Simulation:
             s["div_max_final"] = float(FH["div_max"][-1])
             s["kinetic_energy_final"] = float(FH["kinetic_energy"][-1])
             s["enstrophy_final"] = float(FH["enstrophy"][-1])
+        if self.init_from is not None:
+            s["init_from"] = self.init_from      # the state this run started from
         if not self.bodies:
             return s
         b = self.bodies[0]

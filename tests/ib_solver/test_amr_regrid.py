@@ -376,3 +376,56 @@ def test_a_body_on_a_fine_level_split_by_the_periodic_boundary_is_inside_it():
     assert np.allclose(tr.interpolate(u, X), [[1.0, 2.0]] * 3)
     with pytest.raises(RegridNeeded):
         tr.interpolate(u, np.array([[0.5, 0.4]]))
+
+
+def _cylinder_amr(**over):
+    base = {"dim": 2, "case": "amr-seq-test",
+            "domain": {"lower": [0.0, 0.0], "upper": [8.0, 4.0], "bc": ["periodic", "periodic"]},
+            "resolution": 8.0,
+            "fluid": {"rho": 1.0, "mu": 0.01, "U_inf": [1.0, 0.0], "perturbation": 0.1},
+            "fringe": {"enabled": True, "x0": 7.0, "x1": 8.0, "sigma_max": 5.0},
+            "body": {"type": "cylinder", "centre": [2.0, 2.0], "diameter": 1.0},
+            "time": {"t_end": 0.3, "dt_max": 0.05},
+            "amr": {"levels": 2, "ratios": [2], "vorticity_thresholds": [0.5]}}
+    return apply_overrides(merge(DEFAULTS, base), over)
+
+
+def test_an_adaptive_run_starts_from_a_coarser_adaptive_state_with_a_level_added(tmp_path):
+    """``init_from`` on the adaptive grid: the source's hierarchy and state are restored as
+    they were and the start's regrid adds the finer level (body and vorticity tags; the
+    level below may grow to nest it), with a divergence-free composite velocity; the time
+    and the body carry over; the coarsest level's velocity changes only by the regrid
+    projection and the synchronisation under the new level (a few per cent here)."""
+    src = Simulation(_cylinder_amr(**{"output.final_state": True}), outdir=tmp_path / "a")
+    src.run(progress=False)
+    u0 = [a.copy() for a in src.fluid.velocities[0][0].arrays]
+    fine = {"resolution": 16.0, "amr.levels": 3, "amr.ratios": [2, 2],
+            "amr.vorticity_thresholds": [0.5, 1.0], "time.t_end": 0.4}
+    sim = Simulation(_cylinder_amr(**fine), outdir=tmp_path / "b",
+                     init_from=tmp_path / "a" / "final_state.h5")
+    assert sim.hierarchy.n_levels == 3 and sim.ib.t == pytest.approx(src.ib.t)
+    assert sim.init_from["resolution"] == 8.0
+    assert sim.grid.dx == pytest.approx(1 / 16)
+    div = sim.fluid.projection.max_divergence(sim.fluid.velocities)
+    umax = max(float(np.abs(a).max()) for a in u0)
+    assert div <= 1e-9 * umax / sim.grid.dx
+    du = max(float(np.abs(a - b).max()) for a, b in
+             zip(sim.fluid.velocities[0][0].arrays, u0, strict=True))
+    assert 0.0 < du <= 0.05 * umax
+    s = sim.run(progress=False)
+    assert s["levels"] == 3 and s["init_from"]["t"] == pytest.approx(0.3)
+
+
+@pytest.mark.parametrize("over, match", [
+    ({"resolution": 32.0, "amr.levels": 3, "amr.ratios": [4, 2],
+      "amr.vorticity_thresholds": [0.5, 1.0]}, "amr.ratios \\[2\\] leading the new \\[4, 2\\]"),
+    ({"resolution": 16.0, "amr.levels": 2, "amr.ratios": [2]},
+     "the same coarsest level \\(source 4, new 8"),
+    ({"resolution": 16.0, "amr.levels": 3, "amr.ratios": [2, 2],
+      "amr.vorticity_thresholds": [0.5, 1.0], "fluid.mu": 0.02}, "differs in fluid.mu"),
+])
+def test_an_adaptive_init_from_that_cannot_add_levels_is_refused(tmp_path, over, match):
+    Simulation(_cylinder_amr(**{"output.final_state": True, "time.t_end": 0.05}),
+               outdir=tmp_path / "a").run(progress=False)
+    with pytest.raises(ParameterError, match=match):
+        Simulation(_cylinder_amr(**over), init_from=tmp_path / "a" / "final_state.h5")
