@@ -31,7 +31,7 @@ the velocity divergence-preservingly and projecting (:mod:`ib_solver.fluid.compo
 as any regrid does).  Nothing is interpolated where the source had cells.
 
 Only fully periodic domains are supported, and the two configurations must be
-the same apart from the resolution, the output and run-control settings and the
+the same apart from the resolution, the output, analysis and run-control settings and the
 discretisation's time step (``fluid.cfl``, ``time.dt_max``), advection scheme and time
 level of the deformation velocity (:data:`FREE_KEYS`), so a state can be continued with
 another step or scheme to measure those errors at a fixed grid.  After a change of
@@ -55,7 +55,7 @@ from ib_solver.run import io
 from kinematics.validation import ParameterError
 
 # configuration keys that may differ between the source run and the new one
-FREE_KEYS = ("resolution", "output", "mesh.patches", "fluid.workers", "fluid.cfl",
+FREE_KEYS = ("resolution", "output", "analysis", "mesh.patches", "fluid.workers", "fluid.cfl",
              "fluid.viscous_number", "fluid.advection",
              "ib.deformation_velocity_time", "time.dt_max", "time.cfl_hard")
 # and on the adaptive grid: the levels added (checked against the source's separately)
