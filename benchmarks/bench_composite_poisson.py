@@ -11,12 +11,16 @@ at L/32, 4, 4 at L/64, 4, 4, 2 at L/128) steps from rest to ``--warmup-time`` an
 checkpointed; each setting then resumes from that checkpoint and is timed over the same
 ``--steps`` steps (regrids included, so the factorisations of new hierarchies count):
 
-* ``before``: 2 smoothing sweeps per level and leg, the operator factorised (SuperLU) up to
-  40 000 unknowns in 3D (the defaults until 2026-12-20);
-* ``after``: 3 sweeps, GMRES on the assembled matrix, no factorisation in 3D (the defaults
-  now: :data:`ib_solver.fluid.composite.SMOOTH`, :data:`~ib_solver.fluid.composite.DIRECT_LIMIT`).
+* ``before``: 2 smoothing sweeps per level and leg, coarse–fine ghosts refreshed before
+  every sweep, the operator factorised (SuperLU) up to 40 000 unknowns in 3D (the defaults
+  until 2026-12-20);
+* ``3 sweeps``: 3 sweeps, ghosts every sweep, GMRES on the assembled matrix in 3D;
+* ``after``: the defaults now (:data:`ib_solver.fluid.composite.SMOOTH` 4 sweeps,
+  :data:`~ib_solver.fluid.composite.GHOST_REFRESH` once per smoothing,
+  :data:`~ib_solver.fluid.composite.DIRECT_LIMIT`: no factorisation in 3D).
 
-Reported per setting: seconds per step, the projection's GMRES iterations in the last step, new
+Reported per setting: seconds per step (wall and CPU of this process: on a shared machine
+the CPU time is the steadier measure), the projection's GMRES iterations in the last step, new
 and kept hierarchies; the ratio ``before / after`` of the time per step.
 """
 
@@ -36,8 +40,12 @@ from ib_solver.run.config import DEFAULTS, apply_overrides, merge
 from ib_solver.run.simulation import Simulation
 from kinematics.cli_output import emit
 
-SETTINGS = {"before": {"smooth": 2, "direct_limit": {2: 400_000, 3: 40_000}},
-            "after": {"smooth": composite.SMOOTH, "direct_limit": dict(composite.DIRECT_LIMIT)}}
+SETTINGS = {"before": {"smooth": 2, "direct_limit": {2: 400_000, 3: 40_000},
+                       "ghost_refresh": "sweep"},
+            "3 sweeps": {"smooth": 3, "direct_limit": {2: 400_000, 3: 0},
+                         "ghost_refresh": "sweep"},
+            "after": {"smooth": composite.SMOOTH, "direct_limit": dict(composite.DIRECT_LIMIT),
+                      "ghost_refresh": composite.GHOST_REFRESH}}
 RATIOS = {32: [4, 2], 64: [4, 4], 128: [4, 4, 2]}
 
 
@@ -53,20 +61,21 @@ def _config(resolution: float) -> dict:
 
 def measure(cfg: dict, start: Path, name: str, steps: int) -> dict:
     s = SETTINGS[name]
-    saved = composite.SMOOTH, dict(composite.DIRECT_LIMIT)
+    saved = composite.SMOOTH, dict(composite.DIRECT_LIMIT), composite.GHOST_REFRESH
     composite.SMOOTH, composite.DIRECT_LIMIT = s["smooth"], dict(s["direct_limit"])
+    composite.GHOST_REFRESH = s["ghost_refresh"]
     try:
         with tempfile.TemporaryDirectory() as tmp:
             shutil.copy(start / "checkpoint.h5", Path(tmp) / "checkpoint.h5")
             sim = Simulation(cfg, outdir=tmp, restart=True)
             r0 = (sim.adaptive.regrids, sim.adaptive.reused)
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             sim.run(progress=False, max_steps=steps)
-            wall = time.perf_counter() - t0
+            wall, cpu = time.perf_counter() - t0, time.process_time() - c0
             its = sim.fluid.last_info.get("projection_iterations", 0)
     finally:
-        composite.SMOOTH, composite.DIRECT_LIMIT = saved
-    return {"s_per_step": wall / steps, "projection_iterations_last": its,
+        composite.SMOOTH, composite.DIRECT_LIMIT, composite.GHOST_REFRESH = saved
+    return {"s_per_step": wall / steps, "cpu_s_per_step": cpu / steps, "projection_iterations_last": its,
             "new_hierarchies": sim.adaptive.regrids - r0[0],
             "hierarchies_kept": sim.adaptive.reused - r0[1], "t": sim.ib.t,
             "cells_per_level": sim.hierarchy.cells_per_level()}
@@ -92,14 +101,21 @@ def main(argv=None) -> int:
         out = {"resolution": a.resolution, "t_start": sim.ib.t, "steps": a.steps}
         for name in SETTINGS:
             out[name] = measure(cfg, Path(tmp), name, a.steps)
-    out["ratio_before_over_after"] = out["before"]["s_per_step"] / out["after"]["s_per_step"]
+    for key in ("s_per_step", "cpu_s_per_step"):
+        for name in ("before", "3 sweeps"):
+            out[f"ratio_{name.replace(' ', '_')}_over_after_{key}"] = (
+                out[name][key] / out["after"][key])
     lines = [f"3D eel, finest L/{a.resolution:g}, {a.steps} steps from t = {out['t_start']:.3f}"]
     for name in SETTINGS:
         r = out[name]
-        lines.append(f"{name:7s} {r['s_per_step']:.4f} s/step, {r['projection_iterations_last']}"
+        lines.append(f"{name:8s} {r['s_per_step']:.4f} s/step ({r['cpu_s_per_step']:.4f} CPU-s), "
+                     f"{r['projection_iterations_last']}"
                      f" projection iterations in the last step, {r['new_hierarchies']} new / "
                      f"{r['hierarchies_kept']} kept hierarchies, cells {r['cells_per_level']}")
-    lines.append(f"before / after time per step: {out['ratio_before_over_after']:.2f}")
+    for key, what in (("s_per_step", "wall"), ("cpu_s_per_step", "CPU")):
+        lines.append(f"{what} time per step, before / after: "
+                     f"{out[f'ratio_before_over_after_{key}']:.2f}; 3 sweeps / after: "
+                     f"{out[f'ratio_3_sweeps_over_after_{key}']:.2f}")
     emit(out, a.json, "\n".join(lines))
     return 0
 

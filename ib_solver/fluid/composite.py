@@ -135,7 +135,9 @@ def _scalar_kinds(domain, bc_lo, bc_hi):
 
 
 #: the default smoothing sweeps of the FAC V-cycle, per level and leg
-SMOOTH = 3
+SMOOTH = 4
+#: the default refresh of the coarse–fine ghosts during a level's smoothing ("once", "sweep")
+GHOST_REFRESH = "once"
 #: the default unknowns up to which a periodic problem is factorised, per dimension
 DIRECT_LIMIT = {2: 400_000, 3: 0}
 
@@ -155,10 +157,16 @@ class CompositeSolver:
     tol : float
         Relative residual (2-norm over the valid cells) at which :meth:`solve` stops.
     smooth : int, optional
-        Red–black Gauss–Seidel sweeps before and after the coarse correction, per level
-        (3: the 3D eel's projection at L/64 takes 12 GMRES iterations instead of 18 with 2,
-        and its step 0.32 s instead of 0.51 s; 4 and 6 sweeps cost more than they save).
-        Default :data:`SMOOTH`.
+        Red–black Gauss–Seidel sweeps before and after the coarse correction, per level.
+        Default :data:`SMOOTH` (4).  Measured on the 3D eel's projection at L/64 (80 000
+        cells, zero initial guess, GMRES iterations to 1e-10): 18 with 2 sweeps, 15 with 3,
+        13 with 4 (ghosts refreshed every sweep); 16, 13, 14, 14 with 3, 4, 5, 6 sweeps and
+        the ghosts interpolated once.
+    ghost_refresh : {"once", "sweep"}, optional
+        When a level's smoothing interpolates its coarse–fine ghosts (:meth:`_smooth_level`):
+        before its first sweep only (default :data:`GHOST_REFRESH`), or before every sweep.
+        An interpolation costs about as much as a sweep, so "once" with 4 sweeps costs less
+        than "sweep" with 3 and takes fewer iterations.
     direct_limit : int, optional
         On a periodic domain the operator is assembled as a sparse matrix
         (:mod:`ib_solver.fluid.composite_matrix`); up to this many unknowns (default
@@ -174,7 +182,8 @@ class CompositeSolver:
 
     def __init__(self, hierarchy, bc_lo=None, bc_hi=None, alpha: float = 0.0,
                  beta: float = 1.0, tol: float = 1e-10, smooth: int | None = None,
-                 direct_limit: int | None = None, assemble: bool = True):
+                 direct_limit: int | None = None, assemble: bool = True,
+                 ghost_refresh: str | None = None):
         self.hierarchy = hierarchy
         dom = hierarchy.domain
         self.dim = dom.dim
@@ -186,6 +195,9 @@ class CompositeSolver:
         self.beta = require_positive("beta", beta)
         self.tol = tol
         self.smooth = SMOOTH if smooth is None else smooth
+        self.ghost_refresh = GHOST_REFRESH if ghost_refresh is None else ghost_refresh
+        if self.ghost_refresh not in ("once", "sweep"):
+            raise ValueError(f"ghost_refresh must be 'once' or 'sweep', got {ghost_refresh!r}")
         self.levels = hierarchy.levels
         self.cf = [None] + [CellCoarseFine(self.levels[l], self.levels[l - 1])
                             for l in range(1, len(self.levels))]
@@ -399,13 +411,16 @@ class CompositeSolver:
     # ------------------------------------------------------------------ preconditioner
     def _smooth_level(self, l, e, f, sweeps) -> None:
         """Red–black Gauss–Seidel on every cell of level ``l`` for ``(alpha - beta L) e = f``
-        with ``e``'s coarse–fine ghosts from level ``l - 1`` (kept fixed; the ghosts, which
-        also depend on the fine cells next to the interface, are refreshed once per sweep)."""
+        with ``e``'s coarse–fine ghosts from level ``l - 1``: interpolated before the first
+        sweep and kept through the sweeps (``ghost_refresh`` "once"), or refreshed before
+        every sweep ("sweep"; the ghosts also depend on the fine cells next to the
+        interface); either way a fixed linear map, so a valid preconditioner."""
         lev = self.levels[l]
         g0, g = ghost_offsets(self.dim, e.ghosts)
-        for _ in range(sweeps):
+        every = self.ghost_refresh == "sweep"
+        for sweep in range(sweeps):
             for colour in (0, 1):
-                if l > 0 and colour == 0:
+                if l > 0 and colour == 0 and (every or sweep == 0):
                     self.cf[l].interpolate(e, self._e[l - 1])
                 e.fill_ghosts()
                 for k, p in enumerate(lev.patches):
