@@ -124,23 +124,110 @@ class ResolvedSettings:
         return self.finest if self.sequence_from is None else self.sequence_from
 
 
+#: The 3D ladder of :class:`Resolved3DSettings`: finest cells per L -> ``(amr.levels,
+#: amr.ratios, amr.vorticity_thresholds)`` of the ``eel3d-amr`` case, every rung with the
+#: paper's coarsest level ``L/4`` (32 x 16 x 4 cubic cells) and its tagging ``|omega| > 2 f``
+#: (1/s, f = 1 Hz) on every level but the finest.  128 is the paper's hierarchy (ratios 4, 4,
+#: 2); 8 (one ratio-2 level) is for the smoke study.
+RUNGS_3D = {
+    8: (2, (2,), (2.0,)),
+    16: (2, (4,), (2.0,)),
+    32: (3, (4, 2), (2.0, 2.0)),
+    64: (3, (4, 4), (2.0, 2.0)),
+    128: (4, (4, 4, 2), (2.0, 2.0, 2.0)),
+}
+
+
 @dataclass(frozen=True)
 class Resolved3DSettings:
-    """The coarse 3D smoke run of G0 (:mod:`ib_solver` case ``eel3d``, uniform grid).
+    """Immersed-body runs of the 3D self-propelled eel (:mod:`ib_solver` case ``eel3d-amr``,
+    or the uniform ``eel3d``), one per gait and rung of the ladder.
 
     Attributes
     ----------
-    enabled : run it (and list it in the tables).
-    resolution : cells per metre. t_end : simulated time (s).
+    enabled : run them (and list them in the tables, Figs. 10 and 11 in 3D).
+    gaits : the gaits run in 3D (named gaits or ``kinematics.extra_gaits``; checked by
+        :meth:`ComparisonConfig.gait_names_3d`), distinct.
+    resolutions : the finest cells per L of each run, strictly ascending, each a rung of
+        :data:`RUNGS_3D` (8, 16, 32, 64, 128); the finest gives the figures.
+    adaptive : true: ``eel3d-amr`` with the rung's levels, ratios and thresholds (coarsest
+        ``L/4``); false: the uniform ``eel3d`` at that resolution (smoke checks only: the
+        uniform grid costs ``32 N^3`` cells).
+    t_end : simulated time (s); >= ``snapshot_time``.
+    field_interval : time between field (and body point) frames (s), 1/f by default; must
+        divide ``snapshot_time``.
+    snapshot_time : time of Fig. 11's isosurfaces (s), the paper's ``5/f``.
+    checkpoint_interval : simulated time (s) between checkpoints (0 = none), a quarter period
+        by default: a job stopped by a wall-clock limit resumes from its folder's
+        ``checkpoint.h5`` when it is run again, with the steps of an uninterrupted run.
+    threshold : the isosurface ``|omega| / f`` of Fig. 11 in 3D (the paper's 4).
+    spacing : spacing (m) of the uniform box that Fig. 11 resamples the hierarchy onto;
+        None: the finest level's.
+    overrides : further :mod:`ib_solver` overrides of every 3D run (nested or dotted keys).
+
+    The convergence tolerance and the settling test are those of ``comparison.resolved``
+    (``tolerance``, ``settle_tol``).
     """
 
     enabled: bool = True
-    resolution: int = 16
-    t_end: float = 1.0
+    gaits: tuple = ("G0",)
+    resolutions: tuple = (32,)
+    adaptive: bool = True
+    t_end: float = 6.0
+    field_interval: float = 1.0
+    snapshot_time: float = 5.0
+    checkpoint_interval: float = 0.25
+    threshold: float = 4.0
+    spacing: float | None = None
+    overrides: dict = field(default_factory=dict)
 
     def __post_init__(self):
-        require_int("comparison.resolved_3d.resolution", self.resolution, 4, None)
-        require_positive("comparison.resolved_3d.t_end", self.t_end)
+        p = "comparison.resolved_3d."
+        for k in ("enabled", "adaptive"):
+            if not isinstance(getattr(self, k), bool):
+                raise ParameterError(f"{p}{k} must be true or false, got {getattr(self, k)!r}")
+        if isinstance(self.gaits, str) or not isinstance(self.gaits, list | tuple):
+            raise ParameterError(f"{p}gaits must be a list of gait names, got {self.gaits!r}")
+        g = tuple(str(x) for x in self.gaits)
+        if not g or len(set(g)) != len(g) or not all(g):
+            raise ParameterError(f"{p}gaits must be distinct gait names, got {list(self.gaits)}")
+        object.__setattr__(self, "gaits", g)
+        if isinstance(self.resolutions, str | int | float) or not self.resolutions:
+            raise ParameterError(f"{p}resolutions must be a non-empty list of rungs, got "
+                                 f"{self.resolutions!r}")
+        rungs = ", ".join(str(r) for r in RUNGS_3D)
+        res = []
+        for i, r in enumerate(self.resolutions):
+            if isinstance(r, bool) or not isinstance(r, int | float) or r not in RUNGS_3D:
+                raise ParameterError(f"{p}resolutions[{i}] must be one of the 3D rungs {rungs} "
+                                     f"(finest cells per L, coarsest L/4), got {r!r}")
+            res.append(int(r))
+        if res != sorted(set(res)):
+            raise ParameterError(f"{p}resolutions must be strictly ascending, got {res}")
+        object.__setattr__(self, "resolutions", tuple(res))
+        t_end = require_positive(p + "t_end", self.t_end)
+        require_range(p + "snapshot_time", self.snapshot_time, 0.0, t_end)
+        fi = require_positive(p + "field_interval", self.field_interval)
+        k = self.snapshot_time / fi
+        if abs(k - round(k)) > 1e-9:
+            raise ParameterError(f"{p}field_interval must divide snapshot_time="
+                                 f"{self.snapshot_time}, got {fi}")
+        require_nonnegative(p + "checkpoint_interval", self.checkpoint_interval)
+        require_positive(p + "threshold", self.threshold)
+        if self.spacing is not None:
+            require_positive(p + "spacing", self.spacing)
+        if not isinstance(self.overrides, dict):
+            raise ParameterError(f"{p}overrides must be a mapping")
+
+    @property
+    def finest(self) -> int:
+        """The finest rung: Figs. 10 and 11 in 3D."""
+        return self.resolutions[-1]
+
+    @staticmethod
+    def rung(resolution: int) -> tuple:
+        """``(levels, ratios, vorticity_thresholds)`` of a rung (:data:`RUNGS_3D`)."""
+        return RUNGS_3D[int(resolution)]
 
 
 @dataclass(frozen=True)
@@ -272,8 +359,9 @@ class ComparisonConfig:
             sub = dict(d.pop(k, None) or {})
             names = [f for f in c.__dataclass_fields__]
             reject_unknown_keys(f"comparison.{k}", sub, names)
-            if "resolutions" in sub:
-                sub["resolutions"] = tuple(sub["resolutions"])
+            for key in ("resolutions", "gaits"):
+                if isinstance(sub.get(key), list):
+                    sub[key] = tuple(sub[key])
             kw[k] = c(**sub)
         return cls(**d, **kw)
 
@@ -286,6 +374,13 @@ class ComparisonConfig:
         for g in self.gaits:
             require_choice("comparison.gaits[]", g, known)
         return list(self.gaits)
+
+    def gait_names_3d(self, kin_cfg: dict) -> list[str]:
+        """The gaits of the 3D runs (``resolved_3d.gaits``), checked as :meth:`gait_names`."""
+        known = _gait_names(kin_cfg.get("extra_gaits"))
+        for g in self.resolved_3d.gaits:
+            require_choice("comparison.resolved_3d.gaits[]", g, known)
+        return list(self.resolved_3d.gaits)
 
 
 def gait_names(cfg: dict) -> list[str]:

@@ -4,9 +4,14 @@
   :mod:`ib_solver.run.io`; one vorticity frame of ``fields.vtkhdf`` (VTKHDF
   ImageData, arrays in VTK ``[y, x]`` order, returned as ``(nx, ny)``) and one
   frame of ``points.vtkhdf`` (PolyData, ``(n_points, 3)``).
+* 3D runs: one frame of ``fields.vtkhdf`` as a patch hierarchy
+  (:func:`read_hierarchy_frame`): the OverlappingAMR series of an adaptive run
+  (:class:`ib_solver.run.vtkhdf.AMRSeriesWriter`) or the ImageData series of a
+  uniform one, cell arrays returned in ``[x, y, z]`` index order.
 * Reduced runs: HDF5 ``/series/{t,tf,U,V}`` and scalar attributes.
 * Tables: CSV (header row, one row per record) and HDF5 (one group per
-  table, one dataset per column; strings as UTF-8).
+  table, one dataset per column; strings as UTF-8); plotted series as HDF5
+  datasets with ``units`` and ``description`` attributes (:func:`write_series_h5`).
 * Figures: PNG + PDF.
 
 Every output is written to ``<name>.part`` and renamed when complete.
@@ -74,6 +79,109 @@ def read_points_frame(path, time: float, tol: float = 1e-6) -> np.ndarray:
         off = int(root["Steps"]["PointOffsets"][k])
         n = int(root["NumberOfPoints"][k])
         return np.asarray(root["Points"][off:off + n], float)
+
+
+def _text(v) -> str:
+    return v.decode() if isinstance(v, bytes | np.bytes_) else str(v)
+
+
+def _frame_index(path, times: np.ndarray, time: float, tol: float) -> int:
+    if times.size == 0:
+        raise ValueError(f"{path}: no frames")
+    k = int(np.argmin(np.abs(times - time)))
+    if abs(times[k] - time) > tol:
+        raise ValueError(f"{path}: no frame at t = {time} (closest {times[k]})")
+    return k
+
+
+def _vtk_to_xyz(flat: np.ndarray, n: tuple) -> np.ndarray:
+    """VTK's flat cell (or point) array of a box of ``n = (nx, ny, nz)``, x fastest, as
+    ``(nx, ny, nz[, 3])``."""
+    a = np.asarray(flat, float).reshape(tuple(reversed(n)) + flat.shape[1:])
+    return np.transpose(a, (2, 1, 0) + ((3,) if a.ndim == 4 else ()))
+
+
+def read_hierarchy_frame(path, names, time: float, tol: float = 1e-6) -> dict:
+    """Cell arrays ``names`` at ``time`` (s) of a 3D field series, as a patch hierarchy.
+
+    An adaptive run's OverlappingAMR series gives its levels and patches at that step; a
+    uniform run's ImageData series (values at cell centres) gives one level of one patch.
+
+    Returns
+    -------
+    dict with ``time`` (the frame's, s), ``origin`` (3,) the domain's lower corner (m, the
+    corner of cell ``(0, 0, 0)`` of every level) and ``levels``, coarsest first: each
+    ``{"spacing": h (m), "patches": [{"lo": (3,) int, "hi": (3,) int (inclusive cell
+    indices in the level's index space), name: (nx, ny, nz) or (nx, ny, nz, 3)}]}``.
+    """
+    names = list(names)
+    with h5py.File(path, "r") as f:
+        root = f["VTKHDF"]
+        kind = _text(root.attrs["Type"])
+        times = root["Steps"]["Values"][()]
+        k = _frame_index(path, times, time, tol)
+        if kind == "ImageData":
+            h = np.asarray(root.attrs["Spacing"], float)
+            ext = np.asarray(root.attrs["WholeExtent"], int)
+            n = tuple(int(ext[2 * a + 1] - ext[2 * a] + 1) for a in range(3))
+            if n[2] < 2 or not np.allclose(h, h[0], rtol=1e-12):
+                raise ValueError(f"{path}: not a 3D series of cubic cells")
+            patch = {"lo": np.zeros(3, int), "hi": np.array(n) - 1}
+            for name in names:
+                off = int(root["Steps"]["PointDataOffsets"][name][k])
+                a = np.asarray(root["PointData"][name][off], float)      # (nz, ny, nx[, 3])
+                patch[name] = np.transpose(a, (2, 1, 0) + ((3,) if a.ndim == 4 else ()))
+            origin = np.asarray(root.attrs["Origin"], float) - 0.5 * h   # cell 0's corner
+            levels = [{"spacing": float(h[0]), "patches": [patch]}]
+        elif kind == "OverlappingAMR":
+            if "undulate_amr" in f and int(f["undulate_amr"].attrs["dim"]) != 3:
+                raise ValueError(f"{path}: a 2D hierarchy (3D series only)")
+            origin = np.asarray(root.attrs["Origin"], float)
+            levels = []
+            steps = root["Steps"]
+            for l in range(sum(1 for g in root if g.startswith("Level"))):
+                lev, sl = root[f"Level{l}"], steps[f"Level{l}"]
+                nb = int(sl["NumberOfAMRBoxes"][k])
+                if nb == 0:
+                    break
+                b0 = int(sl["AMRBoxOffsets"][k])
+                rows = np.asarray(lev["AMRBox"][b0:b0 + nb], int)
+                data = {}
+                for name in names:
+                    c0 = int(sl["CellDataOffsets"][name][k])
+                    ncell = int(np.sum(np.prod(rows[:, 1::2] - rows[:, 0::2] + 1, axis=1)))
+                    data[name] = lev["CellData"][name][c0:c0 + ncell]
+                patches, c = [], 0
+                for row in rows:
+                    lo, hi = row[0::2], row[1::2]
+                    n = tuple(int(v) for v in hi - lo + 1)
+                    m = int(np.prod(n))
+                    p = {"lo": lo.copy(), "hi": hi.copy()}
+                    for name in names:
+                        p[name] = _vtk_to_xyz(data[name][c:c + m], n)
+                    patches.append(p)
+                    c += m
+                levels.append({"spacing": float(lev.attrs["Spacing"][0]), "patches": patches})
+        else:
+            raise ValueError(f"{path}: VTKHDF type {kind!r}, not ImageData or OverlappingAMR")
+    return {"time": float(times[k]), "origin": origin, "levels": levels}
+
+
+def write_series_h5(path, groups: dict, attrs=None) -> Path:
+    """Plotted data: ``{group: {name: (array, units, description)}}``, one dataset per
+    name with attributes ``units`` and ``description``; ``attrs`` on the file."""
+    path, tmp = _part(path)
+    with h5py.File(tmp, "w") as f:
+        for g, datasets in groups.items():
+            grp = f.create_group(g)
+            for name, (data, units, description) in datasets.items():
+                ds = grp.create_dataset(name, data=np.asarray(data, float))
+                ds.attrs["units"] = str(units)
+                ds.attrs["description"] = str(description)
+        for k, v in (attrs or {}).items():
+            f.attrs[k] = json.dumps(v) if isinstance(v, dict | list) else v
+    tmp.replace(path)
+    return path
 
 
 def write_reduced(path, run: dict) -> Path:

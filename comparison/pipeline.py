@@ -1,10 +1,11 @@
 """Entry points of the Snakemake rules of the comparison (one call per script).
 
 ``reduced_target`` (one gait), ``resolved_target`` (one gait at one
-resolution), ``resolved3d_target``, ``compare_target`` (the tables and the
-convergence figure), ``fig10_target``, ``fig11_target`` and
-``report_index_target``. Each takes the config sections it needs (mappings)
-and paths; files are read and written through :mod:`comparison.io`.
+resolution), ``resolved3d_target`` (one 3D gait on one rung), ``compare_target`` (the
+tables and the convergence figure), ``fig10_target``, ``fig11_target``,
+``fig10_3d_target``, ``fig11_3d_target`` and ``report_index_target``. Each takes the
+config sections it needs (mappings) and paths; files are read and written through
+:mod:`comparison.io`.
 """
 
 from __future__ import annotations
@@ -78,10 +79,30 @@ def resolved_target(cmp_cfg: dict, kin_cfg: dict, ib_cfg: dict, gait: str, resol
     return summary
 
 
-def resolved3d_target(cmp_cfg: dict, ib_cfg: dict, outdir) -> dict:
-    """The coarse 3D G0 smoke run."""
+def _names_3d(cc: ComparisonConfig, kin_cfg: dict) -> list[str]:
+    """The 3D gaits; refuses a 3D target when ``resolved_3d.enabled`` is false."""
+    if not cc.resolved_3d.enabled:
+        raise ValueError("comparison.resolved_3d.enabled is false: no 3D runs to build from")
+    return cc.gait_names_3d(kin_cfg)
+
+
+def resolved3d_target(cmp_cfg: dict, kin_cfg: dict, ib_cfg: dict, gait: str, resolution: int,
+                      results_json, outdir) -> dict:
+    """Resolved 3D run of one gait on one rung (ib_solver outputs in ``outdir``; a run
+    stopped before its end resumes from ``outdir/checkpoint.h5``)."""
     cc = ComparisonConfig.from_dict(cmp_cfg)
-    return run_resolved_3d(cc.resolved_3d, ib_cfg, outdir)
+    if gait not in _names_3d(cc, kin_cfg):
+        raise ValueError(f"gait {gait} is not in comparison.resolved_3d.gaits "
+                         f"{list(cc.resolved_3d.gaits)}")
+    if int(resolution) not in cc.resolved_3d.resolutions:
+        raise ValueError(f"resolution {resolution} is not a rung of comparison.resolved_3d."
+                         f"resolutions {list(cc.resolved_3d.resolutions)}")
+    g = _gait(kin_cfg, gait, results_json)
+    summary = run_resolved_3d(gait, g, int(resolution), cc.resolved_3d, ib_cfg, outdir,
+                              gait_results=results_json)
+    log.info("3D %s n=%d: U_over_Uw %s, cells per level %s", gait, resolution,
+             summary.get("U_over_Uw"), summary.get("cells_per_level"))
+    return summary
 
 
 def resolved_scalars(run_dir, L: float, f: float) -> dict:
@@ -122,8 +143,53 @@ def _criterion_error(st: dict) -> float:
     return float(unc if np.isfinite(unc) else st.get("error_estimate", float("nan")))
 
 
+def _runs_3d_row(gait: str, summary: dict, adaptive: bool) -> dict:
+    """What a 3D run's summary says (table ``resolved_3d``)."""
+    return {"gait": gait, "dim": 3, "resolution": summary.get("resolution"),
+            "adaptive": adaptive, "levels": summary.get("levels", 1),
+            "cells_per_level": summary.get("cells_per_level"), "grid": summary.get("grid"),
+            "steps": summary.get("steps"), "t_end": summary.get("t_end"),
+            "U_over_Uw": summary.get("U_over_Uw"),
+            "finite": bool(all(np.isfinite(summary.get("velocity_final", [np.nan]))))}
+
+
+def study_3d(cc: ComparisonConfig, eel3d_dirs: dict, L: float, f: float) -> dict:
+    """The 3D speeds per gait and rung, their convergence studies and the summaries' rows.
+
+    The same measures as the 2D study (:func:`resolved_scalars`,
+    :func:`comparison.tables.convergence_rows`: the mean over the last full period, the
+    per-period means, the settling test, and the error estimate from the two (or three)
+    finest rungs, with ``comparison.resolved``'s tolerance and ``settle_tol``).
+    Returns ``{"conv", "study", "runs", "finest"}``; ``finest`` is {gait: scalars of its
+    finest rung}.
+    """
+    rs, r3 = cc.resolved, cc.resolved_3d
+    conv, study, runs, finest = [], [], [], {}
+    for g, dirs in eel3d_dirs.items():
+        scal = []
+        for _, d in sorted(dirs.items()):
+            sc = resolved_scalars(d, L, f)
+            summ = io.read_summary(Path(d) / "summary.json")
+            sc["levels"] = int(summ.get("levels", 1))
+            sc["cells"] = int(summ.get("cells", np.prod(summ.get("grid", [0]))))
+            scal.append(sc)
+            runs.append(_runs_3d_row(g, summ, r3.adaptive))
+        rows, st = tables.convergence_rows(g, scal, rs.tolerance, rs.settle_tol)
+        for row, sc in zip(rows, sorted(scal, key=lambda r: r["resolution"]), strict=True):
+            row.update(adaptive=r3.adaptive, levels=sc["levels"], cells=sc["cells"])
+        if st["unsettled"]:
+            log.warning("3D %s: not periodic at %s cells per L (settle_tol = %g)", g,
+                        st["unsettled"], rs.settle_tol)
+        conv += rows
+        study.append(st)
+        finest[g] = max(scal, key=lambda r: r["resolution"])
+    for st in study:
+        st.update(tables.relative_studies(conv, rs.tolerance).get(st["gait"], {}))
+    return {"conv": conv, "study": study, "runs": runs, "finest": finest}
+
+
 def compare_target(cfg: dict, alpha_csv, results_json, reduced_h5: dict, resolved_dirs: dict,
-                   eel3d_dir, out: dict) -> dict:
+                   eel3d_dirs: dict | None, out: dict) -> dict:
     """All tables of the comparison and the convergence figure.
 
     Parameters
@@ -131,9 +197,10 @@ def compare_target(cfg: dict, alpha_csv, results_json, reduced_h5: dict, resolve
     cfg : the whole config (sections ``comparison``, ``kinematics``).
     alpha_csv : kinematics ``alpha_table.csv``. results_json : ``optimise.json``.
     reduced_h5 : {gait: path}. resolved_dirs : {gait: {resolution: run dir}}.
-    eel3d_dir : run dir of the 3D smoke run, or None.
+    eel3d_dirs : {gait: {rung: run dir}} of the 3D runs (empty or None: none).
     out : paths ``csv``, ``convergence_csv``, ``study_csv``, ``wake_csv``,
-        ``ranking_csv``, ``claims_csv``, ``h5``, ``json``, ``conv_png``, ``conv_pdf``.
+        ``ranking_csv``, ``claims_csv``, ``convergence_3d_csv``, ``study_3d_csv``,
+        ``ranking_3d_csv``, ``h5``, ``json``, ``conv_png``, ``conv_pdf``.
     """
     cc = ComparisonConfig.from_dict(cfg.get("comparison"))
     kc, L, f = _kin(cfg["kinematics"])
@@ -167,15 +234,17 @@ def compare_target(cfg: dict, alpha_csv, results_json, reduced_h5: dict, resolve
     for st in study_rows:
         st.update(tables.relative_studies(conv_rows, cc.resolved.tolerance).get(st["gait"], {}))
     rows = tables.gait_rows(gaits, alpha, reduced, finest, studies, cc.rank_frame)
+    s3 = study_3d(cc, eel3d_dirs or {}, L, f)
+    for r in rows:
+        f3 = s3["finest"].get(r["gait"])
+        r["resolution_3d"] = f3["resolution"] if f3 else None
+        r["U_resolved_3d"] = f3["U"] if f3 else float("nan")
     rank_rows, claims = tables.ranking_rows(rows, cc.rank_frame, conv_rows)
-    r3 = []
-    if eel3d_dir is not None:
-        s3 = io.read_summary(Path(eel3d_dir) / "summary.json")
-        r3.append({"gait": "G0", "dim": 3, "resolution": s3.get("resolution"),
-                   "grid": s3.get("grid"), "steps": s3.get("steps"), "t_end": s3.get("t_end"),
-                   "U_over_Uw": s3.get("U_over_Uw"),
-                   "finite": bool(all(np.isfinite(s3.get("velocity_final", [np.nan]))))})
-    r3_cols = ["gait", "dim", "resolution", "grid", "steps", "t_end", "U_over_Uw", "finite"]
+    rank3 = tables.rung_ranking_rows(s3["conv"], alpha, cc.rank_frame,
+                                     {n: finest[n]["U"] for n in names})
+    io.write_csv(out["convergence_3d_csv"], s3["conv"], tables.CONV_3D_COLUMNS)
+    io.write_csv(out["study_3d_csv"], s3["study"], tables.STUDY_COLUMNS)
+    io.write_csv(out["ranking_3d_csv"], rank3, tables.RANK_3D_COLUMNS)
     io.write_csv(out["csv"], rows, tables.GAIT_COLUMNS)
     io.write_csv(out["convergence_csv"], conv_rows, tables.CONV_COLUMNS)
     io.write_csv(out["study_csv"], study_rows, tables.STUDY_COLUMNS)
@@ -186,9 +255,14 @@ def compare_target(cfg: dict, alpha_csv, results_json, reduced_h5: dict, resolve
         "gaits": (rows, tables.GAIT_COLUMNS), "convergence": (conv_rows, tables.CONV_COLUMNS),
         "study": (study_rows, tables.STUDY_COLUMNS), "wake": (wake_rows, tables.WAKE_COLUMNS),
         "ranking": (rank_rows, tables.RANK_COLUMNS), "claims": (claims, tables.CLAIM_COLUMNS),
-        "resolved_3d": (r3, r3_cols)}, attrs={"comparison": cfg.get("comparison") or {}})
+        "resolved_3d": (s3["runs"], tables.RUNS_3D_COLUMNS),
+        "convergence_3d": (s3["conv"], tables.CONV_3D_COLUMNS),
+        "study_3d": (s3["study"], tables.STUDY_COLUMNS),
+        "ranking_3d": (rank3, tables.RANK_3D_COLUMNS)},
+        attrs={"comparison": cfg.get("comparison") or {}})
     result = {"gaits": rows, "convergence": study_rows, "wake": wake_rows, "ranking": rank_rows,
-              "claims": claims, "resolved_3d": r3}
+              "claims": claims, "resolved_3d": s3["runs"], "convergence_3d": s3["study"],
+              "ranking_3d": rank3}
     io.write_json(out["json"], result)
     from .plots import convergence_figure
 
@@ -240,6 +314,109 @@ def fig11_target(cfg: dict, resolved_dirs: dict, png, pdf) -> None:
 
     fig = fig11(snaps, f, level=cc.wake.threshold)
     io.save_figure(fig, png, pdf)
+
+
+def _series_groups(prefix: str, runs: dict, what: str) -> dict:
+    """:func:`comparison.io.write_series_h5` groups ``<prefix>_<gait>`` of ``runs``."""
+    return {f"{prefix}_{g}": {
+        "tf": (r["tf"], "1", "time t f (t in s, f the tail-beat frequency in Hz)"),
+        "U": (r["U"], "1", f"axial centre-of-mass velocity -V_x / (L f) of the {what} "
+                            "(positive head-first)"),
+        "V": (r["V"], "1", f"lateral centre-of-mass velocity V_y / (L f) of the {what}")}
+        for g, r in runs.items()}
+
+
+def fig10_3d_target(cfg: dict, dirs_3d: dict, dirs_2d: dict, png, pdf, h5) -> None:
+    """Fig. 10 for the 3D eel: ``U`` and ``V`` of every 3D gait on the finest rung
+    (``dirs_3d``: {gait: run dir}), with the 2D run of the same gait at
+    :attr:`~comparison.config.ResolvedSettings.figure_resolution` (``dirs_2d``: {gait: run
+    dir} for the gaits of both studies) as a thin line; PNG, PDF and the plotted data (HDF5,
+    ``units`` and ``description`` on every dataset)."""
+    cc = ComparisonConfig.from_dict(cfg.get("comparison"))
+    _, L, f = _kin(cfg["kinematics"])
+    names = _names_3d(cc, cfg["kinematics"])
+    res3, res2 = cc.resolved_3d.finest, cc.resolved.figure_resolution
+    s3, s2 = {}, {}
+    for n in names:
+        series, _ = io.read_diagnostics(Path(dirs_3d[n]) / "diagnostics.h5")
+        s3[n] = velocity_series(series, L, f)
+        if dirs_2d.get(n) is not None:
+            series, _ = io.read_diagnostics(Path(dirs_2d[n]) / "diagnostics.h5")
+            s2[n] = velocity_series(series, L, f)
+    from .plots import fig10_3d
+
+    kind = (f"adaptive, finest L/{res3}, coarsest L/4" if cc.resolved_3d.adaptive
+            else f"uniform, L/{res3}")
+    fig = fig10_3d(s3, s2, f"3D eel ({kind})", f"2D eel ({res2} cells per L)")
+    io.save_figure(fig, png, pdf)
+    groups = _series_groups("resolved_3d", s3, f"3D eel (finest {res3} cells per L)")
+    groups.update(_series_groups("resolved_2d", s2, f"2D eel ({res2} cells per L)"))
+    io.write_series_h5(h5, groups, attrs={"resolution_3d": res3, "resolution_2d": res2,
+                                          "adaptive": cc.resolved_3d.adaptive,
+                                          "gaits_3d": names, "gaits_2d": list(s2)})
+
+
+def snapshot_3d(run_dir, time: float, tol: float, L: float, f: float, level: float,
+                spacing: float | None = None, pad: float = 0.25) -> dict:
+    """A 3D run's ``|omega| / f`` and transverse velocity ``v_y / (L f)`` at ``time``,
+    resampled onto a uniform box around the body and the cells where ``|omega| / f >=
+    level`` (:func:`comparison.resample.sample_box`, ``pad`` in units of L; ``spacing`` in
+    m, None: the finest level's), and the body points at the same time.
+
+    Returns ``{"time" (s), "axes" (x, y, z), "magnitude", "colour" (mx, my, mz),
+    "points" (n, 3), "spacing"}``.
+    """
+    from . import resample
+
+    run_dir = Path(run_dir)
+    fr = io.read_hierarchy_frame(run_dir / "fields.vtkhdf", ["vorticity", "velocity"], time,
+                                 tol)
+    pts = io.read_points_frame(run_dir / "points.vtkhdf", fr["time"], 1e-9)
+    axes = resample.sample_box(fr, "vorticity", level * f, pts, pad * L, spacing)
+    s = resample.composite_sample(fr, axes, ["vorticity", "velocity"])
+    return {"time": fr["time"], "axes": axes,
+            "magnitude": np.linalg.norm(s["vorticity"], axis=-1) / f,
+            "colour": s["velocity"][..., 1] / (L * f), "points": pts,
+            "spacing": float(axes[0][1] - axes[0][0])}
+
+
+def fig11_3d_target(cfg: dict, dirs_3d: dict, png) -> None:
+    """Fig. 11 in 3D: isosurfaces of ``|omega| / f = resolved_3d.threshold`` at
+    ``resolved_3d.snapshot_time`` of every 3D gait on the finest rung (``dirs_3d``: {gait:
+    run dir}), coloured by the transverse velocity ``v_y / (L f)`` (the paper's colouring),
+    rendered off-screen (:mod:`comparison.render3d`; a clear error where that cannot work)."""
+    from . import render3d
+    from .plots import colour_limit, fig11_3d
+
+    render3d.require_offscreen()
+    cc = ComparisonConfig.from_dict(cfg.get("comparison"))
+    _, L, f = _kin(cfg["kinematics"])
+    r3 = cc.resolved_3d
+    names = _names_3d(cc, cfg["kinematics"])
+    scenes = {}
+    for n in names:
+        sn = snapshot_3d(dirs_3d[n], r3.snapshot_time, 0.1 * r3.field_interval, L, f,
+                         r3.threshold, r3.spacing)
+        surf = render3d.isosurface(sn["axes"], sn["magnitude"], sn["colour"], r3.threshold)
+        scenes[n] = (sn, surf)
+        log.info("3D %s at t = %.4f: box %s at h = %.4g, %d surface points", n, sn["time"],
+                 [(float(a[0]), float(a[-1])) for a in sn["axes"]], sn["spacing"],
+                 surf.n_points)
+    on_surfaces = [np.asarray(s["colour"]) for _, s in scenes.values() if s.n_points]
+    clim = colour_limit(np.concatenate(on_surfaces), 75.0) if on_surfaces else 1.0
+    panels = {}
+    for n, (sn, surf) in scenes.items():
+        ax = sn["axes"]
+        h = sn["spacing"]
+        bounds = (ax[0][0] - h / 2, ax[0][-1] + h / 2, ax[1][0] - h / 2, ax[1][-1] + h / 2,
+                  ax[2][0] - h / 2, ax[2][-1] + h / 2)
+        img = render3d.render_panel(surf, sn["points"], bounds, clim, opacity=0.8)
+        panels[n] = {"image": img, "time": sn["time"] * f, "empty": surf.n_points == 0}
+    fig = fig11_3d(panels, r3.threshold, clim,
+                   "transverse velocity v / (L f) on the surfaces",
+                   title=(f"Vorticity isosurfaces |ω|/f = {r3.threshold:g} (Fig. 11, 3D), "
+                          f"finest {r3.finest} cells per L; dark: the body's points"))
+    io.save_figure(fig, png)
 
 
 def report_index_target(sources: list, destinations: list) -> None:

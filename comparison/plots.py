@@ -10,6 +10,10 @@
   (:func:`crop_window`), on a colour scale taken from the data
   (:func:`colour_limit`, stated in the colour bar's label).
 * :func:`convergence_figure` -- ``U/(L f)`` of each gait against the resolution.
+* :func:`fig10_3d` -- Fig. 10 for the 3D eel: ``U`` and ``V`` of each gait's 3D run, with
+  the 2D run of the same gait as a thin line of the same colour.
+* :func:`fig11_3d` -- Fig. 11 in 3D: the rendered isosurface images of
+  :mod:`comparison.render3d`, one panel per gait, with titles and the colour bar.
 """
 
 from __future__ import annotations
@@ -216,4 +220,85 @@ def convergence_figure(conv: dict, tolerance: float, errors: dict | None = None)
                  "error", fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
+    return fig
+
+
+def fig10_3d(resolved_3d: dict, resolved_2d: dict, label_3d: str, label_2d: str = "2D eel",
+             title: str = ""):
+    """``resolved_3d``/``resolved_2d``: {gait: {"tf", "U", "V"}} (arrays).
+
+    Rows ``U`` and ``V``; each gait of ``resolved_3d`` in its own colour (thick), and its
+    2D run from ``resolved_2d`` where there is one (thin, the same colour), on the time span
+    of the 3D runs. The legend names the gaits and the two line widths (``label_3d``,
+    ``label_2d``).
+    """
+    from matplotlib.lines import Line2D
+
+    plt = _plt()
+    fig, axes = plt.subplots(2, 1, figsize=(6.4, 6.0), sharex=True, squeeze=False,
+                             layout="constrained")
+    axes = axes[:, 0]
+    colours = {g: f"C{k}" for k, g in enumerate(resolved_3d)}
+    _velocity_column(axes, resolved_3d, colours, 1.8)
+    two_d = {g: resolved_2d[g] for g in resolved_3d if resolved_2d.get(g) is not None}
+    for g, r in two_d.items():
+        axes[0].plot(r["tf"], r["U"], color=colours[g], lw=0.7, alpha=0.8)
+        axes[1].plot(r["tf"], r["V"], color=colours[g], lw=0.7, alpha=0.8)
+    end = _series_end(resolved_3d)
+    if end > 0:
+        axes[1].set_xlim(0.0, end)
+    handles, labels = axes[0].get_legend_handles_labels()
+    handles.append(Line2D([], [], color="0.3", lw=1.8))
+    labels.append(label_3d)
+    if two_d:
+        handles.append(Line2D([], [], color="0.3", lw=0.7))
+        labels.append(label_2d)
+    fig.legend(handles, labels, loc="outside lower center", ncol=min(len(labels), 4),
+               fontsize=8, frameon=False)
+    fig.suptitle(title or "COM velocity per gait (Fig. 10), resolved 3D eel", fontsize=11)
+    return fig
+
+
+def _trim(img: np.ndarray, margin: int = 8) -> np.ndarray:
+    """``img`` (h, w, 3) without the rows and columns of its background colour (its corner's)
+    around the content, keeping ``margin`` pixels."""
+    bg = img[0, 0]
+    content = np.any(np.abs(img.astype(int) - bg.astype(int)) > 8, axis=-1)
+    rows, cols = np.nonzero(content.any(axis=1))[0], np.nonzero(content.any(axis=0))[0]
+    if rows.size == 0:
+        return img
+    r0, r1 = max(rows[0] - margin, 0), min(rows[-1] + margin + 1, img.shape[0])
+    c0, c1 = max(cols[0] - margin, 0), min(cols[-1] + margin + 1, img.shape[1])
+    return img[r0:r1, c0:c1]
+
+
+def fig11_3d(panels: dict, level: float, clim: float, colour_label: str,
+             cmap: str = "RdBu_r", title: str = ""):
+    """``panels``: {gait: {"image" (h, w, 3), "time" (t f), "empty" (no surface)}}.
+
+    One panel per gait (the image trimmed to its content), titled with the gait and ``t f``
+    to two decimals; one colour bar on ``[-clim, clim]`` labelled ``colour_label``.
+    """
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.colors import Normalize
+
+    plt = _plt()
+    imgs = {g: _trim(p["image"]) for g, p in panels.items()}
+    n = len(panels)
+    ncol = 2 if n >= 4 else 1
+    nrow = -(-n // ncol)
+    aspect = max(im.shape[0] / im.shape[1] for im in imgs.values())
+    pw = 6.0 if ncol == 1 else 4.6
+    fig, axes = plt.subplots(nrow, ncol, figsize=(pw * ncol + 1.2, nrow * (pw * aspect + 0.4)
+                                                  + 0.8), squeeze=False, layout="constrained")
+    for ax in axes.ravel():
+        ax.set_axis_off()
+    for ax, (g, p) in zip(axes.ravel(), panels.items(), strict=False):
+        ax.imshow(imgs[g])
+        note = f" (no |ω|/f ≥ {level:g})" if p.get("empty") else ""
+        ax.set_title(f"{g}: t f = {p['time']:.2f}{note}", fontsize=10)
+    sm = ScalarMappable(Normalize(-clim, clim), cmap)
+    cb = fig.colorbar(sm, ax=axes.ravel().tolist(), shrink=0.8, label=colour_label)
+    cb.set_ticks(np.linspace(-clim, clim, 5))
+    fig.suptitle(title or f"Vorticity isosurfaces |ω|/f = {level:g} (Fig. 11, 3D)", fontsize=11)
     return fig

@@ -1,4 +1,4 @@
-"""Resolved runs of the 2D (and a coarse 3D) self-propelled eel through :mod:`ib_solver`.
+"""Resolved runs of the 2D and 3D self-propelled eel through :mod:`ib_solver`.
 
 A run is :func:`ib_solver.run.simulation.run_case` of the shipped case
 ``eel2d[-<gait>]`` (IBAMR eel2d body, L = 1, rho = 1, mu = 0.785/5609,
@@ -7,6 +7,12 @@ of ``eel2d-frame`` (the same eel in a periodic 5L x 2L box that follows it)
 with the gait set by ``body.gait`` -- with the resolution, end time and field
 interval of the comparison on top of the ``ib_solver`` section's common and
 eel overrides. Nothing of the solver is duplicated here.
+
+A 3D run (:func:`run_resolved_3d`) is ``eel3d-amr`` -- the same eel with elliptical
+sections in the periodic 8L x 4L x L box on the paper's hierarchy with cubic cells,
+coarsest ``L/4`` -- at a rung of :data:`comparison.config.RUNGS_3D` (finest ``L/N`` with
+the levels, ratios and ``|omega| > 2 f`` tagging that keep the coarsest ``L/4``), or the
+uniform ``eel3d``, with the ib_solver section's common overrides only.
 
 Gaits that :mod:`ib_solver` does not know by name (not named gaits of
 :mod:`kinematics.gaits`: the ``extra_gaits`` of the kinematics section) are passed to it as their five parameters
@@ -163,24 +169,108 @@ def box_area(settings: ResolvedSettings) -> float:
     return float(np.prod(np.subtract(d["upper"], d["lower"])))
 
 
-def run_key_3d(settings: Resolved3DSettings, ib_cfg: dict | None) -> dict:
-    """What determines the 3D smoke run's results (as :func:`run_key`)."""
+#: ib_solver keys that :func:`overrides_3d` sets for every 3D run on top of
+#: :data:`_SET_BY_COMPARISON` (the gait and the rung's hierarchy)
+_SET_BY_COMPARISON_3D = ("body.gait", "body.gait_results", "amr.levels", "amr.ratios",
+                         "amr.vorticity_thresholds")
+
+
+def case_name_3d(settings: Resolved3DSettings) -> str:
+    """The :mod:`ib_solver` case of the 3D runs: ``eel3d-amr`` (adaptive) or ``eel3d``."""
+    return "eel3d-amr" if settings.adaptive else "eel3d"
+
+
+def overrides_3d(ib_cfg: dict | None, settings: Resolved3DSettings, gait: str, resolution: int,
+                 gait_params=None) -> dict:
+    """``run_case`` overrides of one 3D run: the ib_solver section's common ones, then ours
+    (resolution, the rung's ``amr`` hierarchy when adaptive, end time, output intervals, gait:
+    its name, or ``gait_params`` -- five numbers -- for a gait ib_solver does not know),
+    then ``resolved_3d.overrides``."""
+    common = dict((ib_cfg or {}).get("common") or {})
+    res = int(resolution)
+    case = {"resolution": res, "time.t_end": float(settings.t_end),
+            "output.field_interval": float(settings.field_interval),
+            "output.points_interval": float(settings.field_interval),
+            "output.checkpoint_interval": float(settings.checkpoint_interval),
+            "body.gait": (str(gait) if gait_params is None else [float(x) for x in gait_params])}
+    if settings.adaptive:
+        levels, ratios, thresholds = settings.rung(res)
+        case.update({"amr.levels": levels, "amr.ratios": list(ratios),
+                     "amr.vorticity_thresholds": list(thresholds)})
+    case.update(settings.overrides)
+    return {"common": common, "case": case}
+
+
+def run_key_3d(settings: Resolved3DSettings, ib_cfg: dict | None, kin_cfg: dict | None,
+               gait: str, resolution: int) -> dict:
+    """Everything that determines the results of one 3D run, and nothing else (as
+    :func:`run_key`): its gait (and an extra gait's parameters), rung, grid kind, end time,
+    field interval, overrides and the solver's common settings. Left out: the other gaits and
+    rungs, ``snapshot_time``, ``threshold`` and ``spacing`` (read by the figures), and run
+    control (``fluid.workers``, ``checkpoint_interval``)."""
+    skip = _SET_BY_COMPARISON + _SET_BY_COMPARISON_3D + _RUN_CONTROL
     solver = {k: v for k, v in _dotted((ib_cfg or {}).get("common") or {}).items()
-              if k not in _SET_BY_COMPARISON and k not in _RUN_CONTROL}
-    return {"resolution": int(settings.resolution), "t_end": float(settings.t_end),
-            "ib_solver": dict(sorted(solver.items()))}
+              if k not in skip}
+    key = {"gait": str(gait), "resolution": int(resolution), "case": case_name_3d(settings),
+           "t_end": float(settings.t_end), "field_interval": float(settings.field_interval),
+           "overrides": dict(sorted((k, v) for k, v in _dotted(settings.overrides).items()
+                                    if k not in _RUN_CONTROL)),
+           "ib_solver": dict(sorted(solver.items()))}
+    extra = ((kin_cfg or {}).get("extra_gaits") or {}).get(gait)
+    if extra is not None and not is_named(gait):
+        key["gait_params"] = extra
+    return key
 
 
-def run_resolved_3d(settings: Resolved3DSettings, ib_cfg: dict | None, outdir,
+def run_resolved_3d(gait_name: str, gait: Gait, resolution: int, settings: Resolved3DSettings,
+                    ib_cfg: dict | None, outdir, gait_results=None,
                     progress: bool = True) -> dict:
-    """The coarse uniform-grid 3D G0 run (``eel3d``), a smoke check of the 3D path."""
+    """Run the 3D eel with ``gait`` on the rung ``resolution``; returns the ib_solver summary.
+
+    A run that finds a ``checkpoint.h5`` in ``outdir`` (a job stopped by a wall-clock limit)
+    resumes from it (:func:`ib_solver.run.simulation.run_case`).
+    """
     from ib_solver.run.simulation import run_case
 
-    common = dict((ib_cfg or {}).get("common", {}) or {})
-    case = {"resolution": int(settings.resolution), "time.t_end": float(settings.t_end),
-            "output.field_interval": float(settings.t_end),
-            "output.points_interval": float(settings.t_end)}
-    return run_case("eel3d", {"common": common, "case": case}, outdir, progress=progress)
+    params = None if is_named(gait_name) else gait.params
+    over = overrides_3d(ib_cfg, settings, gait_name, resolution, params)
+    return run_case(case_name_3d(settings), over, outdir,
+                    gait_results=gait_results if params is None else None, progress=progress)
+
+
+def estimate_resources_3d(resolution: int, t_end: float, adaptive: bool = True,
+                          margin: float = 3.0) -> dict:
+    """Rough cluster request of one 3D eel run: ``{"runtime": min, "mem_mb": MB}``.
+
+    Adaptive (``eel3d-amr``, coarsest ``L/4``), from the G0 runs measured on this project's
+    2-core machine (one thread), with ``N`` the rung (finest cells per L):
+
+    * cells ``2048 + 30 000 (N/32)^3``: the coarsest level's 2048 and a refined volume of
+      ~0.9 L^3 at the finest spacing.  Measured: 26 000-27 000 at N = 32 over t = 0-10/f
+      (the coarse wake is little refined); at N = 64, 100 000 at t = 1/f, 200 000 at 2/f and
+      313 000 at 8/f (finest-level volume 1.1 L^3, growing with the wake); 180 000 at
+      N = 128 at t = 0.07/f.  The model: 32 000, 242 000 (a mean over the run), 1.9 million.
+    * steps ``180 (N/32)`` per simulated second: 157 at N = 32 (1571 to t = 10/f), 345 at
+      N = 64 (2761 to t = 8/f).
+    * 5e-6 CPU-s per cell and step: 7e-6 at N = 32 (0.19 s a step), 4.9e-6 at N = 64
+      (0.98 s a step on average, 2698 CPU-s to t = 8/f), 1.1e-5 at N = 128 early (~2 s a step
+      at 180 000 cells).
+    * memory ``500 MB + 4 kB`` a cell: 0.36-0.45 GB resident at N = 32, 1.52 GB at the end of
+      the N = 64 run (313 000 cells).
+
+    So ~3 CPU-min for N = 32 to t = 6/f (measured 2), ~1 CPU-h for N = 64 to 8/f (measured
+    45 min) and ~15 h for N = 128, before the ``margin`` (times and memory above 500 MB).
+    The uniform ``eel3d`` (``adaptive`` false) uses :func:`estimate_resources` with the
+    8L x 4L x L box.
+    """
+    if not adaptive:
+        return estimate_resources(resolution, t_end, dim=3, margin=margin, area=32.0)
+    r = float(resolution) / 32.0
+    cells = 2048.0 + 30000.0 * r**3
+    steps = 180.0 * r * t_end
+    runtime_min = margin * 5.0e-6 * cells * steps / 60.0
+    mem_mb = 500.0 + margin * 4.0e3 * cells / 1e6
+    return {"runtime": int(max(10, math.ceil(runtime_min))), "mem_mb": int(math.ceil(mem_mb))}
 
 
 def velocity_series(series: dict, L: float, f: float) -> dict:

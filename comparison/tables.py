@@ -1,4 +1,4 @@
-"""Tables of the comparison: per gait, per resolution, wake, rankings.
+"""Tables of the comparison: per gait, per resolution (2D and 3D), wake, rankings.
 
 Pure functions of already loaded data (no files). Speeds are in units of
 ``L f`` and positive head-first (see :mod:`comparison.resolved` and
@@ -27,6 +27,7 @@ GAIT_COLUMNS = [
     "resolution", "U_resolved", "V_resolved", "speed_resolved", "ratio",
     "U_resolved_extrapolated", "rel_change", "error_estimate", "uncertainty", "order",
     "criterion", "grid_converged", "settled", "converged",
+    "resolution_3d", "U_resolved_3d",
     "rank_alpha", "rank_reduced", "rank_resolved",
 ]
 CONV_COLUMNS = ["gait", "resolution", "h", "U_resolved", "V_resolved", "speed_resolved",
@@ -45,6 +46,16 @@ WAKE_COLUMNS = ["gait", "resolution", "time", "enstrophy", "enstrophy_wake", "n_
 RANK_COLUMNS = ["score_a", "score_b", "kendall_tau", "same_order", "discordant",
                 "order_a", "order_b"]
 CLAIM_COLUMNS = ["claim", "by_alpha", "by_reduced", "by_resolved", "by_resolved_every_grid"]
+# the 3D runs: per gait and rung (CONV_COLUMNS and the hierarchy), per gait (STUDY_COLUMNS),
+# the ranking on each rung, and what each run's summary says
+CONV_3D_COLUMNS = ["gait", "resolution", "h", "adaptive", "levels", "cells", "U_resolved",
+                   "V_resolved", "speed_resolved", "U_periods", "first_period", "settle_change",
+                   "settled", "steps", "rel_change_to_finer"]
+RANK_3D_COLUMNS = ["resolution", "gaits", "U_resolved", "rank_resolved", "order_resolved",
+                   "order_alpha", "kendall_tau_alpha", "same_order_alpha", "discordant_alpha",
+                   "order_resolved_2d", "kendall_tau_2d", "same_order_2d", "discordant_2d"]
+RUNS_3D_COLUMNS = ["gait", "dim", "resolution", "adaptive", "levels", "cells_per_level", "grid",
+                   "steps", "t_end", "U_over_Uw", "finite"]
 
 
 def alpha_by_gait(alpha_rows: list[dict]) -> dict[str, dict[str, float]]:
@@ -218,3 +229,50 @@ def ranking_rows(rows: list[dict], rank_frame: str = "head",
             "by_resolved_every_grid": (_beats_on_every_grid(conv_rows, first, second)
                                        if conv_rows is not None else None)})
     return out, claims
+
+
+def _order(names, values) -> list[str]:
+    """``names`` fastest (largest value) first; NaN values last."""
+    v = np.asarray(values, float)
+    key = np.where(np.isfinite(v), -v, np.inf)
+    return [names[i] for i in np.argsort(key, kind="stable")]
+
+
+def rung_ranking_rows(conv_rows: list[dict], alpha: dict, rank_frame: str,
+                      resolved_2d: dict | None = None) -> list[dict]:
+    """The ranking of the gaits on each rung of a (3D) study.
+
+    Parameters
+    ----------
+    conv_rows : per-run rows (:func:`convergence_rows`) with ``gait``, ``resolution`` and
+        ``U_resolved``.
+    alpha : {gait: {frame: alpha}}; a gait without one counts as NaN.
+    rank_frame : the frame whose alpha is ranked.
+    resolved_2d : {gait: U} of the 2D study's finest grid (gaits not in it are NaN).
+
+    One row per resolution: the gaits run on it, their speeds and ranks (1 = fastest), the
+    orders (fastest first) by speed, by alpha and by the 2D speed, and Kendall's tau, the
+    agreement and the discordant pairs of the 3D speeds with each.
+    """
+    by: dict[int, dict[str, float]] = {}
+    for r in conv_rows:
+        by.setdefault(int(r["resolution"]), {})[r["gait"]] = float(r["U_resolved"])
+    out = []
+    for res in sorted(by):
+        names = list(by[res])
+        u = np.array([by[res][g] for g in names])
+        row = {"resolution": res, "gaits": names, "U_resolved": u.tolist(),
+               "rank_resolved": ranking.ranks(u).tolist(), "order_resolved": _order(names, u)}
+        others = {"alpha": [alpha.get(g, {}).get(rank_frame, float("nan")) for g in names],
+                  "2d": [(resolved_2d or {}).get(g, float("nan")) for g in names]}
+        for tag, vals in others.items():
+            v = np.asarray(vals, float)
+            disc = ranking.discordant_pairs(names, u, v)
+            col = "order_alpha" if tag == "alpha" else "order_resolved_2d"
+            row[col] = _order(names, v)
+            row[f"kendall_tau_{tag}"] = ranking.kendall_tau(u, v)
+            row[f"same_order_{tag}"] = (not disc) if np.all(np.isfinite(v)) and len(names) > 1 \
+                else None
+            row[f"discordant_{tag}"] = [f"{x}/{y}" for x, y in disc]
+        out.append(row)
+    return out

@@ -91,7 +91,26 @@ comparison:
     sequence_time: 7.0
     checkpoint_interval: 0.5     # s between checkpoints; a stopped job resumes from its folder's checkpoint.h5 (0 = none)
     settle_tol: 0.01             # periodic swimming: last two full periods' speeds within 1 %; converged needs every run settled
-  resolved_3d: {enabled: true, resolution: 16, t_end: 0.5}
+  # The 3D self-propelled eel (Figs. 10-11 in 3D: rules fig10_3d, fig11_3d; tables
+  # convergence_3d.csv, convergence_study_3d.csv, ranking_3d.csv). One run per gait and rung;
+  # a rung is the finest cells per L, the coarsest level staying L/4 (comparison.config.RUNGS_3D):
+  #   8: levels 2, ratios [2]   16: 2, [4]   32: 3, [4, 2]   64: 3, [4, 4]   128: 4, [4, 4, 2]
+  # with |omega| > 2f refined on every level but the finest (128 is the paper's hierarchy).
+  # Here only G0 on L/32 to t = 6/f: ~26 000 cells, ~930 steps, ~2-3 CPU-min measured on this
+  # machine (the 2D study above is ~60). L/64 is ~45 CPU-min a gait to 8/f and L/128 ~15 h:
+  # config/paper3d.yaml, for a cluster.
+  resolved_3d:
+    enabled: true
+    gaits: [G0]                  # named gaits or kinematics.extra_gaits
+    resolutions: [32]            # rungs (above), ascending; the finest gives the figures
+    adaptive: true               # false: the uniform eel3d (32 N^3 cells; smoke checks only)
+    t_end: 6.0                   # s
+    field_interval: 1.0          # s between field and body-point frames (divides snapshot_time)
+    snapshot_time: 5.0           # Fig. 11 in 3D at the paper's t = 5/f
+    checkpoint_interval: 0.25    # s between checkpoints; a stopped job resumes from its checkpoint.h5
+    threshold: 4.0               # Fig. 11 isosurface |omega|/f (the paper's 4)
+    spacing: null                # m, of the box Fig. 11 resamples onto; null: the finest level's
+    overrides: {}                # further ib_solver overrides of every 3D run
   # The chain (Taylor drag) takes tens of periods to reach its speed: it runs on
   # past `periods`, 4 at a time, until the per-period speed changes < tol (relative).
   reduced: {model: pm, N: 40, EJ: 10.0, damping_time: 0.01, K: 1.0e+5, drag: taylor,

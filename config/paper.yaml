@@ -38,5 +38,5 @@ comparison:
     overrides: {}
     box: frame
     checkpoint_interval: 0.25  # a 768 run is hours: lose at most a quarter period of it
-  resolved_3d: {enabled: true, resolution: 64, t_end: 6.0}
+  # the 3D eel: config/paper3d.yaml (merged after this file or after config/config.yaml)
   reduced: {N: 40, periods: 10, samples_per_period: 100, rtol: 1.0e-7}

@@ -37,6 +37,10 @@ comparison:
   # n16 starts from n12's state at t = 0.05 (grid sequencing, as config/paper.yaml does)
   resolved: {resolutions: [8, 12, 16], t_end: 0.1, snapshot_time: 0.1, field_interval: 0.05,
              tolerance: 0.5, sequence_from: 12, sequence_time: 0.05}
-  resolved_3d: {enabled: true, resolution: 8, t_end: 0.03}
+  # the adaptive 3D eel on the smallest rung (finest L/8 over the coarsest L/4), G2 (a gait of
+  # the 2D study too: Fig. 10 in 3D draws its 2D line): 3 steps, ~3 s
+  resolved_3d: {enabled: true, gaits: [G2], resolutions: [8], adaptive: true, t_end: 0.03,
+                field_interval: 0.03, snapshot_time: 0.03, checkpoint_interval: 0.01,
+                threshold: 0.5}
   reduced: {N: 8, periods: 2, max_periods: 6, tol: 1.0e-3, samples_per_period: 16, rtol: 1.0e-4, max_kappa_error: 10.0}
   wake: {threshold: 0.5, min_cells: 1}

@@ -80,7 +80,8 @@ def test_hdf5_matches_csv_and_other_tables(smoke):
         assert [x.decode() if isinstance(x, bytes) else x for x in g["gait"][()]] == names
         for col in ("U_reduced", "U_resolved", "ratio", "alpha_head"):
             np.testing.assert_allclose(g[col][()], [float(r[col]) for r in rows], rtol=1e-15)
-        assert set(f) >= {"convergence", "study", "wake", "ranking", "claims", "resolved_3d"}
+        assert set(f) >= {"convergence", "study", "wake", "ranking", "claims", "resolved_3d",
+                          "convergence_3d", "study_3d", "ranking_3d"}
     conv = _rows(out / "comparison" / "convergence.csv")
     assert [(r["gait"], int(r["resolution"])) for r in conv] == [(g, r) for g in names
                                                                   for r in res]
@@ -107,11 +108,54 @@ def test_hdf5_matches_csv_and_other_tables(smoke):
 
 def test_figures_exist_and_are_images(smoke):
     out, _ = smoke
-    for name in ("fig10.png", "fig11.png", "convergence.png"):
+    for name in ("fig10.png", "fig11.png", "convergence.png", "fig10_3d.png", "fig11_3d.png"):
         p = out / "comparison" / name
         assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     with h5py.File(out / "comparison" / "fig10.h5", "r") as f:
         assert any(k.startswith("resolved_") for k in f) and any(k.startswith("reduced_") for k in f)
+
+
+def _gaits_3d(cfg):
+    from comparison.config import ComparisonConfig
+
+    return ComparisonConfig.from_dict(cfg["comparison"]).gait_names_3d(cfg["kinematics"])
+
+
+def test_3d_runs_tables_and_figures(smoke):
+    """The smoke study's 3D eel (adaptive, finest L/8): its run folder, the 3D tables,
+    Fig. 10 in 3D (with the 2D run of the gait as a thin line) and Fig. 11 in 3D."""
+    out, cfg = smoke
+    r3 = cfg["comparison"]["resolved_3d"]
+    g3 = _gaits_3d(cfg)
+    for g in g3:
+        for res in r3["resolutions"]:
+            d = out / "comparison" / "eel3d" / g / f"n{res}"
+            assert {"summary.json", "diagnostics.h5", "fields.vtkhdf", "points.vtkhdf"} <= {
+                p.name for p in d.iterdir()}
+            assert not (d / "checkpoint.h5").exists()        # removed when the run completed
+            s = json.loads((d / "summary.json").read_text())
+            assert s["case"] == "eel3d-amr" and s["levels"] == 2 and s["finest_h"] == 1 / res
+    conv = _rows(out / "comparison" / "convergence_3d.csv")
+    assert [(r["gait"], int(r["resolution"])) for r in conv] == [(g, r) for g in g3
+                                                                  for r in r3["resolutions"]]
+    assert all(math.isfinite(float(r["U_resolved"])) and r["settled"] == "False" for r in conv)
+    study = _rows(out / "comparison" / "convergence_study_3d.csv")
+    assert [s["gait"] for s in study] == g3
+    rank = _rows(out / "comparison" / "ranking_3d.csv")
+    assert [int(r["resolution"]) for r in rank] == r3["resolutions"]
+    gaits = {r["gait"]: r for r in _rows(out / "comparison" / "comparison.csv")}
+    for g in set(g3) & set(gaits):
+        assert int(gaits[g]["resolution_3d"]) == max(r3["resolutions"])
+    with h5py.File(out / "comparison" / "fig10_3d.h5", "r") as f:
+        assert {f"resolved_3d_{g}" for g in g3} <= set(f)
+        assert {f"resolved_2d_{g}" for g in set(g3) & set(_gaits(cfg))} <= set(f)
+        for grp in f.values():
+            for ds in grp.values():
+                assert ds.attrs["units"] and ds.attrs["description"]
+    from matplotlib.image import imread
+
+    img = imread(out / "comparison" / "fig11_3d.png")[..., :3]
+    assert img.std() > 0.05 and (img < 0.9).any(axis=-1).mean() > 0.01   # not blank
 
 
 def test_sequenced_runs_start_from_the_source_runs_state(smoke):
@@ -174,11 +218,18 @@ def test_resolved_runs_rerun_only_when_their_own_settings_change(smoke_study, tm
     resolved_rules = ("cmp_resolved", "cmp_resolved_source", "cmp_eel3d")
     same = {"comparison": {"resolved": {**cmp["resolved"], "tolerance": 0.3, "settle_tol": 0.2,
                                         "checkpoint_interval": 0.02},
+                           "resolved_3d": {**cmp["resolved_3d"], "threshold": 0.7,
+                                           "checkpoint_interval": 0.02},
                            "wake": {"threshold": 0.7, "min_cells": 1}},
             "ib_solver": {"common": {"fluid": {"workers": 2}}}}
     jobs = _dry_run_jobs(smoke_study, tmp_path, same)
-    assert "compare" in jobs
+    assert "compare" in jobs and "fig11_3d" in jobs
     assert not set(jobs) & set(resolved_rules), jobs
+    longer_3d = {"comparison": {"resolved_3d": {**cmp["resolved_3d"], "t_end": 0.04}}}
+    jobs = _dry_run_jobs(smoke_study, tmp_path, longer_3d)
+    assert jobs.count("cmp_eel3d") == len(_gaits_3d(smoke_study.cfg)) * len(
+        cmp["resolved_3d"]["resolutions"])
+    assert not set(jobs) & {"cmp_resolved", "cmp_resolved_source"}, jobs
     longer = {"comparison": {"resolved": {**cmp["resolved"], "t_end": 0.12}}}
     jobs = _dry_run_jobs(smoke_study, tmp_path, longer)
     n_runs = len(_gaits(smoke_study.cfg)) * len(cmp["resolved"]["resolutions"])

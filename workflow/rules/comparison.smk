@@ -1,11 +1,13 @@
-# comparison rules: fig10, fig11, compare (issue 5), and report_index.
-# The reduced chain-link model against the resolved 2D eel for the same gaits.
+# comparison rules: fig10, fig11, fig10_3d, fig11_3d, compare (issues 5, 26), report_index.
+# The reduced chain-link model against the resolved 2D (and 3D) eel for the same gaits.
 # Science in the `comparison` package; scripts are thin.
 #   cmp_reduced   {CMP}/reduced/{gait}.h5                  one chain-link run per gait
 #   cmp_resolved  {CMP}/eel/{gait}/n{res}/summary.json ...  one ib_solver run per gait and resolution
-#   cmp_eel3d     {CMP}/eel3d/G0/summary.json ...           coarse 3D smoke run of G0
-#   compare       tables (CSV + HDF5) and the convergence figure
+#   cmp_eel3d     {CMP}/eel3d/{gait}/n{res}/summary.json ... one 3D run per gait and rung
+#                 (comparison.resolved_3d: eel3d-amr on the rung's hierarchy, or the uniform eel3d)
+#   compare       tables (CSV + HDF5; the 3D ones too) and the convergence figure
 #   fig10, fig11  the paper's Figs. 10 and 11 (2D)
+#   fig10_3d, fig11_3d  Figs. 10 and 11 for the 3D eel (finest rung; when resolved_3d.enabled)
 #   report_index  captioned copies of every other figure/table, for `snakemake --report`
 
 from comparison.config import ComparisonConfig as _CmpConfig
@@ -18,6 +20,9 @@ CMP_RES = list(_CMP.resolved.resolutions)
 CMP_FIG = _CMP.resolved.figure_resolution   # the finest run from rest: Figs. 10-11, the wake
 CMP_SEQ_FROM = _CMP.resolved.sequence_from  # grid sequencing: finer runs start from its state
 CMP_3D = _CMP.resolved_3d.enabled
+CMP_GAITS_3D = _CMP.gait_names_3d(config["kinematics"]) if CMP_3D else []
+CMP_RES_3D = list(_CMP.resolved_3d.resolutions)
+CMP_FIG_3D = _CMP.resolved_3d.finest      # the finest rung: Figs. 10 and 11 in 3D
 
 wildcard_constraints:
     res=r"\d+",
@@ -42,10 +47,31 @@ def _cmp_run_key(gait, res):
     return run_key(_CMP.resolved, config.get("ib_solver"), config["kinematics"], gait, res)
 
 
-def _cmp_run_key_3d():
+def _cmp_dir_3d(gait, res):
+    return f"{CMP}/eel3d/{gait}/n{res}"
+
+
+def _cmp_run_key_3d(gait, res):
     from comparison.resolved import run_key_3d
 
-    return run_key_3d(_CMP.resolved_3d, config.get("ib_solver"))
+    return run_key_3d(_CMP.resolved_3d, config.get("ib_solver"), config["kinematics"], gait, res)
+
+
+def _cmp_res_est_3d(res):
+    # cost model from the eel3d-amr runs measured on this machine (cells, steps, CPU-s per
+    # cell and step, memory; comparison.resolved.estimate_resources_3d), with a margin of 3
+    from comparison.resolved import estimate_resources_3d
+
+    r3 = _CMP.resolved_3d
+    return estimate_resources_3d(res, r3.t_end, r3.adaptive)
+
+
+def _fig11_3d_mem():
+    # the resampled box: ~6 L^3 at the finest spacing, ~100 bytes a sample in all (the
+    # vorticity, velocity, their magnitude and the contour's copies), and the hierarchy
+    r3 = _CMP.resolved_3d
+    h = r3.spacing or 1.0 / CMP_FIG_3D
+    return int(1500 + 6.0 / h**3 * 100 / 1e6 + _cmp_res_est_3d(CMP_FIG_3D)["mem_mb"] / 3)
 
 
 def _cmp_start(wc):
@@ -61,7 +87,11 @@ def _cmp_threads(dim):
     from comparison.resolved import overrides
 
     if dim == 3:
-        return solver_threads("eel3d", {"common": (config.get("ib_solver") or {}).get("common")})
+        from comparison.resolved import case_name_3d, overrides_3d
+
+        r3 = _CMP.resolved_3d
+        return solver_threads(case_name_3d(r3), overrides_3d(config.get("ib_solver"), r3, "G0",
+                                                             CMP_RES_3D[0]))
     case = "eel2d-frame" if _CMP.resolved.box == "frame" else "eel2d"
     return solver_threads(case, overrides(config.get("ib_solver"), _CMP.resolved, CMP_RES[0]))
 
@@ -128,17 +158,28 @@ if CMP_SEQ_FROM is not None:
 
 
 rule cmp_eel3d:
+    input:
+        results=rules.optimise.output.json,
     output:
-        summary=f"{CMP}/eel3d/G0/summary.json",
-        diagnostics=f"{CMP}/eel3d/G0/diagnostics.h5",
-    threads: _cmp_threads(3)
+        summary=f"{CMP}/eel3d/{{gait}}/n{{res}}/summary.json",
+        diagnostics=f"{CMP}/eel3d/{{gait}}/n{{res}}/diagnostics.h5",
+        fields=f"{CMP}/eel3d/{{gait}}/n{{res}}/fields.vtkhdf",
+        points=f"{CMP}/eel3d/{{gait}}/n{{res}}/points.vtkhdf",
     params:
-        run=lambda wc: _cmp_run_key_3d(),
-        outdir=f"{CMP}/eel3d/G0",
+        # what makes this run's results (comparison.resolved.run_key_3d): other gaits or
+        # rungs, the figures' settings and run control (threads, checkpoints) rerun nothing
+        run=lambda wc: _cmp_run_key_3d(wc.gait, int(wc.res)),
+        outdir=lambda wc: _cmp_dir_3d(wc.gait, wc.res),
+    threads: _cmp_threads(3)   # fluid.workers: the CPUs of its Slurm job
+    resources:
+        # cluster requests (profiles/slurm, whose set-resources take precedence); a job
+        # stopped by its time limit resumes from its folder's checkpoint.h5 when run again
+        runtime=lambda wc: _cmp_res_est_3d(int(wc.res))["runtime"],
+        mem_mb=lambda wc: _cmp_res_est_3d(int(wc.res))["mem_mb"],
     log:
-        log_path("cmp_eel3d"),
+        log_path("cmp_eel3d_{gait}_n{res}"),
     benchmark:
-        bench_path("cmp_eel3d")
+        bench_path("cmp_eel3d_{gait}_n{res}")
     script:
         "../scripts/cmp_eel3d.py"
 
@@ -150,7 +191,8 @@ rule compare:
         reduced=expand(f"{CMP}/reduced/{{gait}}.h5", gait=CMP_GAITS),
         resolved=expand(f"{CMP}/eel/{{gait}}/n{{res}}/{{f}}", gait=CMP_GAITS, res=CMP_RES,
                         f=["summary.json", "diagnostics.h5", "fields.vtkhdf", "points.vtkhdf"]),
-        eel3d=[f"{CMP}/eel3d/G0/summary.json"] if CMP_3D else [],
+        eel3d=expand(f"{CMP}/eel3d/{{gait}}/n{{res}}/{{f}}", gait=CMP_GAITS_3D, res=CMP_RES_3D,
+                     f=["summary.json", "diagnostics.h5"]),
     output:
         csv=report(f"{CMP}/comparison.csv", caption="../report/compare.rst",
                    category="5 Comparison", labels={"table": "per gait"}),
@@ -164,6 +206,14 @@ rule compare:
                            category="5 Comparison", labels={"table": "ranking"}),
         claims_csv=report(f"{CMP}/claims.csv", caption="../report/ranking.rst",
                           category="5 Comparison", labels={"table": "claims"}),
+        convergence_3d_csv=report(f"{CMP}/convergence_3d.csv",
+                                  caption="../report/convergence_3d.rst", category="5 Comparison",
+                                  labels={"table": "3D per rung"}),
+        study_3d_csv=report(f"{CMP}/convergence_study_3d.csv",
+                            caption="../report/convergence_3d.rst", category="5 Comparison",
+                            labels={"table": "3D convergence study"}),
+        ranking_3d_csv=report(f"{CMP}/ranking_3d.csv", caption="../report/convergence_3d.rst",
+                              category="5 Comparison", labels={"table": "3D ranking per rung"}),
         h5=f"{CMP}/comparison.h5",
         json=f"{CMP}/comparison.json",
         conv_png=report(f"{CMP}/convergence.png", caption="../report/convergence.rst",
@@ -173,6 +223,8 @@ rule compare:
         cfg=lambda wc: config,
         gaits=CMP_GAITS,
         res=CMP_RES,
+        gaits_3d=CMP_GAITS_3D,
+        res_3d=CMP_RES_3D,
         cmp_dir=CMP,
     log:
         log_path("compare"),
@@ -232,6 +284,60 @@ rule fig11:
 
 
 TARGETS["fig11"] = rules.fig11.output
+
+
+rule fig10_3d:
+    input:
+        diagnostics=expand(f"{CMP}/eel3d/{{gait}}/n{CMP_FIG_3D}/diagnostics.h5",
+                           gait=CMP_GAITS_3D),
+        # the 2D run of each 3D gait that the 2D study has (its figure resolution)
+        diagnostics_2d=expand(f"{CMP}/eel/{{gait}}/n{CMP_FIG}/diagnostics.h5",
+                              gait=[g for g in CMP_GAITS_3D if g in CMP_GAITS]),
+    output:
+        png=report(f"{CMP}/fig10_3d.png", caption="../report/fig10_3d.rst",
+                   category="5 Comparison", labels={"figure": "Fig. 10 (3D)"}),
+        pdf=f"{CMP}/fig10_3d.pdf",
+        h5=f"{CMP}/fig10_3d.h5",
+    params:
+        cfg=lambda wc: config,
+        gaits_3d=CMP_GAITS_3D,
+        gaits_2d=[g for g in CMP_GAITS_3D if g in CMP_GAITS],
+        cmp_dir=CMP,
+        res_3d=CMP_FIG_3D,
+        res_2d=CMP_FIG,
+    log:
+        log_path("fig10_3d"),
+    benchmark:
+        bench_path("fig10_3d")
+    script:
+        "../scripts/cmp_fig10_3d.py"
+
+
+rule fig11_3d:
+    input:
+        fields=expand(f"{CMP}/eel3d/{{gait}}/n{CMP_FIG_3D}/fields.vtkhdf", gait=CMP_GAITS_3D),
+        points=expand(f"{CMP}/eel3d/{{gait}}/n{CMP_FIG_3D}/points.vtkhdf", gait=CMP_GAITS_3D),
+    output:
+        png=report(f"{CMP}/fig11_3d.png", caption="../report/fig11_3d.rst",
+                   category="5 Comparison", labels={"figure": "Fig. 11 (3D)"}),
+    params:
+        cfg=lambda wc: config,
+        gaits_3d=CMP_GAITS_3D,
+        cmp_dir=CMP,
+        res_3d=CMP_FIG_3D,
+    resources:
+        mem_mb=_fig11_3d_mem(),
+    log:
+        log_path("fig11_3d"),
+    benchmark:
+        bench_path("fig11_3d")
+    script:
+        "../scripts/cmp_fig11_3d.py"
+
+
+if CMP_3D:
+    TARGETS["fig10_3d"] = rules.fig10_3d.output
+    TARGETS["fig11_3d"] = rules.fig11_3d.output
 
 
 # ---- report_index: captioned copies of the other packages' figures and tables ----

@@ -393,10 +393,29 @@ properties:
       resolved_3d:
         type: object
         additionalProperties: false
+        description: "The resolved 3D eel (ib_solver eel3d-amr, or the uniform eel3d): one run per gait and rung; Figs. 10 and 11 in 3D from the finest rung (comparison.config.Resolved3DSettings)"
         properties:
-          enabled: {type: boolean}
-          resolution: {type: integer, minimum: 4}
-          t_end: {type: number, exclusiveMinimum: 0}
+          enabled: {type: boolean, description: "run the 3D study (rules cmp_eel3d, fig10_3d, fig11_3d; the 3D tables of compare)"}
+          gaits:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: string}
+            description: "gaits run in 3D: named gaits (G0, G1, G2, Gglobal) or kinematics.extra_gaits"
+          resolutions:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {enum: [8, 16, 32, 64, 128]}
+            description: "rungs, ascending: finest cells per L with the coarsest L/4 -- 8: 2 levels, ratios [2]; 16: 2, [4]; 32: 3, [4, 2]; 64: 3, [4, 4]; 128: 4, [4, 4, 2] (the paper's); |omega| > 2f refined"
+          adaptive: {type: boolean, description: "true: eel3d-amr with the rung's hierarchy; false: the uniform eel3d at that resolution"}
+          t_end: {type: number, exclusiveMinimum: 0, description: "simulated time (s), >= snapshot_time"}
+          field_interval: {type: number, exclusiveMinimum: 0, description: "s between field and body-point frames (1/f by default); divides snapshot_time"}
+          snapshot_time: {type: number, minimum: 0, description: "time (s) of Fig. 11 in 3D (the paper's 5/f)"}
+          checkpoint_interval: {type: number, minimum: 0, description: "simulated time (s) between checkpoints (0.25/f by default), from which a stopped job resumes (0 = none)"}
+          threshold: {type: number, exclusiveMinimum: 0, description: "isosurface |omega|/f of Fig. 11 in 3D (the paper's 4)"}
+          spacing: {type: ["number", "null"], exclusiveMinimum: 0, description: "spacing (m) of the uniform box Fig. 11 resamples the hierarchy onto; null: the finest level's"}
+          overrides: {type: object, description: extra ib_solver overrides of every 3D run}
       reduced:
         type: object
         additionalProperties: false

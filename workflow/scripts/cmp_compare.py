@@ -9,6 +9,6 @@ logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, force=True,
 p = snakemake.params
 reduced = {g: f"{p.cmp_dir}/reduced/{g}.h5" for g in p.gaits}
 resolved = {g: {int(r): f"{p.cmp_dir}/eel/{g}/n{r}" for r in p.res} for g in p.gaits}
-eel3d = f"{p.cmp_dir}/eel3d/G0" if snakemake.input.eel3d else None
+eel3d = {g: {int(r): f"{p.cmp_dir}/eel3d/{g}/n{r}" for r in p.res_3d} for g in p.gaits_3d}
 compare_target(p.cfg, snakemake.input.alpha, snakemake.input.results, reduced, resolved, eel3d,
                dict(snakemake.output.items()))
