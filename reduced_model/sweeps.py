@@ -347,6 +347,7 @@ def _settle_periodic(params, actuation, samples_per_period, rtol, settings, warm
         pr.wall_s += cost.wall_s
         pr.n_periods += cost.n_periods
         pr.n_monodromy += cost.n_monodromy
+        pr.krylov_periods += cost.krylov_periods
         pr.iterations += cost.iterations
         pr.history = cost.history + pr.history
     pr.warm_started = initial is not None

@@ -15,11 +15,17 @@ import numpy as np
 import pytest
 
 from kinematics.validation import ParameterError
+from reduced_model import _kernels as kern
 from reduced_model import sweeps
-from reduced_model.actuation import TravellingWave
+from reduced_model.actuation import NoActuation, TravellingWave
 from reduced_model.params import TABLE1
-from reduced_model.periodic import PeriodicSettings, gauge_reduce, periodic_orbit
-from reduced_model.simulate import simulate
+from reduced_model.periodic import (
+    PeriodicSettings,
+    _Shooter,
+    gauge_reduce,
+    periodic_orbit,
+)
+from reduced_model.simulate import simulate, straight_state
 
 BASE = TABLE1.replace(N=40, B=0.025)
 
@@ -155,7 +161,11 @@ def test_gauge_reduction_removes_rigid_motions():
                                 {"max_phase": 0.0}, {"max_stall": 0},
                                 {"max_var_steps": 10}, {"refine_contraction": 1.0},
                                 {"floquet_reuse_residual": 0.5}, {"max_picard": -1},
-                                {"escape_periods": -1}, {"conditioning_reference": 1.0}])
+                                {"escape_periods": -1}, {"conditioning_reference": 1.0},
+                                {"floquet_method": "exact"}, {"krylov_vectors": 2},
+                                {"krylov_tol": 0.0}, {"krylov_min_modulus": 1.0},
+                                {"fd_rtol": 0.0}, {"fd_step": 0.5}, {"refute_residual": 0.0},
+                                {"krylov_check": 0.0}])
 def test_settings_are_validated(kw):
     with pytest.raises(ParameterError):
         PeriodicSettings(**kw)
@@ -231,3 +241,87 @@ def test_warm_started_sweep_matches_cold():
     assert warm.periodic[1]["warm_started"] and not cold.periodic[1]["warm_started"]
     assert warm.periodic_converged.all() and cold.periodic_converged.all()
     np.testing.assert_allclose(warm.U_over_Uw, cold.U_over_Uw, rtol=1e-4)
+
+
+# --------------------------------------------------------------------- Arnoldi Floquet
+
+
+def _joint_gaps(y, h):
+    """(N-1, 4) joint gaps of a (6N,) state: positions and their time derivatives."""
+    s = y.reshape(-1, 6)
+    t = np.stack([np.cos(s[:, 2]), np.sin(s[:, 2])], axis=1)
+    wn = s[:, 5, None] * np.stack([-t[:, 1], t[:, 0]], axis=1)
+    g = s[1:, 0:2] - s[:-1, 0:2] - 0.5 * h * (t[1:] + t[:-1])
+    gv = s[1:, 3:5] - s[:-1, 3:5] - 0.5 * h * (wn[1:] + wn[:-1])
+    return np.concatenate([g, gv], axis=1)
+
+
+def test_close_joints_is_a_projection_onto_joint_preserving_perturbations():
+    """close_joints: image in S, idempotent, keeps the angles and angular velocities, and
+    moves the joint gaps only at second order (a constrained, moving, bent chain)."""
+    p = TABLE1.replace(N=7)
+    sh = _Shooter(p, TravellingWave(ramp=False), 1e-6, 40, 300.0)
+    rng = np.random.default_rng(5)
+    q = np.zeros(2 * p.N + 4)
+    q[2:p.N + 2] = 0.4 * np.sin(np.linspace(0, 3, p.N))
+    q[p.N + 2:] = rng.normal(size=p.N + 2) * 0.05
+    links = kern.constrained_links(q, p.h, np.zeros((p.N, 6)))
+    z = gauge_reduce(links.reshape(-1), sh.w)[0]
+    assert np.abs(_joint_gaps(z, p.h)).max() < 1e-15
+    x = sh.Q @ rng.normal(size=sh.Q.shape[1])
+    c = sh.close_joints(z, x)
+    np.testing.assert_allclose(sh.Q @ (sh.Q.T @ c), c, atol=1e-13)  # in S
+    np.testing.assert_allclose(sh.close_joints(z, c), c, atol=1e-13)
+    np.testing.assert_array_equal(c.reshape(-1, 6)[:, [2, 5]], x.reshape(-1, 6)[:, [2, 5]])
+    e = [np.abs(_joint_gaps(z + eps * c, p.h)).max() for eps in (1e-3, 1e-4)]
+    assert e[0] / e[1] == pytest.approx(100.0, rel=0.05)
+    assert np.abs(_joint_gaps(z + 1e-3 * x, p.h)).max() > 100 * e[0]
+
+
+def test_arnoldi_multipliers_of_a_chain_at_rest_are_exact():
+    """Straight chain at rest, no actuation, Lighthill drag: an equilibrium of a linear
+    time-invariant linearisation, so its multipliers are exp(lambda T) for the eigenvalues
+    lambda of the analytic Jacobian.  The Arnoldi iteration's leading three are those of
+    the joint-closed eigenvectors to 1e-5; the penalty-spring modes (larger here, 0.988)
+    are left out by design."""
+    p = TABLE1.replace(N=6, f=4.0, drag="lighthill")
+    sh = _Shooter(p, NoActuation(), 1e-6, 40, 300.0)
+    z = gauge_reduce(straight_state(p).reshape(-1), sh.w)[0]
+    J = sh.ode.jac(0.0, z).toarray()
+    lam, X = np.linalg.eig(J)
+    real = np.abs(lam.imag) < 1e-9
+    closed = np.array([r and sh.norm(sh.close_joints(z, X[:, i].real) - X[:, i].real)
+                       < 1e-6 * sh.norm(X[:, i].real) for i, r in enumerate(real)])
+    mu = np.exp(lam / p.f)
+    gauge = np.abs(lam) < 1e-8
+    exact = np.sort(np.abs(mu[closed & ~gauge]))[::-1]
+    st = PeriodicSettings()
+    _, _, kr = sh.arnoldi(z, st)
+    assert kr.projected and kr.check_residual < st.krylov_check
+    np.testing.assert_allclose(np.abs(kr.values[:3]), exact[:3], rtol=1e-5)
+    assert np.max(np.abs(mu[~gauge])) > np.abs(kr.values[0]) + 0.005  # the spring modes
+
+
+def test_arnoldi_agrees_with_the_variational_monodromy_where_that_is_reliable():
+    """10-link Lighthill chain at 4 Hz (spring modes strongly damped; see
+    test_lighthill_drag_point_matches_march): the Arnoldi leading multiplier is the march's
+    approach ratio (0.957) and the variational one's with 320 steps within 1e-3 (40 steps:
+    0.9607), and both methods find the same orbit."""
+    p = TABLE1.replace(N=10, drag="lighthill", f=4.0)
+    var = periodic_orbit(p, TravellingWave(), PeriodicSettings(
+        floquet_reuse_residual=0.0, var_steps=320, max_var_steps=320))
+    arn = periodic_orbit(p, TravellingWave(), PeriodicSettings(floquet_method="arnoldi",
+                                                                floquet_reuse_residual=0.0))
+    assert var.floquet_method == "variational" and var.multipliers.size == 6 * p.N - 3
+    assert arn.floquet_method == "arnoldi" and arn.converged and arn.floquet_exact
+    assert arn.max_multiplier == pytest.approx(var.max_multiplier, abs=1e-3)
+    pieces, _, _, _ = sweeps.settle(p, TravellingWave(), 40, 16, 1e-7)
+    us = sweeps._period_speeds(pieces[-1])
+    assert arn.max_multiplier == pytest.approx((us[-1] - us[-2]) / (us[-2] - us[-3]), abs=1e-3)
+    assert arn.U_over_Uw == pytest.approx(var.U_over_Uw, rel=1e-4)
+    assert 3 <= arn.krylov_vectors <= PeriodicSettings().krylov_vectors
+    assert arn.ritz_residual <= PeriodicSettings().krylov_tol and arn.floquet_check < 0.01
+    assert arn.krylov_periods >= 2 * arn.krylov_vectors
+    s = arn.summary()
+    assert s["floquet_method"] == "arnoldi" and s["krylov_vectors"] == arn.krylov_vectors
+    assert np.isnan(s["variational_max_multiplier"]) and not s["refuted"]
