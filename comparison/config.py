@@ -257,12 +257,13 @@ class ReducedSettings:
         (:func:`reduced_model.periodic.periodic_orbit`, PM model only) from the end of the
         march and take ``U_mean`` from it (:func:`comparison.reduced.run_reduced`); the
         march still gives the time series of Fig. 10, and is the fallback (flagged) when
-        the orbit does not converge or is unstable.  Off by default: measured (G0, the
-        default block) the orbit converges from the march's end (residual 1e-7, U/(L f)
-        within the march's settling error) but its Floquet multipliers are unreliable for
-        this stiff Taylor-drag chain (|mu|max 2.49 with the 274 variational steps the
-        solver chose, 0.9065 with 40-640 steps, the march's own approach ratio 0.906), so
-        it is rejected as unstable and falls back, at ~12 s extra.
+        the orbit does not converge or is unstable.  On by default: with the Floquet
+        multipliers from an Arnoldi iteration on the accurate one-period map (the
+        variational monodromy's were unreliable for this stiff chain) the four gaits of the
+        default block converge and are stable (largest |mu| G0 0.922, G1 0.901, G2 0.879,
+        Gglobal 0.829; the march's approach ratios 0.911, 0.899, 0.878, 0.828), their speeds
+        differ from the march's last period by the march's settling error (0.4-0.9 %), at
+        2.3 times the march's CPU (8.8 -> 20.4 CPU-s for the four).
     """
 
     model: str = "pm"
@@ -279,7 +280,7 @@ class ReducedSettings:
     samples_per_period: int = 50
     rtol: float = 1.0e-6
     max_kappa_error: float = 0.15
-    periodic: bool = False
+    periodic: bool = True
 
     def __post_init__(self):
         p = "comparison.reduced."

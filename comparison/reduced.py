@@ -25,7 +25,7 @@ only the resolved model for the gaits):
   ``rms(kappa - kappa_target) / rms(kappa_target)`` over the last period,
   which must stay below ``max_kappa_error``; damping ``delta_i = EJ t_d``.
 
-Steady speed (``comparison.reduced.periodic``, default off, PM model): after the march,
+Steady speed (``comparison.reduced.periodic``, default on, PM model): after the march,
 the relative periodic orbit of the chain (:func:`reduced_model.periodic.periodic_orbit`,
 shooting with a chord Newton iteration) is solved from the march's last state, and
 ``U_mean``/``V_mean`` are its per-period COM displacement in the march's lab frame (the

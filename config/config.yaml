@@ -115,5 +115,6 @@ comparison:
   # past `periods`, 4 at a time, until the per-period speed changes < tol (relative).
   reduced: {model: pm, N: 40, EJ: 10.0, damping_time: 0.01, K: 1.0e+5, drag: taylor,
             C_N: 1.0, min_radius: 0.004, periods: 10, max_periods: 120, tol: 1.0e-3,
-            samples_per_period: 50, rtol: 1.0e-6, max_kappa_error: 0.2}
+            samples_per_period: 50, rtol: 1.0e-6, max_kappa_error: 0.2,
+            periodic: true}   # U_mean from the chain's periodic orbit (the march: its fallback)
   wake: {threshold: 4.0, min_cells: 4, exclusion: 0.05}

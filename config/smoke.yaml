@@ -42,5 +42,7 @@ comparison:
   resolved_3d: {enabled: true, gaits: [G2], resolutions: [8], adaptive: true, t_end: 0.03,
                 field_interval: 0.03, snapshot_time: 0.03, checkpoint_interval: 0.01,
                 threshold: 0.5}
-  reduced: {N: 8, periods: 2, max_periods: 6, tol: 1.0e-3, samples_per_period: 16, rtol: 1.0e-4, max_kappa_error: 10.0}
+  # the 8-link chain marched 2-6 periods at rtol 1e-4 is a smoke check: no periodic orbit
+  reduced: {N: 8, periods: 2, max_periods: 6, tol: 1.0e-3, samples_per_period: 16, rtol: 1.0e-4, max_kappa_error: 10.0,
+            periodic: false}
   wake: {threshold: 0.5, min_cells: 1}

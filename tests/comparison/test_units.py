@@ -449,7 +449,7 @@ def test_reduced_run_records_the_periodic_orbit_or_its_fallback():
     kw = dict(N=8, periods=4, max_periods=40, tol=1e-3, samples_per_period=16, rtol=1e-6,
               max_kappa_error=10.0)
     r = reduced.run_reduced(GAITS["G0"], ReducedSettings(**kw, periodic=True), progress=False)
-    m = reduced.run_reduced(GAITS["G0"], ReducedSettings(**kw), progress=False)
+    m = reduced.run_reduced(GAITS["G0"], ReducedSettings(**kw, periodic=False), progress=False)
     assert m["U_method"] == "march" and "periodic_residual" not in m
     np.testing.assert_array_equal(r["U"], m["U"])
     assert r["U_mean_march"] == m["U_mean"]

@@ -434,7 +434,7 @@ properties:
           samples_per_period: {type: integer, minimum: 8}
           rtol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.1}
           max_kappa_error: {type: number, exclusiveMinimum: 0}
-          periodic: {type: boolean, description: "default false; U_mean from the chain's periodic orbit (PM model; the march is the flagged fallback and gives Fig. 10's series)"}
+          periodic: {type: boolean, description: "default true; U_mean from the chain's periodic orbit (PM model; the march is the flagged fallback and gives Fig. 10's series)"}
       wake:
         type: object
         additionalProperties: false
