@@ -45,7 +45,8 @@ SHARES = {"projection": "composite_mac.py:project", "viscous": "composite_face.p
 
 def _config(case: str, resolution: float, sets: dict) -> dict:
     cfg = merge(DEFAULTS, get_case(case))
-    return apply_overrides(cfg, {"resolution": resolution, "time.t_end": 1e6, **sets})
+    return apply_overrides(cfg, {"resolution": resolution, "time.t_end": 1e6,
+                                 "time.max_steps": None, **sets})
 
 
 def _parse_sets(items) -> dict:

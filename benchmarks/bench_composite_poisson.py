@@ -55,7 +55,7 @@ def _config(resolution: float) -> dict:
     return apply_overrides(cfg, {"resolution": resolution, "amr.levels": len(ratios) + 1,
                                  "amr.ratios": ratios,
                                  "amr.vorticity_thresholds": [2.0] * len(ratios),
-                                 "time.t_end": 1e6, "output.checkpoint_interval": 1e6,
+                                 "time.t_end": 1e6, "time.max_steps": None, "output.checkpoint_interval": 1e6,
                                  "output.field_interval": 0, "output.points_interval": 0})
 
 
