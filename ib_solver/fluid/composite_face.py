@@ -42,6 +42,7 @@ from ib_solver.fields.face_restriction import synchronise_component
 from ib_solver.fields.ghosts import data_box
 from ib_solver.fluid.composite import flux_divergence_kernel, gmres_solve
 from ib_solver.fluid.operators import as3d, ghost_offsets
+from ib_solver.mesh import Box
 from kinematics.validation import ParameterError, require_nonnegative, require_positive
 
 
@@ -76,6 +77,43 @@ def valid_face_masks(hierarchy, d: int) -> list[list[np.ndarray]]:
                             ms[k][inter.slices(fb.lo)] = False
         out.append(ms)
     return out
+
+
+def face_volumes(hierarchy, masks, d: int) -> np.ndarray:
+    """The control volume [m^dim] of every valid face of component ``d`` (in the order of
+    :meth:`CompositeFaceHelmholtz.to_vector`; ``masks`` from :func:`valid_face_masks`), such
+    that the volumes tile the domain.
+
+    A face's volume is ``h^dim`` of its level, except a fine face on a coarse–fine interface
+    normal to ``d`` (its outer cell not on its own level), whose volume reaches half a coarse
+    cell outward: ``h^dim (1 + r)/2``, ``r`` the ratio to the next coarser level.  The coarse
+    face under it carries the mean of the fine faces and is not valid, and the next coarse
+    face's volume ends half a coarse cell from the interface, so nothing is counted twice or
+    left out: a uniform flow ``U`` has momentum ``rho U |domain|`` exactly.
+    """
+    levels = hierarchy.levels
+    out = []
+    for l, lev in enumerate(levels):
+        r = refinement_ratio(lev, levels[l - 1]) if l > 0 else 1
+        per = [(-m, 0, m) if m else (0,) for m in lev.period]
+        for k, p in enumerate(lev.patches):
+            w = np.full(data_box(p, d).shape, lev.cell_volume)
+            if l > 0:
+                for upper in (False, True):
+                    lo, hi = list(p.box.lo), list(p.box.hi)
+                    lo[d] = hi[d] = p.box.hi[d] + 1 if upper else p.box.lo[d] - 1
+                    plane = Box(tuple(lo), tuple(hi))
+                    own = np.zeros(plane.shape, dtype=bool)
+                    for q in lev.patches:
+                        for s in itertools.product(*per):
+                            inter = q.box.shift(s).intersection(plane)
+                            if not inter.empty:
+                                own[inter.slices(plane.lo)] = True
+                    sl = [slice(None)] * lev.dim
+                    sl[d] = slice(-1, None) if upper else slice(0, 1)
+                    w[tuple(sl)][~own] *= 0.5 * (1 + r)
+            out.append(w[masks[l][k]])
+    return np.concatenate(out)
 
 
 def fill_composite_face(fields, cf) -> None:
@@ -123,6 +161,8 @@ class CompositeFaceHelmholtz:
         self.masks = [valid_face_masks(hierarchy, d) for d in range(self.dim)]
         self.sizes = [sum(int(m.sum()) for ms in self.masks[d] for m in ms)
                       for d in range(self.dim)]
+        #: per component, the control volume of every valid face (:func:`face_volumes`)
+        self.volumes = [face_volumes(hierarchy, self.masks[d], d) for d in range(self.dim)]
         self._q = [[PatchArrays(lev, d, 1) for lev in self.levels] for d in range(self.dim)]
         self._out = [[[np.empty(data_box(p, d).shape) for p in lev.patches]
                       for lev in self.levels] for d in range(self.dim)]

@@ -363,17 +363,19 @@ class CompositeINSSolver:
         return self.projection.max_divergence(self.velocities)
 
     def _valid_faces(self, d: int):
-        """Component ``d`` on the valid faces and each face's volume ``h^dim`` of its level."""
+        """Component ``d`` on the valid faces and each face's control volume
+        (:func:`~ib_solver.fluid.composite_face.face_volumes`: they tile the domain)."""
         vals = self.helmholtz.to_vector(d, self.helmholtz.interiors(
             [u[d] for u in self.velocities]))
-        vols = np.concatenate([np.full(int(m.sum()), lev.cell_volume) for lev, ms in
-                               zip(self.levels, self.helmholtz.masks[d], strict=True)
-                               for m in ms])
-        return vals, vols
+        return vals, self.helmholtz.volumes[d]
 
     def momentum(self) -> list[float]:
-        """``rho sum u_d dV`` over the valid faces, per component [kg m/s] (each face holds
-        the volume ``h^dim`` of its level)."""
+        """``rho sum u_d dV`` over the valid faces, per component [kg m/s], with control
+        volumes that tile the domain (a fine face on a coarse–fine interface reaches half a
+        coarse cell outward).  Not conserved to round-off across coarse–fine interfaces: the
+        face unknowns' fluxes are not refluxed (IBAMR's scheme), so the total drifts at the
+        truncation error, second order in the grid spacing
+        (``tests/ib_solver/test_composite_ns.py``)."""
         return [float(self.rho * np.dot(*self._valid_faces(d))) for d in range(self.dim)]
 
     def enstrophy(self) -> float:

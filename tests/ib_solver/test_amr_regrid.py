@@ -120,6 +120,28 @@ def test_regridding_keeps_the_field_divergence_free_without_adding_energy(dim, r
     assert abs(T.kinetic_energy() - S.kinetic_energy()) <= 0.02 * S.kinetic_energy()
 
 
+def test_a_regrid_changes_the_momentum_only_at_second_order():
+    """Test 6 across regrids, as the scheme allows: regridding a uniform flow keeps its
+    momentum to round-off; regridding a swirl (carried by a uniform flow) changes it by a
+    truncation error that falls at second order (measured 3.9e-4, 1.1e-4, 2.7e-5 at 16, 32,
+    64 coarse cells): the face coarsening that keeps the divergence (the mean of the fine
+    faces on a coarse face) is not the control-volume mean that would keep the momentum."""
+    def change(n, values):
+        q = n // 4
+        A = _two_level(n, 2, 2, (q, q), (2 * q - 1, 2 * q - 1))
+        B = _two_level(n, 2, 2, (q + n // 8, q), (3 * q - 1, 2 * q - 1))
+        S = CompositeINSSolver(A, 1.0, 0.01)
+        S.set_velocity(values)
+        S.project()
+        T = regrid_solver(S, B, project=True)
+        return float(np.linalg.norm(np.array(T.momentum()) - np.array(S.momentum())))
+
+    assert change(16, lambda d, x: np.full(x[0].shape, 0.7 if d == 0 else 0.3)) <= 1e-14
+    c = [change(n, lambda d, x: _swirl(d, x) + (0.7 if d == 0 else 0.3)) for n in (16, 32)]
+    assert c[0] > 1e-5
+    assert np.log2(c[0] / c[1]) >= 1.8, c
+
+
 def test_interpolation_and_spreading_are_adjoint_on_a_fine_level():
     """Test 8, first part: ``<J u, F>_L = <u, S F>_E`` on a level that does not cover the
     domain (the inner product over its unique faces)."""
