@@ -19,8 +19,8 @@ from __future__ import annotations
 import argparse
 import math
 
-from kinematics.cli_output import emit, fail
-from kinematics.validation import ParameterError, require_int, require_range
+from undulate_shared.cli import emit, fail
+from undulate_shared.validation import ParameterError, require_int, require_range
 
 from . import convergence
 

@@ -1,7 +1,7 @@
 """Settings of the comparison study (the ``comparison:`` section of the config).
 
 Every key is validated on construction; an unknown key or an out-of-range
-value raises :class:`kinematics.validation.ParameterError` naming it.
+value raises :class:`undulate_shared.validation.ParameterError` naming it.
 Units are SI (the eel has ``L = 1 m``, ``f = 1 Hz``).
 """
 
@@ -13,7 +13,7 @@ from typing import Any
 
 from kinematics.frames import FRAMES
 from kinematics.gaits import names as _gait_names
-from kinematics.validation import (
+from undulate_shared.validation import (
     ParameterError,
     reject_unknown_keys,
     require_choice,

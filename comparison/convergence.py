@@ -44,7 +44,7 @@ import math
 
 import numpy as np
 
-from kinematics.validation import ParameterError, require_range
+from undulate_shared.validation import ParameterError, require_range
 
 
 def observed_order(h, f) -> float:

@@ -51,7 +51,7 @@ from kinematics.backbone import MidlineState, integrate_fine, quadrature_weights
 from kinematics.body import ibamr_eel_halfheight, ibamr_eel_halfwidth
 from kinematics.curvature_law import CurvatureLaw
 from kinematics.frames import rotation_rate, to_frame
-from kinematics.validation import ParameterError, require_int, require_positive, require_range
+from undulate_shared.validation import ParameterError, require_int, require_positive, require_range
 
 
 @dataclass(frozen=True)
@@ -86,7 +86,7 @@ class ElongatedBodySettings:
         require_int(p + "n_t", self.n_t, 8)
         require_range(p + "t0_periods", self.t0_periods, 0.0, None)
         from kinematics.alpha import MASS_MODELS
-        from kinematics.validation import require_choice
+        from undulate_shared.validation import require_choice
 
         require_choice(p + "mass", self.mass, MASS_MODELS)
         if self.tail_mass is not None:

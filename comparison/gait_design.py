@@ -19,7 +19,7 @@ from scipy.stats import qmc
 
 from kinematics.alpha import AlphaSettings, Evaluator
 from kinematics.curvature_law import K_BOUNDS, PARAM_NAMES, TAU_BOUNDS, Gait
-from kinematics.validation import ParameterError, require_int
+from undulate_shared.validation import ParameterError, require_int
 
 #: Lower and upper corners of the curvature-law box, in the order of ``PARAM_NAMES``.
 BOX_LOWER = np.array([K_BOUNDS[0]] * 4 + [TAU_BOUNDS[0]])

@@ -14,7 +14,8 @@
   datasets with ``units`` and ``description`` attributes (:func:`write_series_h5`).
 * Figures: PNG + PDF.
 
-Every output is written to ``<name>.part`` and renamed when complete.
+Every output is written to ``<name>.part`` and renamed when complete
+(:func:`undulate_shared.files.atomic_path`).
 """
 
 from __future__ import annotations
@@ -26,11 +27,9 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-
-def _part(path) -> tuple[Path, Path]:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    return path, path.with_name(path.name + ".part")
+from undulate_shared.catalogue import Catalogue
+from undulate_shared.cli import jsonable
+from undulate_shared.files import atomic_path, write_text
 
 
 def read_summary(path) -> dict:
@@ -170,8 +169,8 @@ def read_hierarchy_frame(path, names, time: float, tol: float = 1e-6) -> dict:
 def write_series_h5(path, groups: dict, attrs=None) -> Path:
     """Plotted data: ``{group: {name: (array, units, description)}}``, one dataset per
     name with attributes ``units`` and ``description``; ``attrs`` on the file."""
-    path, tmp = _part(path)
-    with h5py.File(tmp, "w") as f:
+    path = Path(path)
+    with atomic_path(path) as tmp, h5py.File(tmp, "w") as f:
         for g, datasets in groups.items():
             grp = f.create_group(g)
             for name, (data, units, description) in datasets.items():
@@ -180,25 +179,24 @@ def write_series_h5(path, groups: dict, attrs=None) -> Path:
                 ds.attrs["description"] = str(description)
         for k, v in (attrs or {}).items():
             f.attrs[k] = json.dumps(v) if isinstance(v, dict | list) else v
-    tmp.replace(path)
     return path
 
 
 _SPEED = "in units of L f, head first (-x) positive"
 #: ``(units, description)`` of the series of a reduced run (:func:`write_reduced`)
-REDUCED_SERIES = {
+REDUCED_SERIES = Catalogue("comparison.io.REDUCED_SERIES", {
     "t": ("s", "sample times of the chain's march"),
     "tf": ("1", "time t f (f the tail-beat frequency)"),
     "U": ("1", f"axial centre-of-mass velocity -V_x / (L f) of the chain, {_SPEED}"),
     "V": ("1", "lateral centre-of-mass velocity V_y / (L f) of the chain"),
-}
+})
 
 
 def write_reduced(path, run: dict) -> Path:
     """Reduced-model run: arrays under ``/series`` (with ``units`` and ``description``,
     :data:`REDUCED_SERIES`), scalars as attributes."""
-    path, tmp = _part(path)
-    with h5py.File(tmp, "w") as f:
+    path = Path(path)
+    with atomic_path(path) as tmp, h5py.File(tmp, "w") as f:
         g = f.create_group("series")
         for k, v in run.items():
             if isinstance(v, np.ndarray):
@@ -207,7 +205,6 @@ def write_reduced(path, run: dict) -> Path:
                     ds.attrs["units"], ds.attrs["description"] = REDUCED_SERIES[k]
             else:
                 f.attrs[k] = v
-    tmp.replace(path)
     return path
 
 
@@ -219,12 +216,7 @@ def read_reduced(path) -> dict:
 
 
 def write_json(path, obj) -> Path:
-    from kinematics.cli_output import _jsonable
-
-    path, tmp = _part(path)
-    tmp.write_text(json.dumps(_jsonable(obj), indent=1))
-    tmp.replace(path)
-    return path
+    return write_text(path, json.dumps(jsonable(obj), indent=1))
 
 
 def read_json(path) -> dict:
@@ -238,13 +230,12 @@ def read_csv(path) -> list[dict]:
 
 
 def write_csv(path, rows: list[dict], columns: list[str]) -> Path:
-    path, tmp = _part(path)
-    with open(tmp, "w", newline="") as fh:
+    path = Path(path)
+    with atomic_path(path) as tmp, open(tmp, "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=columns, extrasaction="ignore")
         w.writeheader()
         for r in rows:
             w.writerow({c: _cell(r.get(c)) for c in columns})
-    tmp.replace(path)
     return path
 
 
@@ -260,7 +251,7 @@ _K = "curvature amplitude times L (the curvature law's K_i, 1/L)"
 #: ``(units, description)`` of the table columns (:func:`write_tables_h5`), by column name or
 #: ``<table>/<column>``; a table ``resolved_<gait>`` / ``reduced_<gait>`` is looked up as
 #: ``resolved`` / ``reduced``
-COLUMNS: dict[str, tuple[str, str]] = {
+COLUMNS = Catalogue("comparison.io.COLUMNS", {
     "gait": ("none", "gait name"),
     "K0": ("1/L", f"K0, {_K} at the head"), "K1": ("1/L", f"K1, {_K} at s = L/3"),
     "K2": ("1/L", f"K2, {_K} at s = 2L/3"), "K3": ("1/L", f"K3, {_K} at the tail"),
@@ -384,20 +375,21 @@ COLUMNS: dict[str, tuple[str, str]] = {
     "resolved/V": ("1", "lateral centre-of-mass velocity of the resolved eel over L f"),
     "reduced/U": ("1", f"axial centre-of-mass velocity of the chain, {_SPEED}"),
     "reduced/V": ("1", "lateral centre-of-mass velocity of the chain over L f"),
-}
+})
 
 
 def column_metadata(table: str, column: str) -> tuple[str, str] | None:
-    """``(units, description)`` of a table column (:data:`COLUMNS`), or None."""
+    """``(units, description)`` of a table column (:data:`COLUMNS`: ``<table>/<column>``,
+    then ``<column>``), or None."""
     base = table.split("_", 1)[0] if table.startswith(("resolved_", "reduced_")) else table
-    return COLUMNS.get(f"{base}/{column}") or COLUMNS.get(column)
+    return COLUMNS.lookup(f"{base}/{column}")
 
 
 def write_tables_h5(path, tables: dict[str, tuple[list[dict], list[str]]], attrs=None) -> Path:
     """HDF5 with one group per table (``{name: (rows, columns)}``), one dataset per column,
     each with ``units`` and ``description`` (:func:`column_metadata`)."""
-    path, tmp = _part(path)
-    with h5py.File(tmp, "w") as f:
+    path = Path(path)
+    with atomic_path(path) as tmp, h5py.File(tmp, "w") as f:
         for name, (rows, cols) in tables.items():
             g = f.create_group(name)
             for c in cols:
@@ -416,7 +408,6 @@ def write_tables_h5(path, tables: dict[str, tuple[list[dict], list[str]]], attrs
                     g[c].attrs["units"], g[c].attrs["description"] = meta
         for k, v in (attrs or {}).items():
             f.attrs[k] = json.dumps(v) if isinstance(v, dict | list) else v
-    tmp.replace(path)
     return path
 
 
@@ -424,15 +415,15 @@ def save_figure(fig, png, pdf=None, dpi: int = 150) -> None:
     for p in (png, pdf):
         if p is None:
             continue
-        p, tmp = _part(p)
-        fig.savefig(tmp, dpi=dpi, format=p.suffix.lstrip("."))
-        tmp.replace(p)
+        p = Path(p)
+        with atomic_path(p) as tmp:
+            fig.savefig(tmp, dpi=dpi, format=p.suffix.lstrip("."))
 
 
 def copy_file(src, dst) -> Path:
     import shutil
 
-    dst, tmp = _part(dst)
-    shutil.copyfile(src, tmp)
-    tmp.replace(dst)
+    dst = Path(dst)
+    with atomic_path(dst) as tmp:
+        shutil.copyfile(src, tmp)
     return dst

@@ -163,7 +163,7 @@ def chain_params(settings: ReducedSettings, variant: str, L: float = 1.0,
     from .reduced import eel_chain
 
     if variant not in CHAIN_VARIANTS:
-        from kinematics.validation import ParameterError
+        from undulate_shared.validation import ParameterError
 
         raise ParameterError(f"ranking.chain_variants[] must be one of {', '.join(CHAIN_VARIANTS)}"
                              f", got {variant!r}")

@@ -16,7 +16,7 @@ import itertools
 import numpy as np
 from scipy import stats
 
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 
 def ranks(values) -> np.ndarray:

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import yaml
 
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 
 def _config(paths) -> dict:

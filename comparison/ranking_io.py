@@ -1,14 +1,18 @@
-"""Files of the gait-ranking study: JSON caches, the table (CSV and HDF5), the statistics."""
+"""Files of the gait-ranking study: JSON caches, the table (CSV and HDF5), the statistics.
+
+Every file is written to ``<name>.part`` and renamed when complete
+(:func:`undulate_shared.files.atomic_path`).
+"""
 
 from __future__ import annotations
 
 import csv
 import json
-import os
-from pathlib import Path
 
 import h5py
 import numpy as np
+
+from undulate_shared import files
 
 
 def read_json(path) -> dict:
@@ -18,11 +22,7 @@ def read_json(path) -> dict:
 
 def write_text(path, text: str) -> None:
     """Write ``text`` whole (a temporary file renamed into place)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
+    files.write_text(path, text)
 
 
 def write_table(rows: list[dict], csv_path, h5_path, columns: dict) -> None:
@@ -32,13 +32,12 @@ def write_table(rows: list[dict], csv_path, h5_path, columns: dict) -> None:
     has one dataset per column (``gait`` as strings) with ``units`` and ``description``.
     """
     keys = list(rows[0]) if rows else ["gait"]
-    Path(csv_path).parent.mkdir(parents=True, exist_ok=True)
-    with open(csv_path, "w", newline="") as f:
+    with files.atomic_path(csv_path) as tmp, open(tmp, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
         for r in rows:
             w.writerow({k: r.get(k) for k in keys})
-    with h5py.File(h5_path, "w") as h:
+    with files.atomic_path(h5_path) as tmp, h5py.File(tmp, "w") as h:
         h.attrs["description"] = "gait-ranking study (issue 27): one row per gait"
         for k in keys:
             vals = [r.get(k) for r in rows]
@@ -59,7 +58,7 @@ def write_statistics_csv(per: dict, path) -> None:
     keys = ["predictor", "n", "kendall_tau", "tau_lo", "tau_hi", "spearman_rho", "rho_lo",
             "rho_hi", "tau_vs_extrap", "best_predicted", "best_resolved", "best_matches",
             "gglobal_below_g2", "goal", "n_wrong_pairs", "n_pairs", "wrong_pairs"]
-    with open(path, "w", newline="") as f:
+    with files.atomic_path(path) as tmp, open(tmp, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
         for name, s in per.items():

@@ -23,7 +23,7 @@ import math
 
 import numpy as np
 
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 
 def _axis_weights(xs: np.ndarray, x0: float, h: float, n: int) -> tuple[np.ndarray, np.ndarray]:

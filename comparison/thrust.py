@@ -54,7 +54,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from kinematics.validation import ParameterError, require_positive
+from undulate_shared.catalogue import Catalogue
+from undulate_shared.validation import ParameterError, require_positive
 
 
 @dataclass(frozen=True)
@@ -229,7 +230,7 @@ def slip_row(gait: str, wave, U_diag: float, tau_tail: float, L: float, f: float
 
 
 #: Columns of ``slip_ratio.csv`` (:func:`slip_row`) and their units and descriptions
-SLIP_COLUMNS = {
+SLIP_COLUMNS = Catalogue("comparison.thrust.SLIP_COLUMNS", {
     "gait": ("1", "gait name"),
     "U_over_Lf": ("1", "mean swimming speed over the window, from the centre of mass's "
                   "lab-frame velocity (diagnostics), in L f"),
@@ -247,4 +248,4 @@ SLIP_COLUMNS = {
     "window_t0": ("s", "start of the window"),
     "window_t1": ("s", "end of the window"),
     "n_tracks": ("1", "crossing tracks seen in the window"),
-}
+})

@@ -26,7 +26,12 @@ from __future__ import annotations
 import numpy as np
 from scipy import ndimage
 
-from kinematics.validation import ParameterError, require_int, require_nonnegative, require_positive
+from undulate_shared.validation import (
+    ParameterError,
+    require_int,
+    require_nonnegative,
+    require_positive,
+)
 
 
 def enstrophy(omega: np.ndarray, h: float, mask: np.ndarray | None = None) -> float:

@@ -30,7 +30,12 @@ import numpy as np
 from scipy import ndimage
 from scipy.spatial import cKDTree
 
-from kinematics.validation import ParameterError, require_int, require_nonnegative, require_positive
+from undulate_shared.validation import (
+    ParameterError,
+    require_int,
+    require_nonnegative,
+    require_positive,
+)
 
 
 def _check(omega: np.ndarray, axes) -> np.ndarray:

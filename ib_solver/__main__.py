@@ -15,8 +15,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from kinematics.cli_output import emit, fail
-from kinematics.validation import ParameterError
+from undulate_shared.cli import emit, fail
+from undulate_shared.validation import ParameterError
 
 
 def main(argv=None) -> int:
@@ -77,7 +77,7 @@ def main(argv=None) -> int:
 def _periods(args) -> int:
     from ib_solver.run import io
     from ib_solver.run.summaries import period_velocities
-    from kinematics.validation import require_positive
+    from undulate_shared.validation import require_positive
 
     try:
         series, cfg = io.read_history(args.file)

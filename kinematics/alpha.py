@@ -41,7 +41,7 @@ import numpy as np
 from kinematics.backbone import MidlineState, integrate_fine, quadrature_weights, resample
 from kinematics.curvature_law import CurvatureLaw, Gait
 from kinematics.frames import FRAMES, rotation_rate, to_frame
-from kinematics.validation import (
+from undulate_shared.validation import (
     ParameterError,
     require_choice,
     require_int,

@@ -38,7 +38,7 @@ import numpy as np
 from scipy.integrate import cumulative_simpson
 from scipy.interpolate import CubicHermiteSpline
 
-from kinematics.validation import ParameterError, require_int
+from undulate_shared.validation import ParameterError, require_int
 
 DEFAULT_N_FINE = 1024
 _FIELDS = ("x", "y", "theta", "x_t", "y_t", "theta_t")
@@ -220,7 +220,7 @@ def backbone(law, s, t, frame: str = "head", weights=None, n_fine: int = DEFAULT
     MidlineState with arrays of shape ``(n_t, n_s)``.
     """
     from kinematics.frames import FRAMES, rotation_rate, to_frame
-    from kinematics.validation import require_choice
+    from undulate_shared.validation import require_choice
 
     require_choice("frame", frame, FRAMES)
     n_psi = require_int("n_psi", n_psi, 8)

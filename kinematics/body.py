@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from kinematics.validation import ParameterError, require_choice, require_int, require_positive
+from undulate_shared.validation import ParameterError, require_choice, require_int, require_positive
 
 PROFILES = ("ibamr", "kk")
 

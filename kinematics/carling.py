@@ -54,7 +54,7 @@ from scipy.integrate import cumulative_simpson
 from scipy.interpolate import CubicHermiteSpline
 
 from kinematics.backbone import MidlineState
-from kinematics.validation import ParameterError, require_choice, require_int, require_positive
+from undulate_shared.validation import ParameterError, require_choice, require_int, require_positive
 
 MIDLINES = ("inextensible", "graph")
 #: The ``body.kinematics`` names of the run configuration that mean a Carling midline, and

@@ -23,8 +23,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from kinematics.cli_output import emit, fail
-from kinematics.validation import ParameterError, parse_assignment
+from undulate_shared.cli import emit, fail
+from undulate_shared.validation import ParameterError, parse_assignment
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -59,7 +59,7 @@ def _alpha(args) -> int:
     from kinematics.curvature_law import CurvatureLaw, Gait
     from kinematics.frames import FRAMES
     from kinematics.gaits import OPTIMISED_GAITS, get_gait, recorded_gait
-    from kinematics.validation import require_choice
+    from undulate_shared.validation import require_choice
 
     require_choice("frame", args.frame, FRAMES)
     if args.params is not None:

@@ -33,7 +33,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from kinematics.validation import ParameterError, require_positive, require_range
+from undulate_shared.validation import ParameterError, require_positive, require_range
 
 #: Bounds of the search (Bhalla et al. 2013 §3.3.2, after Kern & Koumoutsakos 2006).
 K_BOUNDS = (0.0, 2.0 * math.pi)

@@ -40,7 +40,7 @@ from __future__ import annotations
 import numpy as np
 
 from kinematics.backbone import MidlineState, quadrature_weights
-from kinematics.validation import ParameterError, require_choice
+from undulate_shared.validation import ParameterError, require_choice
 
 FRAMES = ("head", "com", "momentum-free")
 

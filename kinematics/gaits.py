@@ -32,7 +32,7 @@ from collections.abc import Iterable, Mapping
 from typing import NamedTuple
 
 from kinematics.curvature_law import PARAM_NAMES, Gait
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 #: Gaits with fixed parameters: K&K's reference (``G0``) and optimum (``G1``).
 GAITS: dict[str, Gait] = {

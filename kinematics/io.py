@@ -8,10 +8,11 @@
   ``results_json``).
 * α table: CSV (one row per gait and frame) and HDF5 (``/<gait>/params``,
   ``/<gait>/alpha_<frame>``, ``/<gait>/alpha_chain_<frame>``).
-* Backbone time series: VTKHDF PolyData via :mod:`kinematics.vtkhdf`.
+* Backbone time series: VTKHDF PolyData via :mod:`undulate_shared.vtkhdf`.
 * Figures: PNG and PDF.
 
-Every file is written to ``<name>.part`` and renamed when complete.
+Every file is written to ``<name>.part`` and renamed when complete
+(:func:`undulate_shared.files.atomic_path`).
 """
 
 from __future__ import annotations
@@ -23,16 +24,11 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from kinematics.cli_output import _jsonable
 from kinematics.curvature_law import PARAM_NAMES
 from kinematics.frames import FRAMES
-from kinematics.vtkhdf import write_polydata_series
-
-
-def _part(path) -> tuple[Path, Path]:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    return path, path.with_name(path.name + ".part")
+from undulate_shared.cli import jsonable
+from undulate_shared.files import atomic_path
+from undulate_shared.vtkhdf import write_polydata_series
 
 
 def _pvec(params: dict) -> np.ndarray:
@@ -51,47 +47,49 @@ def _put(g: h5py.Group, name: str, data, units: str, description: str) -> None:
 
 def write_optimise_results(results: dict, json_path, h5_path=None) -> None:
     """Save :func:`kinematics.optimise.run` results as JSON (and HDF5)."""
-    text = json.dumps(_jsonable(results), indent=2)
-    path, tmp = _part(json_path)
-    tmp.write_text(text + "\n")
-    if h5_path is not None:
-        hpath, htmp = _part(h5_path)
-        with h5py.File(htmp, "w") as f:
-            f.attrs["results_json"] = text
-            f.attrs["param_names"] = ",".join(PARAM_NAMES)
-            f.attrs["units_alpha"] = "L*f"
-            f.attrs["frame"] = results["frame"]
-            fr0 = results["frame"]
-            g = f.create_group("local")
-            _put(g, "params", _pvec(results["local"]["params"]), _PARAM_UNITS,
-                 f"gait parameters ({', '.join(PARAM_NAMES)}) of the local optimum from G0")
-            _put(g, "alpha", results["local"]["alpha"], "L*f",
-                 f"alpha of the local optimum, {fr0} frame")
-            glob = results.get("global")
-            if glob:
-                gg = f.create_group("global")
-                mx = glob["local_maxima"]
-                _put(gg, "params", np.array([_pvec(m["params"]) for m in mx]), _PARAM_UNITS,
-                     "gait parameters of each distinct local maximum of the global search, "
-                     "one row each")
-                _put(gg, "alpha", np.array([m["alpha"] for m in mx]), "L*f",
-                     f"alpha of each local maximum, {fr0} frame (the optimised one)")
-                for fr in FRAMES:
-                    _put(gg, f"alpha_{fr}", np.array([m["alpha_by_frame"][fr] for m in mx]),
-                         "L*f", f"alpha of each local maximum in the {fr} frame")
-                _put(gg, "min_distance", np.array([m["min_distance"] for m in mx]), "L",
-                     "smallest self-contact distance of the body over the period (the "
-                     "optimiser's constraint, >= its clearance) of each maximum")
-                _put(gg, "n_hits", np.array([m["n_hits"] for m in mx], dtype="i8"), "1",
-                     "number of starts that converged to each maximum")
-            ng = f.create_group("named_gaits")
-            for name, v in results["named_gaits"].items():
-                sub = ng.create_group(name)
-                _put(sub, "params", _pvec(v["params"]), _PARAM_UNITS,
-                     f"gait parameters of {name}")
-                _put(sub, "alpha", v["alpha"], "L*f", f"alpha of {name}, {fr0} frame")
-        htmp.replace(hpath)
-    tmp.replace(path)
+    text = json.dumps(jsonable(results), indent=2)
+    # the HDF5 file is renamed into place first, then the JSON; a failure removes both
+    with atomic_path(json_path) as tmp:
+        tmp.write_text(text + "\n")
+        if h5_path is not None:
+            _write_optimise_h5(results, text, h5_path)
+
+
+def _write_optimise_h5(results: dict, text: str, h5_path) -> None:
+    with atomic_path(h5_path) as htmp, h5py.File(htmp, "w") as f:
+        f.attrs["results_json"] = text
+        f.attrs["param_names"] = ",".join(PARAM_NAMES)
+        f.attrs["units_alpha"] = "L*f"
+        f.attrs["frame"] = results["frame"]
+        fr0 = results["frame"]
+        g = f.create_group("local")
+        _put(g, "params", _pvec(results["local"]["params"]), _PARAM_UNITS,
+             f"gait parameters ({', '.join(PARAM_NAMES)}) of the local optimum from G0")
+        _put(g, "alpha", results["local"]["alpha"], "L*f",
+             f"alpha of the local optimum, {fr0} frame")
+        glob = results.get("global")
+        if glob:
+            gg = f.create_group("global")
+            mx = glob["local_maxima"]
+            _put(gg, "params", np.array([_pvec(m["params"]) for m in mx]), _PARAM_UNITS,
+                 "gait parameters of each distinct local maximum of the global search, "
+                 "one row each")
+            _put(gg, "alpha", np.array([m["alpha"] for m in mx]), "L*f",
+                 f"alpha of each local maximum, {fr0} frame (the optimised one)")
+            for fr in FRAMES:
+                _put(gg, f"alpha_{fr}", np.array([m["alpha_by_frame"][fr] for m in mx]),
+                     "L*f", f"alpha of each local maximum in the {fr} frame")
+            _put(gg, "min_distance", np.array([m["min_distance"] for m in mx]), "L",
+                 "smallest self-contact distance of the body over the period (the "
+                 "optimiser's constraint, >= its clearance) of each maximum")
+            _put(gg, "n_hits", np.array([m["n_hits"] for m in mx], dtype="i8"), "1",
+                 "number of starts that converged to each maximum")
+        ng = f.create_group("named_gaits")
+        for name, v in results["named_gaits"].items():
+            sub = ng.create_group(name)
+            _put(sub, "params", _pvec(v["params"]), _PARAM_UNITS,
+                 f"gait parameters of {name}")
+            _put(sub, "alpha", v["alpha"], "L*f", f"alpha of {name}, {fr0} frame")
 
 
 def read_optimise_results(path) -> dict:
@@ -109,14 +107,18 @@ def write_alpha_table(rows: list[dict], csv_path, h5_path) -> None:
     ``rows`` come from :func:`kinematics.tables.alpha_table`.
     """
     cols = ["gait", *PARAM_NAMES, "frame", "alpha", "alpha_chain", "n_chain"]
-    path, tmp = _part(csv_path)
-    with open(tmp, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=cols)
-        w.writeheader()
-        for r in rows:
-            w.writerow({c: r[c] for c in cols})
-    hpath, htmp = _part(h5_path)
-    with h5py.File(htmp, "w") as f:
+    # the HDF5 file is renamed into place first, then the CSV; a failure removes both
+    with atomic_path(csv_path) as tmp:
+        with open(tmp, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=cols)
+            w.writeheader()
+            for r in rows:
+                w.writerow({c: r[c] for c in cols})
+        _write_alpha_h5(rows, h5_path)
+
+
+def _write_alpha_h5(rows: list[dict], h5_path) -> None:
+    with atomic_path(h5_path) as htmp, h5py.File(htmp, "w") as f:
         f.attrs["units_alpha"] = "L*f"
         f.attrs["param_names"] = ",".join(PARAM_NAMES)
         for r in rows:
@@ -130,8 +132,6 @@ def write_alpha_table(rows: list[dict], csv_path, h5_path) -> None:
             _put(g, f"alpha_chain_{r['frame']}", r["alpha_chain"], "L*f",
                  f"alpha of the {r['n_chain']}-link chain sampling of the body in the "
                  f"{r['frame']} frame")
-    htmp.replace(hpath)
-    tmp.replace(path)
 
 
 def write_backbone_vtkhdf(path, state, kappa=None) -> Path:
@@ -162,6 +162,5 @@ def write_backbone_vtkhdf(path, state, kappa=None) -> Path:
 def save_figure(fig, png_path, pdf_path, dpi: int = 150) -> None:
     """Save a matplotlib figure as PNG and PDF (atomically)."""
     for p, fmt in ((png_path, "png"), (pdf_path, "pdf")):
-        path, tmp = _part(p)
-        fig.savefig(tmp, format=fmt, dpi=dpi, bbox_inches="tight")
-        tmp.replace(path)
+        with atomic_path(p) as tmp:
+            fig.savefig(tmp, format=fmt, dpi=dpi, bbox_inches="tight")

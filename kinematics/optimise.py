@@ -37,7 +37,7 @@ from kinematics.alpha import AlphaSettings, Evaluator, alpha_all_frames
 from kinematics.curvature_law import K_BOUNDS, PARAM_NAMES, TAU_BOUNDS, CurvatureLaw, Gait
 from kinematics.frames import FRAMES
 from kinematics.gaits import GAITS, GLOBAL_OPTIMUM, LOCAL_OPTIMUM
-from kinematics.validation import (
+from undulate_shared.validation import (
     ParameterError,
     reject_unknown_keys,
     require_choice,

@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from kinematics.validation import require_int, require_nonnegative, require_positive
+from undulate_shared.validation import require_int, require_nonnegative, require_positive
 
 
 def _check(B, L, f):

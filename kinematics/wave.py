@@ -65,7 +65,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from kinematics.validation import ParameterError, require_int, require_positive, require_range
+from undulate_shared.validation import ParameterError, require_int, require_positive, require_range
 
 
 @dataclass(frozen=True)

@@ -35,7 +35,7 @@ import numpy as np
 from kinematics.curvature_law import CurvatureLaw
 from kinematics.gaits import resolve
 from kinematics.travelling_wave import preferred_curvature
-from kinematics.validation import require_positive
+from undulate_shared.validation import require_positive
 
 from .params import ChainParams
 

@@ -28,8 +28,8 @@ import time
 import warnings
 from typing import Any
 
-from kinematics.cli_output import emit, fail
-from kinematics.validation import ParameterError, parse_assignment, reject_unknown_keys
+from undulate_shared.cli import emit, fail
+from undulate_shared.validation import ParameterError, parse_assignment, reject_unknown_keys
 
 from .params import PRESETS, ChainParams
 

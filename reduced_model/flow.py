@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from kinematics.validation import require_finite, require_nonnegative, require_positive
+from undulate_shared.validation import require_finite, require_nonnegative, require_positive
 
 
 @dataclass(frozen=True)

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import solve_banded
 
-from kinematics.validation import ParameterError, require_int
+from undulate_shared.validation import ParameterError, require_int
 
 from .actuation import TravellingWave
 from .params import ChainParams

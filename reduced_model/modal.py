@@ -62,7 +62,7 @@ import numpy as np
 import scipy.linalg as sla
 from scipy.optimize import brentq
 
-from kinematics.validation import ParameterError, require_int, require_positive
+from undulate_shared.validation import ParameterError, require_int, require_positive
 
 from .params import ChainParams
 

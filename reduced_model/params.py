@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from kinematics.validation import (
+from undulate_shared.validation import (
     ParameterError,
     reject_unknown_keys,
     require_choice,

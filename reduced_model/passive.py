@@ -55,7 +55,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from kinematics.validation import (
+from undulate_shared.validation import (
     ParameterError,
     require_int,
     require_nonnegative,

@@ -161,7 +161,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm, null_space, schur
 
-from kinematics.validation import (
+from undulate_shared.validation import (
     ParameterError,
     require_choice,
     require_int,

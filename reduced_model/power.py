@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 from . import _kernels as kern
 from .params import ChainParams

@@ -88,7 +88,7 @@ def test_writers_describe_their_datasets(tmp_path):
     diagnostics, the reduced model's run groups and the comparison's tables."""
     from comparison.io import write_tables_h5
     from ib_solver.run.io import write_diagnostics
-    from kinematics.vtkhdf import write_imagedata_series, write_polydata_series
+    from undulate_shared.vtkhdf import write_imagedata_series, write_polydata_series
 
     write_polydata_series(tmp_path / "p.vtkhdf", [0.0, 1.0], np.zeros((2, 3, 2)),
                           {"velocity": np.zeros((2, 3, 2))}, connect="vertex")

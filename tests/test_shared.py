@@ -7,8 +7,8 @@ from contextlib import redirect_stdout
 import numpy as np
 import pytest
 
-from kinematics.cli_output import emit
-from kinematics.validation import (
+from undulate_shared.cli import emit
+from undulate_shared.validation import (
     ParameterError,
     parse_assignment,
     reject_unknown_keys,
@@ -16,7 +16,7 @@ from kinematics.validation import (
     require_int,
     require_range,
 )
-from kinematics.vtkhdf import write_imagedata_series, write_polydata_series
+from undulate_shared.vtkhdf import write_imagedata_series, write_polydata_series
 
 vtk = pytest.importorskip("vtk")
 from vtk.util.numpy_support import vtk_to_numpy  # noqa: E402

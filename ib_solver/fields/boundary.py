@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from kinematics.validation import require_choice
+from undulate_shared.validation import require_choice
 
 SCALAR_KINDS = ("neumann", "dirichlet")
 

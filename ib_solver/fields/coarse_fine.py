@@ -54,7 +54,7 @@ from scipy import sparse
 from ib_solver.fields.ghosts import data_box
 from ib_solver.fields.rowmaps import RowMap
 from ib_solver.mesh import Box
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 
 def refinement_ratio(fine, coarse) -> int:

@@ -23,7 +23,7 @@ import math
 import numpy as np
 
 from ib_solver.fields.ghosts import CopySchedule, data_box
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 #: Ghost layers of the velocity (enough for the upwind-biased advection stencil and the
 #: IB_4 kernel of a point inside the patch).

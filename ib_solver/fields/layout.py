@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ib_solver.mesh import Box, Level, Patch
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 
 def _location(name: str):

@@ -43,7 +43,7 @@ from ib_solver.fields.ghosts import data_box
 from ib_solver.fluid.composite import flux_divergence_kernel, gmres_solve
 from ib_solver.fluid.operators import as3d, ghost_offsets
 from ib_solver.mesh import Box
-from kinematics.validation import ParameterError, require_nonnegative, require_positive
+from undulate_shared.validation import ParameterError, require_nonnegative, require_positive
 
 
 def valid_face_masks(hierarchy, d: int) -> list[list[np.ndarray]]:

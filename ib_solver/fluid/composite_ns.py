@@ -44,7 +44,7 @@ from ib_solver.fluid.navier_stokes import fluid_parameters
 from ib_solver.fluid.operators import as3d, ghost_offsets, gradient_kernel, momentum_rhs_kernel
 from ib_solver.fluid.timestep import SimulationBlowUp, ab2_weights, convective_dt, viscous_dt
 from ib_solver.mesh import Hierarchy
-from kinematics.validation import (
+from undulate_shared.validation import (
     ParameterError,
     require_positive,
     require_range,

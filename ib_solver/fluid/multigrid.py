@@ -34,7 +34,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from kinematics.validation import ParameterError, require_nonnegative, require_positive
+from undulate_shared.validation import ParameterError, require_nonnegative, require_positive
 
 PERIODIC, DIRICHLET, NEUMANN, NODE = 0, 1, 2, 3
 _KIND = {"periodic": PERIODIC, "dirichlet": DIRICHLET, "neumann": NEUMANN}

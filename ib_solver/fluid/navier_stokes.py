@@ -65,7 +65,7 @@ from ib_solver.fluid.operators import as3d, ghost_offsets, momentum_rhs_kernel, 
 from ib_solver.fluid.poisson_fft import PeriodicStokes
 from ib_solver.fluid.timestep import SimulationBlowUp, ab2_weights, convective_dt, viscous_dt
 from ib_solver.mesh import Hierarchy, Level
-from kinematics.validation import (
+from undulate_shared.validation import (
     ParameterError,
     require_choice,
     require_int,

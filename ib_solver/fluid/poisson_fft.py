@@ -23,7 +23,7 @@ import numpy as np
 import scipy.fft
 
 from ib_solver.mesh import Level
-from kinematics.validation import ParameterError, require_nonnegative, require_positive
+from undulate_shared.validation import ParameterError, require_nonnegative, require_positive
 
 
 @numba.njit(cache=True)

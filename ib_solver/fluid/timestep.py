@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from ib_solver.fluid.operators import max_abs
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 
 def ab2_weights(dt: float, dt_prev: float, has_prev: bool) -> tuple[float, float]:

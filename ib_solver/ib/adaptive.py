@@ -44,7 +44,7 @@ from ib_solver.fluid.measures import Curl
 from ib_solver.mesh import Hierarchy, Level
 from ib_solver.mesh.cluster import buffer_tags
 from ib_solver.mesh.gridding import GriddingParameters, make_levels
-from kinematics.validation import (
+from undulate_shared.validation import (
     ParameterError,
     require_int,
     require_nonnegative,

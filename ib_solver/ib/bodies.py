@@ -36,7 +36,7 @@ import math
 import numpy as np
 
 from ib_solver.ib.lagrangian import ball_lattice, centre_of_mass, disc_lattice
-from kinematics.validation import ParameterError, require_nonnegative, require_positive
+from undulate_shared.validation import ParameterError, require_nonnegative, require_positive
 
 
 class Body:

@@ -97,7 +97,7 @@ from ib_solver.ib.lagrangian import (
 )
 from ib_solver.ib.state import BodyState
 from ib_solver.ib.transfer import Transfer
-from kinematics.validation import ParameterError, require_choice
+from undulate_shared.validation import ParameterError, require_choice
 
 DEFORMATION_VELOCITY_TIMES = ("midpoint", "end")
 

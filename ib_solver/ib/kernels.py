@@ -41,7 +41,7 @@ import math
 import numba
 import numpy as np
 
-from kinematics.validation import require_choice
+from undulate_shared.validation import require_choice
 
 #: Kernel name -> integer id used inside the Numba loops.
 KERNEL_ID = {"IB_4": 4, "IB_3": 3}

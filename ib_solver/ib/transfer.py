@@ -34,7 +34,7 @@ import numpy as np
 from ib_solver.fields import FaceField, G
 from ib_solver.ib.kernels import KERNEL_WIDTH, kernel_id, weights_1d
 from ib_solver.mesh import Box
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 _BIG = 1 << 60  # "no bound": the valid index range of a periodic axis
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 
 @dataclass(frozen=True)

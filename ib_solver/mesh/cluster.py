@@ -53,7 +53,7 @@ import numpy as np
 from scipy import ndimage
 
 from ib_solver.mesh.box import Box
-from kinematics.validation import ParameterError, require_int, require_range
+from undulate_shared.validation import ParameterError, require_int, require_range
 
 __all__ = ["buffer_tags", "cluster", "nested_boxes", "nesting_region"]
 

@@ -38,7 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ib_solver.mesh.box import Box
-from kinematics.validation import ParameterError, require_choice, require_finite, require_int
+from undulate_shared.validation import ParameterError, require_choice, require_finite, require_int
 
 BC_KINDS = ("periodic", "wall", "slip", "inflow-outflow")
 INFLOW_PROFILES = ("uniform", "parabolic")

@@ -26,7 +26,7 @@ import numpy as np
 
 from ib_solver.mesh.cluster import buffer_tags, cluster, nested_boxes
 from ib_solver.mesh.hierarchy import Level
-from kinematics.validation import ParameterError, require_int, require_range
+from undulate_shared.validation import ParameterError, require_int, require_range
 
 
 @dataclass(frozen=True)

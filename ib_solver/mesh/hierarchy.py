@@ -27,7 +27,7 @@ import numpy as np
 
 from ib_solver.mesh.box import Box, BoxList
 from ib_solver.mesh.domain import Domain
-from kinematics.validation import ParameterError, require_int
+from undulate_shared.validation import ParameterError, require_int
 
 
 @dataclass(frozen=True)

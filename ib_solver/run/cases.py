@@ -73,7 +73,7 @@ import copy
 from typing import NamedTuple
 
 from kinematics.gaits import NAMED_GAITS
-from kinematics.validation import require_choice
+from undulate_shared.validation import require_choice
 
 
 def _cylinder(re: float, t_end: float, t_avg: float) -> dict:

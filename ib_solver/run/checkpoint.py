@@ -28,7 +28,7 @@ import numpy as np
 from ib_solver.run import io
 from ib_solver.run.config import recorded
 from ib_solver.run.history import History
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 #: Layout of the checkpoint tree written by :func:`to_tree`.
 FORMAT_VERSION = 2

@@ -107,7 +107,7 @@ from typing import Any
 
 from ib_solver.ib.integrator import DEFORMATION_VELOCITY_TIMES
 from ib_solver.ib.kernels import KERNEL_WIDTH
-from kinematics.validation import (
+from undulate_shared.validation import (
     ParameterError,
     parse_assignment,
     reject_unknown_keys,

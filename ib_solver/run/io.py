@@ -8,8 +8,9 @@ writes the field and point series, the only modules that open files).
   full precision, so a restart reproduces the run bit for bit.
 * JSON and CSV tables.
 
-Every output is written to ``<name>.part`` and renamed when complete (:func:`part`,
-:func:`finish`), so an aborted run leaves nothing that looks complete.
+Every output is written to ``<name>.part`` and renamed when complete
+(:func:`undulate_shared.files.atomic_path`), so an aborted run leaves nothing that looks
+complete.
 """
 
 from __future__ import annotations
@@ -20,6 +21,9 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from undulate_shared.cli import jsonable
+from undulate_shared.files import atomic_path, write_text
+
 
 def read_yaml(path) -> dict:
     """Read a YAML mapping from ``path``."""
@@ -28,18 +32,6 @@ def read_yaml(path) -> dict:
     with open(path) as fh:
         data = yaml.safe_load(fh)
     return data or {}
-
-
-def part(path) -> Path:
-    """The in-progress name ``<path>.part``."""
-    path = Path(path)
-    return path.with_name(path.name + ".part")
-
-
-def finish(path) -> Path:
-    """Rename ``<path>.part`` to ``path``."""
-    part(path).replace(path)
-    return Path(path)
 
 
 def _write_tree(g: h5py.Group, obj) -> None:
@@ -87,10 +79,9 @@ def _read_value(ds: h5py.Dataset):
 def write_checkpoint(path, tree: dict) -> Path:
     """Write a checkpoint tree (nested dict of arrays/scalars/str/None/lists) atomically."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with h5py.File(part(path), "w") as f:
+    with atomic_path(path) as tmp, h5py.File(tmp, "w") as f:
         _write_tree(f, tree)
-    return finish(path)
+    return path
 
 
 def read_checkpoint(path) -> dict:
@@ -137,19 +128,16 @@ def write_diagnostics(path, series: dict, summary: dict, config: dict) -> Path:
     """Diagnostics HDF5: ``/series/<name>`` arrays (each with ``units`` and ``description``,
     :data:`SERIES_METADATA`), ``summary`` and ``config`` as JSON attributes."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with h5py.File(part(path), "w") as f:
+    with atomic_path(path) as tmp, h5py.File(tmp, "w") as f:
         g = f.create_group("series")
         for k, v in series.items():
             ds = g.create_dataset(k, data=np.asarray(v, dtype=float))
             meta = series_metadata(k, int((config or {}).get("dim", 2)))
             if meta is not None:
                 ds.attrs["units"], ds.attrs["description"] = meta
-        from kinematics.cli_output import _jsonable
-
-        f.attrs["summary"] = json.dumps(_jsonable(summary))
-        f.attrs["config"] = json.dumps(_jsonable(config))
-    return finish(path)
+        f.attrs["summary"] = json.dumps(jsonable(summary))
+        f.attrs["config"] = json.dumps(jsonable(config))
+    return path
 
 
 def read_diagnostics(path) -> tuple[dict, dict]:
@@ -179,12 +167,7 @@ def read_history(path) -> tuple[dict, dict]:
 
 def write_json(path, obj: dict) -> Path:
     """Write ``obj`` as JSON (atomically)."""
-    from kinematics.cli_output import _jsonable
-
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    part(path).write_text(json.dumps(_jsonable(obj), indent=1))
-    return finish(path)
+    return write_text(path, json.dumps(jsonable(obj), indent=1))
 
 
 def read_json(path) -> dict:
@@ -198,10 +181,9 @@ def write_csv(path, rows: list[dict], columns: list[str]) -> Path:
     import csv
 
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with open(part(path), "w", newline="") as fh:
+    with atomic_path(path) as tmp, open(tmp, "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=columns, extrasaction="ignore")
         w.writeheader()
         for r in rows:
             w.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in columns})
-    return finish(path)
+    return path

@@ -19,7 +19,7 @@ from __future__ import annotations
 import re
 
 from ib_solver.run.config import DEFAULTS, apply_overrides, merge, validate
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 
 def dotted(over: dict | None, prefix: str = "") -> dict:

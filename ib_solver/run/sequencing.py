@@ -52,7 +52,7 @@ import numpy as np
 from ib_solver.fields import CellField, PatchArrays
 from ib_solver.mesh import Level
 from ib_solver.run import io
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 # configuration keys that may differ between the source run and the new one
 FREE_KEYS = ("resolution", "output", "analysis", "mesh.patches", "fluid.workers", "fluid.cfl",

@@ -259,8 +259,8 @@ def wave_summary(points_t, points_X, body, frequency: float, length: float) -> d
     one without a midline; points must be sampled often enough that a crossing moves less
     than a tenth of the body per frame (``output.points_interval`` 0.02/f is plenty).
     """
-    from kinematics.validation import ParameterError
     from kinematics.wave import wave_speed
+    from undulate_shared.validation import ParameterError
 
     if body.dim != 2 or not hasattr(body, "midline_index") or len(points_t) < 3:
         return {}

@@ -3,16 +3,17 @@ that open files).
 
 * :class:`FieldSeriesWriter`: the fields of a level (velocity and vorticity at cell centres,
   pressure) as an append-only VTKHDF ImageData time series, in the same layout as
-  :func:`kinematics.vtkhdf.write_imagedata_series` (arrays in VTK's ``[z, y, x]`` order,
+  :func:`undulate_shared.vtkhdf.write_imagedata_series` (arrays in VTK's ``[z, y, x]`` order,
   2-vectors padded to 3, the size-1 z axis dropped in 2D);
 * :class:`AMRSeriesWriter`: the fields of a patch hierarchy as a VTKHDF OverlappingAMR time
   series (boxes may change from step to step);
 * :func:`write_points`: Lagrangian points as a VTKHDF PolyData series of vertices, with their
   point data (:meth:`ib_solver.run.simulation.Simulation.point_data`); :func:`read_points`
-  reads it back with h5py.
+  reads it back with h5py (:func:`undulate_shared.vtkhdf.read_polydata_series`).
 
 Every file is written to ``<name>.part`` and renamed when complete
-(:func:`ib_solver.run.io.finish`), so an aborted run leaves nothing that looks complete.
+(:func:`undulate_shared.files.part_path`, :func:`undulate_shared.files.finish`), so an
+aborted run leaves nothing that looks complete.
 """
 
 from __future__ import annotations
@@ -25,9 +26,14 @@ import h5py
 import numpy as np
 
 from ib_solver.mesh.box import Box
-from ib_solver.run.io import finish, part
-from kinematics.validation import ParameterError, require_finite
-from kinematics.vtkhdf import _set_header, annotate, write_polydata_series
+from undulate_shared.files import finish, part_path
+from undulate_shared.validation import ParameterError, require_finite
+from undulate_shared.vtkhdf import (
+    annotate,
+    read_polydata_series,
+    set_header,
+    write_polydata_series,
+)
 
 
 class FieldSeriesWriter:
@@ -46,7 +52,7 @@ class FieldSeriesWriter:
         self.dim = len(shape)
         self.names = dict(names)
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = part(self.path)
+        tmp = part_path(self.path)
         vshape = tuple(reversed(shape))
         if resume_steps is not None and tmp.exists():
             self.f = h5py.File(tmp, "a")
@@ -60,7 +66,7 @@ class FieldSeriesWriter:
             return
         self.f = h5py.File(tmp, "w")
         root = self.f.create_group("VTKHDF")
-        _set_header(root, "ImageData")
+        set_header(root, "ImageData")
         ext = []
         for n in shape:
             ext += [0, n - 1]
@@ -109,7 +115,7 @@ class FieldSeriesWriter:
 
     def close(self, complete: bool = True) -> None:
         """Close the file (its datasets' ``units`` and ``description`` set,
-        :func:`kinematics.vtkhdf.annotate`); rename it to its final name when ``complete``."""
+        :func:`undulate_shared.vtkhdf.annotate`); rename it to its final name when ``complete``."""
         annotate(self.f["VTKHDF"])
         self.f.close()
         if complete:
@@ -232,7 +238,7 @@ class AMRSeriesWriter:
             self.names[name] = int(nc)
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = part(self.path)
+        tmp = part_path(self.path)
         if resume_steps is not None:
             if isinstance(resume_steps, bool) or not isinstance(resume_steps, int | np.integer) \
                     or resume_steps < 0:
@@ -253,7 +259,7 @@ class AMRSeriesWriter:
         meta.attrs["dim"] = self.dim
         meta.attrs["ratios"] = np.array(self.ratios, dtype="i8")
         root = self.f.create_group("VTKHDF")
-        _set_header(root, "OverlappingAMR")
+        set_header(root, "OverlappingAMR")
         root.attrs["Version"] = np.array(AMR_VTKHDF_VERSION, dtype="i8")
         root.attrs.create("GridDescription", np.bytes_("XYZ"),
                           dtype=h5py.string_dtype("ascii", 3))
@@ -448,7 +454,7 @@ class AMRSeriesWriter:
 
     def close(self, complete: bool = True) -> None:
         """Close the file (its datasets' ``units`` and ``description`` set,
-        :func:`kinematics.vtkhdf.annotate`); rename ``path.part`` to ``path`` when
+        :func:`undulate_shared.vtkhdf.annotate`); rename ``path.part`` to ``path`` when
         ``complete``."""
         annotate(self.f["VTKHDF"])
         self.f.close()
@@ -497,19 +503,6 @@ def write_points(path, times, points, point_data=None, point_data_attrs=None) ->
 def read_points(path) -> dict:
     """Read a :func:`write_points` series with h5py: ``{"t": (n_steps,), "X": (n_steps,
     n_pts, 3), "point_data": {name: (n_steps, n_pts[, 3])}, "attrs": {name: {...}}}`` (every
-    step has the same points, as :class:`~ib_solver.run.simulation.Simulation` writes them)."""
-    with h5py.File(path, "r") as f:
-        root = f["VTKHDF"]
-        t = np.asarray(root["Steps/Values"][()], float)
-        n = np.asarray(root["NumberOfPoints"][()])
-        if n.size and np.any(n != n[0]):
-            raise ValueError(f"{path}: the number of points changes between steps")
-        n_pts = int(n[0]) if n.size else 0
-        X = np.asarray(root["Points"][()], float).reshape(t.size, n_pts, 3)
-        data, attrs = {}, {}
-        for name, ds in root["PointData"].items():
-            a = np.asarray(ds[()], float)
-            data[name] = a.reshape((t.size, n_pts) + a.shape[1:])
-            attrs[name] = {k: (v.decode() if isinstance(v, bytes) else str(v))
-                           for k, v in ds.attrs.items()}
-    return {"t": t, "X": X, "point_data": data, "attrs": attrs}
+    step has the same points, as :class:`~ib_solver.run.simulation.Simulation` writes them;
+    :func:`undulate_shared.vtkhdf.read_polydata_series`)."""
+    return read_polydata_series(path)

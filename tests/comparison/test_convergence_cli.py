@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from comparison import cli, convergence
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 RES = [128, 192, 256, 384, 512]
 

@@ -15,7 +15,7 @@ from comparison import ranking_study as rst
 from comparison.elongated_body import ElongatedBodySettings, elongated_body, mean_thrust
 from comparison.predictors import ChainParams2D, chain_params
 from comparison.ranking_config import RankingSettings
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 
 # ------------------------------------------------------------------ statistics

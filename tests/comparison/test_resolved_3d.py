@@ -11,7 +11,7 @@ import pytest
 from comparison import io as cio
 from comparison import pipeline, plots, render3d, resample, resolved, tables
 from comparison.config import RUNGS_3D, ComparisonConfig
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 
 def _r3(**kw):

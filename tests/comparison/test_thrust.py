@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from comparison import thrust
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 RHO = 1.3
 L = 1.0

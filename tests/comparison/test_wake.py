@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from comparison import wake
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 
 def _grid(n, half):

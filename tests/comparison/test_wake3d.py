@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from comparison import wake3d
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 
 def ring(axes, centre, R, a, gamma):

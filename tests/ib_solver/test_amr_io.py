@@ -7,9 +7,9 @@ import h5py
 import numpy as np
 import pytest
 
-from ib_solver.run.io import part
 from ib_solver.run.vtkhdf import AMRSeriesWriter
-from kinematics.validation import ParameterError
+from undulate_shared.files import part_path as part
+from undulate_shared.validation import ParameterError
 
 vtk = pytest.importorskip("vtk")
 from vtk.util.numpy_support import vtk_to_numpy  # noqa: E402

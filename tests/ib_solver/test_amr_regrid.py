@@ -18,7 +18,7 @@ from ib_solver.mesh.cluster import nested_boxes
 from ib_solver.mesh.gridding import GriddingParameters, make_levels
 from ib_solver.run.config import DEFAULTS, apply_overrides, merge, validate
 from ib_solver.run.simulation import Simulation
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 from .helpers import amr_eel_config
 

@@ -20,7 +20,7 @@ from kinematics.body import lattice
 from kinematics.carling import CarlingKinematics
 from kinematics.curvature_law import CurvatureLaw
 from kinematics.gaits import GAITS
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 
 def Y_ref(s, t, L=1.0, f=1.0):

@@ -64,7 +64,7 @@ def test_eel_gait_given_as_five_parameters_equals_the_named_gait():
                                         ([1.0, 2.0, 3.0, 4.0, float("nan")], "body.gait[4]"),
                                         ("G7", "body.gait")])
 def test_bad_eel_gait_is_refused_by_name(gait, name):
-    from kinematics.validation import ParameterError
+    from undulate_shared.validation import ParameterError
 
     with pytest.raises(ParameterError, match=name.replace("[", r"\[").replace("]", r"\]")):
         validate(_eel_cfg(gait))

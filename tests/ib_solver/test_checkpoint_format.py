@@ -13,7 +13,7 @@ from ib_solver.mesh import uniform_level
 from ib_solver.run import checkpoint, io
 from ib_solver.run.config import DEFAULTS, merge
 from ib_solver.run.simulation import Simulation
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 DATA = Path(__file__).parent / "data"
 

@@ -8,7 +8,7 @@ from scipy import ndimage
 
 from ib_solver.mesh import Box
 from ib_solver.mesh.cluster import buffer_tags, cluster, nested_boxes, nesting_region
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 
 # ---------------------------------------------------------------------------- helpers

@@ -9,7 +9,7 @@ from ib_solver.fields import CellField
 from ib_solver.fields.coarse_fine import CellCoarseFine
 from ib_solver.fluid.composite import CompositeSolver
 from ib_solver.mesh import Box, Domain, Hierarchy, Level
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 K = {"periodic": 2.0 * np.pi, "neumann": np.pi, "dirichlet": np.pi}
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from ib_solver.mesh import Domain, uniform_level
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 
 def test_layout_2d_mixed_bc():

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from ib_solver.fluid.multigrid import Multigrid
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 
 def coords(m, centring, n):

@@ -7,7 +7,7 @@ import pytest
 from ib_solver.fluid.navier_stokes import INSSolver
 from ib_solver.fluid.operators import curl_cell_reference
 from ib_solver.mesh import uniform_level
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 from .helpers import advance, project, stable_dt
 

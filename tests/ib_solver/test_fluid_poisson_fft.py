@@ -5,7 +5,7 @@ import pytest
 
 from ib_solver.fluid.poisson_fft import FFTPoisson
 from ib_solver.mesh import uniform_level
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 L = 2.0 * np.pi
 

@@ -5,7 +5,7 @@ import pytest
 
 from ib_solver.run.config import DEFAULTS, merge
 from ib_solver.run.simulation import Simulation
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 
 def _free_cfg(**over):

@@ -7,7 +7,7 @@ from ib_solver.ib.constraint import solve_constraint
 from ib_solver.ib.lagrangian import cross
 from ib_solver.run.config import DEFAULTS, merge
 from ib_solver.run.simulation import Simulation
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 
 def _cfg(**over):

@@ -49,7 +49,7 @@ def test_support_and_values(name, radius):
 
 
 def test_unknown_kernel_refused():
-    from kinematics.validation import ParameterError
+    from undulate_shared.validation import ParameterError
 
     with pytest.raises(ParameterError, match="kernel"):
         evaluate("IB_5", np.zeros(1))

@@ -13,7 +13,7 @@ from ib_solver.fluid.timestep import SimulationBlowUp
 from ib_solver.run.config import merge, validate
 from ib_solver.run.io import read_diagnostics
 from ib_solver.run.simulation import Simulation
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 from .helpers import lab_eel_config
 

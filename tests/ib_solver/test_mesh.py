@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from ib_solver.mesh import Box, BoxList, Domain, Hierarchy, Level, uniform_level
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 
 def test_box_algebra():

@@ -12,7 +12,7 @@ from ib_solver.mesh import uniform_level
 from ib_solver.run import checkpoint, io
 from ib_solver.run.sequencing import linear_resample
 from ib_solver.run.simulation import Simulation
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 from .helpers import small_eel_config
 

@@ -15,7 +15,7 @@ from kinematics.backbone import integrate_fine
 from kinematics.curvature_law import Gait
 from kinematics.frames import FRAMES
 from kinematics.gaits import GAITS
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 from .helpers import ConstantCurvature
 

@@ -7,7 +7,7 @@ from scipy.integrate import solve_ivp
 from kinematics.backbone import backbone, integrate_fine, midline, quadrature_weights
 from kinematics.curvature_law import CurvatureLaw
 from kinematics.gaits import GAITS
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 from .helpers import ConstantCurvature
 

@@ -14,7 +14,7 @@ from kinematics.body import (
 )
 from kinematics.curvature_law import CurvatureLaw
 from kinematics.gaits import GAITS
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 from .helpers import BreathingArc, ConstantCurvature
 

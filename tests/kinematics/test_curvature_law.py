@@ -5,7 +5,7 @@ import pytest
 
 from kinematics.curvature_law import CurvatureLaw, Gait
 from kinematics.gaits import GAITS, get_gait
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 
 def test_named_gaits_are_the_papers():

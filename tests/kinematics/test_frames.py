@@ -8,7 +8,7 @@ from kinematics.body import line_density
 from kinematics.curvature_law import CurvatureLaw
 from kinematics.frames import centre_of_mass, momenta, remove_rigid_motion, to_frame
 from kinematics.gaits import GAITS
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 G1 = CurvatureLaw(GAITS["G1"])
 S = np.linspace(0, 1, 65)

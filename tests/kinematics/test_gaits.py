@@ -8,7 +8,7 @@ import pytest
 from kinematics import gaits
 from kinematics.config import KinematicsConfig
 from kinematics.curvature_law import PARAM_NAMES, Gait
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 G0 = Gait(1.29, 0.52, 5.43, 4.28, 1.52)
 G1 = Gait(1.51, 0.48, 5.74, 2.73, 1.44)

@@ -15,7 +15,7 @@ from kinematics.config import KinematicsConfig
 from kinematics.curvature_law import CurvatureLaw
 from kinematics.gaits import GAITS, get_gait
 from kinematics.io import read_optimise_results, write_backbone_vtkhdf, write_optimise_results
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 ROOT = Path(__file__).resolve().parents[2]
 TINY = ["--set", "alpha.n_s=32", "--set", "alpha.n_t=16", "--set", "alpha.n_contact=32",

@@ -12,7 +12,7 @@ from kinematics.optimise import (
     local_optimise,
     run,
 )
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 SMALL = AlphaSettings(n_s=32, n_t=16, n_contact=32)
 TINY = OptimiseSettings(alpha=SMALL, de_maxiter=3, de_popsize=5, n_starts=2,

@@ -11,7 +11,7 @@ import pytest
 
 from kinematics import gaits
 from kinematics.curvature_law import Gait
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 
 def _cli(*args):

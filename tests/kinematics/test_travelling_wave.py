@@ -10,7 +10,7 @@ from kinematics.travelling_wave import (
     preferred_curvature_t,
     preferred_shape,
 )
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 B, L, f = 0.02, 0.2, 2.0
 

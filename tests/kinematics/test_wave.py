@@ -22,8 +22,8 @@ from scipy.special import j0
 
 from kinematics.backbone import backbone
 from kinematics.curvature_law import CurvatureLaw, Gait
-from kinematics.validation import ParameterError
 from kinematics.wave import crossings, lateral_displacement, wave_speed
+from undulate_shared.validation import ParameterError
 
 
 def rotate(x, y, beta, shift=(0.0, 0.0)):

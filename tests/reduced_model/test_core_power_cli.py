@@ -7,11 +7,11 @@ import sys
 import numpy as np
 import pytest
 
-from kinematics.validation import ParameterError
 from reduced_model.flow import ExternalFlow
 from reduced_model.params import TABLE1, TABLE2, ChainParams
 from reduced_model.power import TERMS, power_budget
 from reduced_model.simulate import simulate
+from undulate_shared.validation import ParameterError
 
 
 @pytest.mark.parametrize("model", ["pm", "leading-order"])

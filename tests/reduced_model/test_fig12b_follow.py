@@ -95,7 +95,7 @@ def test_follow_difference_is_phase_aligned_and_refuses_other_bodies():
     """A run compared with itself shifted by whole samples differs by nothing."""
     from dataclasses import replace
 
-    from kinematics.validation import ParameterError
+    from undulate_shared.validation import ParameterError
 
     p = TABLE1.replace(N=6)
     n_s = 20

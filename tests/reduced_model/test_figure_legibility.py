@@ -6,7 +6,7 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
 
-from reduced_model import _rma_figures as rma  # noqa: E402
+from reduced_model import analyses as rma  # noqa: E402
 from reduced_model import targets  # noqa: E402
 
 SMALL = {"N": 10, "periods": 2, "samples_per_period": 20, "rtol": 1e-4}

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from kinematics.validation import ParameterError
 from reduced_model import modal
 from reduced_model.params import TABLE2, ChainParams
+from undulate_shared.validation import ParameterError
 
 
 def _loop_rhs(p, b_perp, y, phi, v, w, kappa):

@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from kinematics.validation import ParameterError
 from reduced_model import passive
 from reduced_model.flow import ExternalFlow
+from undulate_shared.validation import ParameterError
 
 F0, TAU0, OMEGA = 10e-3, 10e-6, 1.0
 

@@ -14,7 +14,6 @@ within the march's own settling error (slow).
 import numpy as np
 import pytest
 
-from kinematics.validation import ParameterError
 from reduced_model import _kernels as kern
 from reduced_model import sweeps
 from reduced_model.actuation import NoActuation, TravellingWave
@@ -26,6 +25,7 @@ from reduced_model.periodic import (
     periodic_orbit,
 )
 from reduced_model.simulate import simulate, straight_state
+from undulate_shared.validation import ParameterError
 
 BASE = TABLE1.replace(N=40, B=0.025)
 

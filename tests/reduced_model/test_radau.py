@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 
 from kinematics.gaits import NAMED_GAITS, resolve
-from kinematics.validation import ParameterError
 from reduced_model import _radau as R
 from reduced_model.actuation import CurvatureLawActuation, NoActuation, TravellingWave
 from reduced_model.flow import ExternalFlow
@@ -23,6 +22,7 @@ from reduced_model.simulate import (
     straight_state,
 )
 from reduced_model.sweeps import FourierCurvature
+from undulate_shared.validation import ParameterError
 
 
 def _banded(n, kl, rng, dtype=float):

@@ -1,4 +1,4 @@
-"""Shared command-line output convention for every ``python -m <package>`` tool.
+"""The command-line output convention of every ``python -m <package>`` tool.
 
 With ``--json`` a command prints exactly one JSON object on stdout (and nothing
 else there: progress bars and logs go to stderr); without it, readable text.
@@ -14,13 +14,19 @@ from typing import Any
 import numpy as np
 
 
-def _jsonable(obj: Any) -> Any:
+def jsonable(obj: Any) -> Any:
+    """``obj`` with NumPy arrays, scalars and tuples made JSON-serialisable (recursively).
+
+    Arrays and tuples become lists, NumPy integers and booleans Python ones, floats that are
+    not finite ``None`` (JSON has no NaN), dict keys strings; anything else is returned
+    as it is.  Every package's JSON writer passes its object through this first.
+    """
     if isinstance(obj, dict):
-        return {str(k): _jsonable(v) for k, v in obj.items()}
+        return {str(k): jsonable(v) for k, v in obj.items()}
     if isinstance(obj, list | tuple):
-        return [_jsonable(v) for v in obj]
+        return [jsonable(v) for v in obj]
     if isinstance(obj, np.ndarray):
-        return _jsonable(obj.tolist())
+        return jsonable(obj.tolist())
     if isinstance(obj, np.integer):
         return int(obj)
     if isinstance(obj, np.floating | float):
@@ -34,7 +40,7 @@ def _jsonable(obj: Any) -> Any:
 def emit(result: dict[str, Any], as_json: bool, text: str | None = None) -> None:
     """Print ``result`` as one JSON object (``as_json``) or as readable text."""
     if as_json:
-        sys.stdout.write(json.dumps(_jsonable(result)) + "\n")
+        sys.stdout.write(json.dumps(jsonable(result)) + "\n")
     else:
         if text is None:
             text = "\n".join(f"{k}: {v}" for k, v in result.items())

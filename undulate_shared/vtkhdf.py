@@ -1,8 +1,11 @@
-"""VTKHDF (version 2) writers for ParaView: PolyData and ImageData time series.
+"""VTKHDF (version 2) for ParaView: PolyData and ImageData time-series writers, a reader.
 
 This is the one place in ``undulate`` that knows the VTKHDF layout; the I/O
-modules of each package call it. Files are written with h5py and read back in
-the tests with VTK's ``vtkHDFReader`` (``SetStep`` selects a time step).
+modules of each package call it (:mod:`ib_solver.run.vtkhdf` adds its append-only
+ImageData and OverlappingAMR series on :func:`set_header` and :func:`annotate`).  Files
+are written with h5py (atomically, :func:`undulate_shared.files.atomic_path`) and read
+back in the tests with VTK's ``vtkHDFReader`` (``SetStep`` selects a time step);
+:func:`read_polydata_series` reads a PolyData series back with h5py.
 
 Layout (VTKHDF 2.x specification):
 
@@ -35,10 +38,13 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from undulate_shared.catalogue import Catalogue
+from undulate_shared.files import atomic_path
+
 _TOPOLOGIES = ("Vertices", "Lines", "Polygons", "Strips")
 
 #: ``(units, description)`` of the VTKHDF layout's own datasets, by name
-STRUCTURE_METADATA = {
+STRUCTURE_METADATA = Catalogue("undulate_shared.vtkhdf.STRUCTURE_METADATA", {
     "NumberOfPoints": ("1", "number of points of each step"),
     "Points": ("m", "point coordinates (x, y, z) of every step, stacked"),
     "NumberOfConnectivityIds": ("1", "number of connectivity ids of this cell kind, per step"),
@@ -56,13 +62,13 @@ STRUCTURE_METADATA = {
                     "every step stacked"),
     "NumberOfAMRBoxes": ("1", "number of patches of the level, per step"),
     "AMRBoxOffsets": ("1", "first patch of each step in AMRBox"),
-}
+})
 #: ``(units, description)`` of data arrays whose names the packages share
-DATA_METADATA = {
+DATA_METADATA = Catalogue("undulate_shared.vtkhdf.DATA_METADATA", {
     "velocity": ("m/s", "velocity (x, y, z)"),
     "vorticity": ("1/s", "vorticity: omega_z in 2D, (omega_x, omega_y, omega_z) in 3D"),
     "pressure": ("Pa", "pressure (up to a constant)"),
-}
+})
 
 
 def annotate(root: h5py.Group, data: Mapping[str, Mapping[str, str]] | None = None) -> None:
@@ -80,11 +86,9 @@ def annotate(root: h5py.Group, data: Mapping[str, Mapping[str, str]] | None = No
                                                  "its step) of each step"}
         elif parent in ("PointData", "CellData", "FieldData"):
             given = (data or {}).get(leaf)
-            meta = dict(given) if given else dict(zip(("units", "description"),
-                                                      DATA_METADATA.get(leaf, ()), strict=False))
+            meta = dict(given) if given else DATA_METADATA.attrs(leaf)
         else:
-            meta = dict(zip(("units", "description"), STRUCTURE_METADATA.get(leaf, ()),
-                            strict=False))
+            meta = STRUCTURE_METADATA.attrs(leaf)
         for key, value in meta.items():
             if key not in obj.attrs:
                 obj.attrs[key] = value
@@ -92,7 +96,10 @@ def annotate(root: h5py.Group, data: Mapping[str, Mapping[str, str]] | None = No
     root.visititems(visit)
 
 
-def _set_header(root: h5py.Group, kind: str) -> None:
+def set_header(root: h5py.Group, kind: str) -> None:
+    """Write the ``/VTKHDF`` group's header: ``Version`` ``[2, 2]`` and ``Type`` ``kind``
+    (``"PolyData"``, ``"ImageData"``, ``"OverlappingAMR"``; a writer of a later version
+    overwrites ``Version``)."""
     root.attrs["Version"] = np.array([2, 2], dtype="i8")
     # VTK expects a fixed-length ASCII string attribute.
     root.attrs.create("Type", np.bytes_(kind), dtype=h5py.string_dtype("ascii", len(kind)))
@@ -144,11 +151,9 @@ def write_polydata_series(
     n_cells_one = offs_one.size - 1
 
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".part")
-    with h5py.File(tmp, "w") as f:
+    with atomic_path(path) as tmp, h5py.File(tmp, "w") as f:
         root = f.create_group("VTKHDF")
-        _set_header(root, "PolyData")
+        set_header(root, "PolyData")
         root.create_dataset("NumberOfPoints", data=np.full(n_steps, n_pts, dtype="i8"))
         root.create_dataset("Points", data=pts.reshape(-1, 3))
         for k, name in enumerate(_TOPOLOGIES):
@@ -190,7 +195,6 @@ def write_polydata_series(
                 ds.attrs[key] = value
             pdo.create_dataset(name, data=np.arange(n_steps, dtype="i8") * n_pts)
         annotate(root, point_data_attrs)
-    tmp.replace(path)
     return path
 
 
@@ -250,11 +254,9 @@ def write_imagedata_series(
     spacing3 = list(spacing) + [1.0] * (3 - dim)
 
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".part")
-    with h5py.File(tmp, "w") as f:
+    with atomic_path(path) as tmp, h5py.File(tmp, "w") as f:
         root = f.create_group("VTKHDF")
-        _set_header(root, "ImageData")
+        set_header(root, "ImageData")
         root.attrs["WholeExtent"] = np.array(extent, dtype="i8")
         root.attrs["Origin"] = np.array(origin3, dtype=float)
         root.attrs["Spacing"] = np.array(spacing3, dtype=float)
@@ -268,5 +270,37 @@ def write_imagedata_series(
             pd.create_dataset(name, data=a)
             pdo.create_dataset(name, data=np.arange(n_steps, dtype="i8"))
         annotate(root, point_data_attrs)
-    tmp.replace(path)
     return path
+
+
+def read_polydata_series(path: str | Path) -> dict:
+    """Read a PolyData series whose every step has the same number of points (as
+    :func:`write_polydata_series` writes a backbone, a chain or a cloud of Lagrangian
+    points) with h5py.
+
+    Returns
+    -------
+    dict with ``t`` (n_steps,) the times (s), ``X`` (n_steps, n_pts, 3) the points (m),
+    ``point_data`` ``{name: (n_steps, n_pts[, 3])}`` and ``attrs`` ``{name: {attribute:
+    text}}`` (each array's HDF5 attributes, e.g. ``units`` and ``description``).
+
+    Raises
+    ------
+    ValueError
+        When the number of points changes between steps.
+    """
+    with h5py.File(path, "r") as f:
+        root = f["VTKHDF"]
+        t = np.asarray(root["Steps/Values"][()], float)
+        n = np.asarray(root["NumberOfPoints"][()])
+        if n.size and np.any(n != n[0]):
+            raise ValueError(f"{path}: the number of points changes between steps")
+        n_pts = int(n[0]) if n.size else 0
+        X = np.asarray(root["Points"][()], float).reshape(t.size, n_pts, 3)
+        data, attrs = {}, {}
+        for name, ds in root["PointData"].items():
+            a = np.asarray(ds[()], float)
+            data[name] = a.reshape((t.size, n_pts) + a.shape[1:])
+            attrs[name] = {k: (v.decode() if isinstance(v, bytes) else str(v))
+                           for k, v in ds.attrs.items()}
+    return {"t": t, "X": X, "point_data": data, "attrs": attrs}

@@ -1,10 +1,13 @@
 """The analysis targets fig4 ... fig9, fig12 of Bhalla et al. (2013): compute, plot, write.
 
-Each ``figN(cfg)`` validates its config block (unknown keys and bad values are errors
-naming the key), computes with :mod:`reduced_model.passive`, :mod:`reduced_model.modal`
+Each ``figN(cfg)`` reads its config block with the block's settings class
+(:mod:`reduced_model.config`: defaults; unknown keys and bad values are errors naming the
+key), computes with :mod:`reduced_model.passive`, :mod:`reduced_model.modal`
 or :mod:`reduced_model.sweeps`, and returns ``(data, fig)``: a nested dict for the HDF5
 file and a matplotlib figure laid out like the paper's.  :func:`run_target` is the one
-call a Snakemake script makes.  Units are SI unless a key says otherwise.
+call a Snakemake script makes (``workflow/scripts/rm_analysis.py``); it writes through
+:mod:`reduced_model.io` (:func:`~reduced_model.io.write_analysis_h5`,
+:func:`~reduced_model.io.save_figure`).  Units are SI unless a key says otherwise.
 """
 
 from __future__ import annotations
@@ -16,32 +19,24 @@ from typing import Any
 
 import numpy as np
 
-from kinematics.validation import (
-    ParameterError,
-    reject_unknown_keys,
-    require_choice,
-    require_int,
-    require_positive,
-    require_range,
-)
+from undulate_shared.validation import ParameterError, require_int
 
 from . import modal, passive, sweeps
+from .config import block
 from .flow import ExternalFlow
 from .params import PRESETS, ChainParams
 
 log = logging.getLogger("reduced_model.analyses")
 
 
-def _cfg(name: str, cfg: dict[str, Any] | None, defaults: dict[str, Any]) -> dict[str, Any]:
-    cfg = dict(cfg or {})
-    reject_unknown_keys(f"reduced_model.{name}", cfg, defaults)
-    out = dict(defaults)
-    out.update(cfg)
-    return out
+def _cfg(name: str, cfg: dict[str, Any] | None) -> dict[str, Any]:
+    """Block ``name`` read by its settings class (:mod:`reduced_model.config`: defaults,
+    checks, unknown keys named), as a mapping."""
+    return block(name, cfg)
 
 
-def _preset(name: str, key: str, value: str, overrides: dict[str, Any]) -> ChainParams:
-    require_choice(f"reduced_model.{name}.{key}", value, tuple(PRESETS))
+def _preset(value: str, overrides: dict[str, Any]) -> ChainParams:
+    """The preset ``value`` (checked by the block's settings) with ``overrides``."""
     return PRESETS[value].replace(**{k: v for k, v in overrides.items() if v is not None})
 
 
@@ -55,14 +50,10 @@ def _plt():
 
 
 # ----------------------------------------------------------------------------- Fig. 4
-FIG4 = {"L": 0.2, "radius": 0.01, "F0": 0.01, "tau0": 1e-5, "Omega": 1.0, "n_theta": 13,
-        "periods": 160, "samples_per_period": 32}
-
-
 def fig4(cfg=None):
     """Rigid link under a force and a phase-shifted torque: Eq. (33) against integration."""
-    c = _cfg("fig4", cfg, FIG4)
-    n_theta = require_int("reduced_model.fig4.n_theta", c["n_theta"], 2, 1000)
+    c = _cfg("fig4", cfg)
+    n_theta = int(c["n_theta"])
     link = passive.RigidLink(L=c["L"], radius=c["radius"])
     F0, tau0, Om = c["F0"], c["tau0"], c["Omega"]
     th_line = np.linspace(-math.pi, math.pi, 361)
@@ -98,15 +89,11 @@ def fig4(cfg=None):
 
 
 # ----------------------------------------------------------------------------- Fig. 5
-FIG5 = {"L": 0.2, "radius": 0.01, "A_f": 0.1, "f": 1 / (2 * math.pi), "wavelength_over_L": 10.0,
-        "periods": 160, "samples_per_period": 64}
-
-
 def fig5(cfg=None):
     """Trajectory of a rigid link in the travelling transverse flow; Eq. (41) check."""
-    c = _cfg("fig5", cfg, FIG5)
+    c = _cfg("fig5", cfg)
     link = passive.RigidLink(L=c["L"], radius=c["radius"])
-    lam = require_positive("reduced_model.fig5.wavelength_over_L", c["wavelength_over_L"]) * link.L
+    lam = float(c["wavelength_over_L"]) * link.L
     flow = ExternalFlow(A_f=c["A_f"], f=c["f"], wavelength=lam)
     run = passive.simulate_link_in_flow(link, flow, periods=c["periods"],
                                         samples_per_period=c["samples_per_period"])
@@ -133,20 +120,14 @@ def fig5(cfg=None):
 
 
 # ----------------------------------------------------------------------------- Fig. 6
-FIG6 = {"preset": "table1", "N": 40, "E": None, "delta": None, "lighthill_length": "body",
-        "A_f": 0.1, "f": 1 / (2 * math.pi), "wavelength_over_L": 0.5, "periods": 10,
-        "samples_per_period": 64, "rtol": 1e-6, "n_snapshots": 8}
-
-
 def fig6(cfg=None):
     """The passive flexible body in the flow (Eqs. 42-45): snapshots and COM velocity."""
-    c = _cfg("fig6", cfg, FIG6)
-    p = _preset("fig6", "preset", c["preset"],
-                {"N": c["N"], "E": c["E"], "delta": c["delta"], "drag": "lighthill",
-                 "lighthill_length": c["lighthill_length"]})
-    lam = require_positive("reduced_model.fig6.wavelength_over_L", c["wavelength_over_L"]) * p.L
+    c = _cfg("fig6", cfg)
+    p = _preset(c["preset"], {"N": c["N"], "E": c["E"], "delta": c["delta"], "drag": "lighthill",
+                              "lighthill_length": c["lighthill_length"]})
+    lam = float(c["wavelength_over_L"]) * p.L
     flow = ExternalFlow(A_f=c["A_f"], f=c["f"], wavelength=lam)
-    n_snap = require_int("reduced_model.fig6.n_snapshots", c["n_snapshots"], 1, 100)
+    n_snap = int(c["n_snapshots"])
     run = passive.flexible_body_in_flow(p, flow, periods=c["periods"],
                                         samples_per_period=c["samples_per_period"], rtol=c["rtol"])
     res = run.result
@@ -193,17 +174,14 @@ def fig6(cfg=None):
 
 
 # ----------------------------------------------------------------------------- Fig. 7
-FIG7 = {"preset": "table2", "N": 40, "n_shapes": 3, "n_weights": 15}
-
-
 def fig7(cfg=None):
     """Modal analysis of the Table 2 body: mode shapes (a) and forced-response weights (b)."""
-    c = _cfg("fig7", cfg, FIG7)
-    p = _preset("fig7", "preset", c["preset"], {"N": c["N"]})
+    c = _cfg("fig7", cfg)
+    p = _preset(c["preset"], {"N": c["N"]})
     res = modal.modal_analysis(p)
+    # bounded by the underdamped modes the analysis finds (the settings check the rest)
     n_shapes = require_int("reduced_model.fig7.n_shapes", c["n_shapes"], 1, res.n_underdamped)
-    n_w = require_int("reduced_model.fig7.n_weights", c["n_weights"], 1, 10000)
-    n_w = min(n_w, res.n_underdamped)
+    n_w = min(int(c["n_weights"]), res.n_underdamped)
     om_f = 2 * np.pi * p.f
     yh = modal.forced_response(res, om_f, modal.travelling_wave_kappa_hat(p))
     weights, contrib = modal.mode_weights(res, yh)
@@ -253,18 +231,14 @@ def fig7(cfg=None):
 
 
 # ----------------------------------------------------------------------------- Fig. 8
-FIG8 = {"preset": "table1", "N": 40, "periods": 6, "samples_per_period": 50, "rtol": 1e-6,
-        "n_modes": 8}
-
-
 def fig8(cfg=None):
     """Weights of free-free Euler-Bernoulli modes in the nonlinear high-Re PM deformation."""
     from .simulate import simulate
 
-    c = _cfg("fig8", cfg, FIG8)
-    p = _preset("fig8", "preset", c["preset"], {"N": c["N"]})
-    n_modes = require_int("reduced_model.fig8.n_modes", c["n_modes"], 1, p.N - 2)
-    periods = require_range("reduced_model.fig8.periods", c["periods"], 2, None)
+    c = _cfg("fig8", cfg)
+    p = _preset(c["preset"], {"N": c["N"]})
+    n_modes = int(c["n_modes"])
+    periods = float(c["periods"])
     res = simulate(p, model="pm", periods=periods, samples_per_period=c["samples_per_period"],
                    rtol=c["rtol"])
     t, s, w = modal.body_frame_deflection(res, periods=1.0)
@@ -293,12 +267,6 @@ def fig8(cfg=None):
 
 
 # ----------------------------------------------------------------------------- Figs. 9, 12
-FIG9 = {"preset": "table1", "N": 40, "B": 0.025,
-        "freqs": [1, 2, 4, 6, 8, 10, 12, 15, 20, 25, 30, 35, 40, 50, 60],
-        "periods": 6, "max_periods": 30, "tol": 1e-3, "samples_per_period": 50, "rtol": 1e-6,
-        "workers": 1, "n_insets": 4, "method": "periodic"}
-
-
 def _periodic_data(sw: sweeps.SweepResult) -> dict[str, Any]:
     """Per-point convergence and Floquet multipliers of a periodic sweep (HDF5 group)."""
     n = sw.values.size
@@ -359,10 +327,10 @@ def _sweep_summary(sw: sweeps.SweepResult) -> dict[str, Any]:
 
 def fig9(cfg=None):
     """Wave efficiency U/(L f) against the forcing frequency, body shapes as insets."""
-    c = _cfg("fig9", cfg, FIG9)
-    p = _preset("fig9", "preset", c["preset"], {"N": c["N"], "B": c["B"]})
-    n_ins = require_int("reduced_model.fig9.n_insets", c["n_insets"], 0, 12)
-    method = require_choice("reduced_model.fig9.method", c["method"], sweeps.METHODS)
+    c = _cfg("fig9", cfg)
+    p = _preset(c["preset"], {"N": c["N"], "B": c["B"]})
+    n_ins = int(c["n_insets"])
+    method = c["method"]
     sw = sweeps.frequency_sweep(p, c["freqs"], periods=c["periods"],
                                 samples_per_period=c["samples_per_period"], rtol=c["rtol"],
                                 workers=c["workers"], max_periods=c["max_periods"], tol=c["tol"],
@@ -396,24 +364,17 @@ def fig9(cfg=None):
     return data, fig
 
 
-FIG12 = {"preset": "table1", "N": 40, "B": 0.025, "E_min": 1e3, "E_max": 1e7, "n_E": 11,
-         "periods": 6, "max_periods": 30, "tol": 1e-3, "samples_per_period": 50, "rtol": 1e-6,
-         "workers": 1, "n_harmonics": 5, "method": "periodic"}
-
-
 def fig12(cfg=None):
     """U/(L f) and alpha against E: travelling wave (a), observed optimal kinematics (b)."""
     from .actuation import TravellingWave
 
-    c = _cfg("fig12", cfg, FIG12)
-    p = _preset("fig12", "preset", c["preset"], {"N": c["N"], "B": c["B"]})
-    e_min = require_positive("reduced_model.fig12.E_min", c["E_min"])
-    e_max = require_range("reduced_model.fig12.E_max", c["E_max"], e_min, None, lo_open=True)
-    n_e = require_int("reduced_model.fig12.n_E", c["n_E"], 2, 1000)
-    n_h = require_int("reduced_model.fig12.n_harmonics", c["n_harmonics"], 1,
-                      c["samples_per_period"] // 2 - 1)
+    c = _cfg("fig12", cfg)
+    p = _preset(c["preset"], {"N": c["N"], "B": c["B"]})
+    e_min, e_max = float(c["E_min"]), float(c["E_max"])
+    n_e = int(c["n_E"])
+    n_h = int(c["n_harmonics"])
     E = np.logspace(math.log10(e_min), math.log10(e_max), n_e)
-    method = require_choice("reduced_model.fig12.method", c["method"], sweeps.METHODS)
+    method = c["method"]
     kw = {"periods": c["periods"], "samples_per_period": c["samples_per_period"],
           "rtol": c["rtol"], "workers": c["workers"], "max_periods": c["max_periods"],
           "tol": c["tol"], "method": method}
@@ -489,7 +450,7 @@ def run_target(name: str, cfg: dict[str, Any] | None, png: str, pdf: str, h5: st
 
     Returns the target's summary dict.
     """
-    from ._rma_io import save_figure, write_h5
+    from .io import save_figure, write_analysis_h5
 
     if name not in TARGETS:
         raise ParameterError(f"target must be one of {', '.join(TARGETS)}; got {name!r}")
@@ -497,8 +458,8 @@ def run_target(name: str, cfg: dict[str, Any] | None, png: str, pdf: str, h5: st
     data, fig = TARGETS[name](cfg)
     wall = time.perf_counter() - t0
     data.setdefault("summary", {})["wall_s_total"] = wall
-    write_h5(h5, data, attrs={"target": name, "config": dict(cfg or {}),
-                              "source": "Bhalla, Griffith & Patankar (2013)"})
-    save_figure(fig, png, pdf)
+    write_analysis_h5(h5, data, attrs={"target": name, "config": dict(cfg or {}),
+                                       "source": "Bhalla, Griffith & Patankar (2013)"})
+    save_figure(fig, png, pdf, close=True)
     log.info("%s done in %.1f s", name, wall)
     return data["summary"]
