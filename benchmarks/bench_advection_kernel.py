@@ -2,22 +2,27 @@
 the index-per-element, branching kernels they replaced (the baseline, kept here).
 
 Both compute all ``dim**2`` flux sweeps of one advection term on the same random padded
-velocity field in this process, interleaved; the script checks that the two give
-bit-identical terms for every scheme, then prints the medians and the ratio for the
-default Koren scheme, serial builds.
+velocity field in this process, through :func:`ib_solver.fluid.advection.advection_term`
+(the baseline with the module's serial kernels swapped for the ones kept here,
+:func:`baseline_kernels`); the script checks that the two give bit-identical terms for
+every scheme, then times them interleaved in ``--repeats`` rounds (the order rotated,
+``timing.interleaved``) and prints the medians, the fastest rounds and their ratios for
+the default Koren scheme, serial builds.
 
-    python benchmarks/bench_advection_kernel.py [--dim 3 --n 128] [--json]
+    python benchmarks/bench_advection_kernel.py [--dim 3 --n 128] [--repeats 21] [--json]
 """
 
 import argparse
+import contextlib
 
 import numba
 import numpy as np
-from timing import median_time
+from timing import fastest, interleaved, medians
 
+import ib_solver.fluid.advection as advection
 from ib_solver.fields import G
 from ib_solver.fluid.advection import SCHEMES, advection_term
-from kinematics.cli_output import emit
+from undulate_shared.cli import emit
 
 
 # ---- baseline: the kernels before the row-wise rewrite ---------------------------
@@ -81,9 +86,24 @@ def _add_flux_difference_indexed(F, out, ax, inv_h, assign):
 BASELINE = (_face_flux_indexed, _add_flux_difference_indexed)
 
 
+@contextlib.contextmanager
+def baseline_kernels():
+    """Within the block, :func:`ib_solver.fluid.advection.advection_term` (serial builds) and
+    everything that calls it (an IB step: ``bench_ib_step.py``) run the baseline kernels: the
+    module's ``face_flux`` and ``add_flux_difference`` are swapped for :data:`BASELINE` and
+    restored on exit."""
+    saved = advection.face_flux, advection.add_flux_difference
+    advection.face_flux, advection.add_flux_difference = BASELINE
+    try:
+        yield
+    finally:
+        advection.face_flux, advection.add_flux_difference = saved
+
+
 def advection_baseline(u_padded, scheme, h, out, work):
     """The advection term through the baseline kernels."""
-    return advection_term(u_padded, scheme, h, out=out, work=work, kernels=BASELINE)
+    with baseline_kernels():
+        return advection_term(u_padded, scheme, h, out=out, work=work)
 
 
 # ------------------------------------------------------------------------------------
@@ -94,12 +114,14 @@ def main(argv=None):
     ap.add_argument("--dim", type=int, choices=(2, 3), default=3)
     ap.add_argument("--n", type=int, nargs="+", default=None,
                     help="interior cells per axis (default 128^3 in 3D, 1024 x 512 in 2D)")
-    ap.add_argument("--repeats", type=int, default=7)
+    ap.add_argument("--repeats", type=int, default=21, help="timed rounds (>= 1)")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     a = ap.parse_args(argv)
     n = a.n or ([128] * 3 if a.dim == 3 else [1024, 512])
     if len(n) != a.dim or min(n) < 4:
         ap.error(f"--n needs {a.dim} sizes, each >= 4 (got {n})")
+    if a.repeats < 1:
+        ap.error(f"--repeats must be >= 1 (got {a.repeats})")
     rng = np.random.default_rng(0)
     u = []
     for d in range(a.dim):
@@ -115,17 +137,21 @@ def main(argv=None):
         advection_term(u, scheme, h, out=out_c, work=work)
         if not all(np.array_equal(x, y) for x, y in zip(out_b, out_c, strict=True)):
             raise SystemExit(f"advection kernels differ for scheme {scheme!r}")
-    tb, tc = [], []
-    for _ in range(a.repeats):
-        tb.append(median_time(lambda: advection_baseline(u, "koren", h, out_b, work), 3))
-        tc.append(median_time(lambda: advection_term(u, "koren", h, out=out_c, work=work), 3))
-    base, cand = float(np.median(tb)), float(np.median(tc))
+    times = interleaved({"baseline": lambda: advection_baseline(u, "koren", h, out_b, work),
+                         "rowwise": lambda: advection_term(u, "koren", h, out=out_c, work=work)},
+                        a.repeats)
+    med, best = medians(times), fastest(times)
+    base, cand = med["baseline"], med["rowwise"]
     grid = "x".join(map(str, n))
-    emit({"grid": n, "scheme": "koren", "bit_identical": True, "baseline_s": base,
-          "rowwise_s": cand, "ratio": base / cand},
-         a.json, text=f"{grid} koren advection term: indexed/branching {base * 1e3:.1f} ms, "
-                      f"row-wise/select {cand * 1e3:.1f} ms, ratio {base / cand:.2f} "
-                      f"(bit-identical for {', '.join(SCHEMES)})")
+    emit({"grid": n, "scheme": "koren", "bit_identical": True, "rounds": a.repeats,
+          "baseline_s": base, "rowwise_s": cand, "ratio": base / cand,
+          "baseline_fastest_s": best["baseline"], "rowwise_fastest_s": best["rowwise"],
+          "ratio_fastest": best["baseline"] / best["rowwise"]},
+         a.json, text=f"{grid} koren advection term, medians of {a.repeats} interleaved rounds: "
+                      f"indexed/branching {base * 1e3:.1f} ms, row-wise/select {cand * 1e3:.1f} "
+                      f"ms, ratio {base / cand:.2f} (fastest rounds: ratio "
+                      f"{best['baseline'] / best['rowwise']:.2f}; bit-identical for "
+                      f"{', '.join(SCHEMES)})")
 
 
 if __name__ == "__main__":

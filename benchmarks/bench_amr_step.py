@@ -6,22 +6,27 @@ Usage::
 
     python benchmarks/bench_amr_step.py [--case eel2d-amr] [--uniform eel2d]
         [--resolution 256] [--set body.gait=G1 ...] [--warmup-time 0.5 | --restart DIR]
-        [--steps 20] [--reuse-tolerance X | --no-reuse] [--json]
+        [--steps 20] [--rounds 4] [--reuse-tolerance X | --no-reuse] [--json]
+
+Smallest: ``--resolution 32 --warmup-time 0 --steps 2 --rounds 2``.
 
 The adaptive run starts from rest and steps to ``--warmup-time`` (regridding as it goes, so
 its hierarchy holds the start of the wake), or resumes from ``DIR/checkpoint.h5`` (a run of
 ``--case`` with the same ``--set`` settings; copied, not changed), so that a developed wake is
-timed; then ``--steps`` further steps are timed, regrids included, and the shares come from
-``--steps`` more steps under the profiler (not timed).  ``--reuse-tolerance`` /
-``--no-reuse`` replace the case's ``amr.reuse_tolerance`` for the timed steps (see
-:mod:`ib_solver.ib.adaptive`).  The uniform run is the shipped uniform case at the same
-``resolution`` (its finest spacing), timed from its fourth step (its cost per step does not
-depend on the flow).
+timed.  The uniform run is the shipped uniform case at the same ``resolution`` (its finest
+spacing), timed from its fourth step (its cost per step does not depend on the flow).  Both
+simulations are built first; then ``--steps`` further steps of each are timed, regrids
+included, in ``--rounds`` blocks, the two runs' blocks interleaved (the order alternating
+ABBA from round to round, ``timing.order``), and the seconds per step are the totals over
+all blocks.  The shares come from ``--steps`` more adaptive steps under the profiler (not
+timed).  ``--reuse-tolerance`` / ``--no-reuse`` replace the case's ``amr.reuse_tolerance``
+for the timed steps (see :mod:`ib_solver.ib.adaptive`).
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import cProfile
 import dataclasses
 import io
@@ -33,10 +38,12 @@ import tempfile
 import time
 from pathlib import Path
 
+from timing import order
+
 from ib_solver.run.cases import CASES, get_case
 from ib_solver.run.config import DEFAULTS, apply_overrides, merge
 from ib_solver.run.simulation import Simulation
-from kinematics.cli_output import emit
+from undulate_shared.cli import emit
 
 #: functions whose cumulative time is reported as a share of the adaptive step
 SHARES = {"projection": "composite_mac.py:project", "viscous": "composite_face.py:solve",
@@ -60,48 +67,75 @@ def _parse_sets(items) -> dict:
     return out
 
 
-def measure(case: str, resolution: float, sets: dict, steps: int, warmup: float = 0.0,
-            restart=None, reuse="case", profile: bool = False) -> dict:
+def prepare(stack, case: str, resolution: float, sets: dict, warmup: float = 0.0,
+            restart=None, reuse="case") -> Simulation:
+    """The simulation of ``case``, stepped past its first three steps and to ``warmup`` (or
+    resumed from ``restart``); its temporary folder lives as long as ``stack``."""
     cfg = _config(case, resolution, sets)
-    with tempfile.TemporaryDirectory() as tmp:
-        if restart is not None:
-            shutil.copy(Path(restart) / "checkpoint.h5", Path(tmp) / "checkpoint.h5")
-            sim = Simulation(cfg, outdir=tmp, restart=True)
-        else:
-            sim = Simulation(cfg)
-        if sim.adaptive is not None and reuse != "case":
-            sim.adaptive.params = dataclasses.replace(sim.adaptive.params,
-                                                      reuse_tolerance=reuse)
-        sim.run(progress=False, max_steps=3)
-        while sim.ib.t < warmup:
-            sim.run(progress=False, max_steps=1)
-        regrids0 = (sim.adaptive.regrids, sim.adaptive.reused) if sim.adaptive else (0, 0)
-        t0 = time.perf_counter()
-        sim.run(progress=False, max_steps=steps)
-        wall = time.perf_counter() - t0
-        prof = None
-        if profile:                 # the shares from the next steps (the profiler slows them)
-            prof = cProfile.Profile()
-            t1 = time.perf_counter()
-            prof.enable()
-            sim.run(progress=False, max_steps=steps)
-            prof.disable()
-            prof_wall = time.perf_counter() - t1
+    if restart is not None:
+        tmp = stack.enter_context(tempfile.TemporaryDirectory())
+        shutil.copy(Path(restart) / "checkpoint.h5", Path(tmp) / "checkpoint.h5")
+        sim = Simulation(cfg, outdir=tmp, restart=True)
+    else:
+        sim = Simulation(cfg)
+    if sim.adaptive is not None and reuse != "case":
+        sim.adaptive.params = dataclasses.replace(sim.adaptive.params, reuse_tolerance=reuse)
+    sim.run(progress=False, max_steps=3)
+    while sim.ib.t < warmup:
+        sim.run(progress=False, max_steps=1)
+    return sim
+
+
+def _regrids(sim) -> tuple[int, int]:
+    return (sim.adaptive.regrids, sim.adaptive.reused) if sim.adaptive else (0, 0)
+
+
+def time_interleaved(sims: dict, steps: int, rounds: int) -> dict:
+    """Step every simulation of ``sims`` (name -> Simulation) ``steps`` times in ``rounds``
+    blocks, the blocks of the runs interleaved (:func:`timing.order`).  Returns name ->
+    {"wall_s": total, "s_per_step_rounds": [per block]}, with the regrids of the timed steps."""
+    blocks = [steps // rounds + (k < steps % rounds) for k in range(rounds)]
+    out = {name: {"wall_s": 0.0, "s_per_step_rounds": [], "regrids0": _regrids(sim)}
+           for name, sim in sims.items()}
+    for k, nb in enumerate(blocks):
+        for name in order(sims, k):
+            t0 = time.perf_counter()
+            sims[name].run(progress=False, max_steps=nb)
+            wall = time.perf_counter() - t0
+            out[name]["wall_s"] += wall
+            out[name]["s_per_step_rounds"].append(wall / nb)
+    return out
+
+
+def shares(sim, steps: int) -> dict:
+    """Shares of :data:`SHARES` in ``steps`` more steps of ``sim`` under the profiler (the
+    profiler slows them: not timed)."""
+    prof = cProfile.Profile()
+    t1 = time.perf_counter()
+    prof.enable()
+    sim.run(progress=False, max_steps=steps)
+    prof.disable()
+    prof_wall = time.perf_counter() - t1
+    st = pstats.Stats(prof, stream=io.StringIO())
+    out = {}
+    for name, key in SHARES.items():
+        tot = sum(v[3] for k, v in st.stats.items() if f"{k[0].split('/')[-1]}:{k[2]}" == key)
+        out[f"share_{name}"] = tot / prof_wall
+    return out
+
+
+def summary(case: str, resolution: float, sim, steps: int, timed: dict) -> dict:
     cells = sim.hierarchy.cells_per_level()
+    wall = timed["wall_s"]
     out = {"case": case, "resolution": resolution, "t": sim.ib.t, "steps": steps,
            "cells_per_level": cells, "cells": sum(cells), "s_per_step": wall / steps,
-           "s_per_cell_step": wall / steps / sum(cells)}
+           "s_per_cell_step": wall / steps / sum(cells),
+           "s_per_step_rounds": timed["s_per_step_rounds"]}
     if sim.adaptive is not None:
-        out["new_hierarchies"] = sim.adaptive.regrids - regrids0[0]
-        out["hierarchies_reused"] = sim.adaptive.reused - regrids0[1]
+        r0 = timed["regrids0"]
+        out["new_hierarchies"] = timed["regrids1"][0] - r0[0]
+        out["hierarchies_reused"] = timed["regrids1"][1] - r0[1]
         out["reuse_tolerance"] = sim.adaptive.params.reuse_tolerance
-    if prof is not None:
-        s = io.StringIO()
-        st = pstats.Stats(prof, stream=s)
-        for name, key in SHARES.items():
-            tot = sum(v[3] for k, v in st.stats.items() if f"{k[0].split('/')[-1]}:{k[2]}"
-                      == key)
-            out[f"share_{name}"] = tot / prof_wall
     return out
 
 
@@ -117,6 +151,8 @@ def main(argv=None) -> int:
     start.add_argument("--restart", default=None, metavar="DIR",
                        help="resume the adaptive run from DIR/checkpoint.h5")
     ap.add_argument("--steps", type=int, default=20)
+    ap.add_argument("--rounds", type=int, default=4,
+                    help="blocks the timed steps of each run are cut into, interleaved")
     reuse = ap.add_mutually_exclusive_group()
     reuse.add_argument("--reuse-tolerance", type=float, default=None)
     reuse.add_argument("--no-reuse", action="store_true")
@@ -124,14 +160,24 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     if a.steps < 1:
         ap.error(f"--steps must be >= 1, got {a.steps}")
+    if not 1 <= a.rounds <= a.steps:
+        ap.error(f"--rounds must be in [1, --steps], got {a.rounds}")
     sets = _parse_sets(a.set)
     tol = None if a.no_reuse else (a.reuse_tolerance if a.reuse_tolerance is not None
                                    else "case")
-    amr = measure(a.case, a.resolution, sets, a.steps,
-                  warmup=0.0 if a.restart else a.warmup_time, restart=a.restart, reuse=tol,
-                  profile=True)
-    uni = measure(a.uniform, a.resolution, sets, a.steps)
-    out = {"adaptive": amr, "uniform": uni,
+    with contextlib.ExitStack() as stack:
+        sims = {"adaptive": prepare(stack, a.case, a.resolution, sets,
+                                    warmup=0.0 if a.restart else a.warmup_time,
+                                    restart=a.restart, reuse=tol),
+                "uniform": prepare(stack, a.uniform, a.resolution, sets)}
+        timed = time_interleaved(sims, a.steps, a.rounds)
+        for name, sim in sims.items():
+            timed[name]["regrids1"] = _regrids(sim)
+        prof = shares(sims["adaptive"], a.steps)
+        amr = {**summary(a.case, a.resolution, sims["adaptive"], a.steps, timed["adaptive"]),
+               **prof}
+        uni = summary(a.uniform, a.resolution, sims["uniform"], a.steps, timed["uniform"])
+    out = {"adaptive": amr, "uniform": uni, "rounds": a.rounds,
            "step_ratio_uniform_over_adaptive": uni["s_per_step"] / amr["s_per_step"],
            "cell_step_ratio_adaptive_over_uniform": amr["s_per_cell_step"]
            / uni["s_per_cell_step"]}

@@ -10,11 +10,13 @@ the change) makes one ``cumulative_simpson`` call per integral and one
 ``CubicHermiteSpline`` per field (6 + 6); the candidate (the package's code) stacks
 them (2 + 1).  Both run in this process on the same gait (G1, tanh ramp), the same
 arclengths (the 2D eel's lattice sections at ``--resolution`` cells per L) and the
-same times; they are checked to be bit-identical, then timed (best of
-``--repeats``, robust to other load).  The second ratio is one whole IB step of the
-``eel2d-frame`` case at that resolution with the baseline patched into
-``kinematics.backbone`` against the package's (each step evaluates the backbone at
-two new times; the body caches them).
+same times; they are checked to be bit-identical, then timed interleaved in ``--repeats``
+rounds, the order rotated from round to round (``timing.interleaved``); the fastest
+round of each (robust to other load) and the medians are reported, with their ratios.
+The second ratio is one whole IB step of the ``eel2d-frame`` case at that resolution
+with the baseline patched into ``kinematics.backbone`` against the package's (each step
+evaluates the backbone at two new times; the body caches them), timed the same way.
+Smallest: ``--resolution 16 --repeats 3``.
 """
 
 from __future__ import annotations
@@ -26,7 +28,7 @@ import sys
 import numpy as np
 from scipy.integrate import cumulative_simpson
 from scipy.interpolate import CubicHermiteSpline
-from timing import best_time
+from timing import fastest, interleaved, medians
 
 import kinematics.backbone as backbone
 
@@ -99,32 +101,43 @@ def main(argv=None) -> dict:
             if not np.array_equal(getattr(old, name), getattr(new, name)):
                 sys.exit(f"candidate differs from the baseline in {name} at t = {t}")
 
-    clock = iter(np.linspace(3.0, 4.0, 10 * a.repeats))
-    base = best_time(lambda: baseline_resample(baseline_integrate_fine(law, [next(clock)]),
-                                               law, s), a.repeats)
-    cand = best_time(lambda: backbone.midline(law, s, next(clock)), a.repeats)
+    clock = iter(np.linspace(3.0, 4.0, 10 * a.repeats))   # a new time for every call
+    mid = interleaved({
+        "baseline": lambda: baseline_resample(baseline_integrate_fine(law, [next(clock)]), law, s),
+        "candidate": lambda: backbone.midline(law, s, next(clock))}, a.repeats)
 
     def step():
         sim.ib.step(sim.choose_dt())
 
-    orig = backbone.integrate_fine, backbone.resample
-    backbone.integrate_fine, backbone.resample = baseline_integrate_fine, baseline_resample
-    try:
-        step_base = best_time(step, a.repeats)
-    finally:
-        backbone.integrate_fine, backbone.resample = orig
-    step_cand = best_time(step, a.repeats)
+    def step_base():
+        orig = backbone.integrate_fine, backbone.resample
+        backbone.integrate_fine, backbone.resample = baseline_integrate_fine, baseline_resample
+        try:
+            step()
+        finally:
+            backbone.integrate_fine, backbone.resample = orig
+
+    stp = interleaved({"baseline": step_base, "candidate": step}, a.repeats)
+    fm, fs, mm, ms = fastest(mid), fastest(stp), medians(mid), medians(stp)
+    base, cand, step_base_s, step_cand = (fm["baseline"], fm["candidate"], fs["baseline"],
+                                          fs["candidate"])
     out = {"resolution": a.resolution, "n_s": int(s.size), "bit_identical": True,
+           "rounds": a.repeats,
            "midline_baseline_ms": 1e3 * base, "midline_ms": 1e3 * cand,
-           "midline_ratio": base / cand, "step_baseline_ms": 1e3 * step_base,
-           "step_ms": 1e3 * step_cand, "step_ratio": step_base / step_cand}
+           "midline_ratio": base / cand, "step_baseline_ms": 1e3 * step_base_s,
+           "step_ms": 1e3 * step_cand, "step_ratio": step_base_s / step_cand,
+           "midline_ratio_median": mm["baseline"] / mm["candidate"],
+           "step_ratio_median": ms["baseline"] / ms["candidate"]}
     if a.json:
         print(json.dumps(out))
     else:
-        print(f"backbone at {s.size} arclengths: per field {out['midline_baseline_ms']:.2f} ms, "
-              f"stacked {out['midline_ms']:.2f} ms, ratio {out['midline_ratio']:.2f} (bit-identical)")
+        print(f"backbone at {s.size} arclengths, fastest of {a.repeats} interleaved rounds: "
+              f"per field {out['midline_baseline_ms']:.2f} ms, stacked {out['midline_ms']:.2f} "
+              f"ms, ratio {out['midline_ratio']:.2f} (medians {out['midline_ratio_median']:.2f};"
+              f" bit-identical)")
         print(f"eel2d-frame IB step at {a.resolution:g} cells per L: {out['step_baseline_ms']:.1f} ms "
-              f"-> {out['step_ms']:.1f} ms, ratio {out['step_ratio']:.2f}")
+              f"-> {out['step_ms']:.1f} ms, ratio {out['step_ratio']:.2f} (medians "
+              f"{out['step_ratio_median']:.2f})")
     return out
 
 

@@ -1,7 +1,9 @@
 """CPU time of the comparison's reduced runs (``comparison.reduced.run_reduced``), before/after.
 
 Per gait, in one process, with the ``comparison.reduced`` block of ``config/config.yaml``
-(or ``--config``):
+(or ``--config``), ``--rounds`` runs of each of the following, the order rotated from round
+to round and from gait to gait (``timing.rotated_runs``), the fastest round (CPU) of each
+reported:
 
 * baseline (the code before the curvature law ran compiled): the march only
   (``periodic: false``) with SciPy's Radau -- ``reduced_model.simulate.compiled_tables``
@@ -21,7 +23,11 @@ how the multipliers were obtained and their check.  G2 and Gglobal come from an
 ``optimise.json`` (``--results``); without one only G0 and G1 run.
 
     python benchmarks/bench_comparison_reduced.py [--results optimise.json] [--gaits G0 G1]
-        [--skip-baseline] [--floquet-method auto|variational|arnoldi] [--json]
+        [--skip-baseline] [--floquet-method auto|variational|arnoldi] [--rounds 1]
+        [--config FILE] [--json]
+
+Smallest: ``--gaits G0`` with a ``--config`` whose ``comparison.reduced`` block is small,
+e.g. ``{N: 8, periods: 2, max_periods: 2, samples_per_period: 16}``.
 """
 
 import argparse
@@ -34,8 +40,9 @@ from pathlib import Path
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import yaml  # noqa: E402
+from timing import rotated_runs  # noqa: E402
 
-from kinematics.cli_output import emit  # noqa: E402
+from undulate_shared.cli import emit  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -54,8 +61,11 @@ def main(argv=None):
     ap.add_argument("--skip-baseline", action="store_true")
     ap.add_argument("--floquet-method", default="auto",
                     choices=("auto", "variational", "arnoldi"))
+    ap.add_argument("--rounds", type=int, default=1, help="runs of each variant per gait")
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args(argv)
+    if a.rounds < 1:
+        ap.error(f"--rounds must be >= 1 (got {a.rounds})")
 
     import numpy as np
 
@@ -93,23 +103,35 @@ def main(argv=None):
     small = dataclasses.replace(st, N=8, periods=2, max_periods=2, samples_per_period=16)
     run_reduced(gaits[names[0]], small, progress=False)
 
+    def baseline(g):
+        sim.compiled_tables = scipy_for_the_law
+        try:
+            return _timed(lambda: run_reduced(g, dataclasses.replace(st, periodic=False),
+                                              progress=False))
+        finally:
+            sim.compiled_tables = orig
+
+    def candidate(g):  # the run and the PeriodicResult its orbit left (None if none)
+        cred.last_orbit = None
+        out, cpu, wall = _timed(lambda: run_reduced(g, dataclasses.replace(st, periodic=True),
+                                                    progress=False))
+        return (out, cred.last_orbit), cpu, wall
+
     rows = []
-    for n, g in gaits.items():
+    for i, (n, g) in enumerate(gaits.items()):
         row = {"gait": n}
+        fns = {"march": lambda g=g: _timed(lambda: run_reduced(
+                   g, dataclasses.replace(st, periodic=False), progress=False)),
+               "cand": lambda g=g: candidate(g)}
         if not a.skip_baseline:
-            sim.compiled_tables = scipy_for_the_law
-            try:
-                b, cb, wb = _timed(lambda g=g: run_reduced(
-                    g, dataclasses.replace(st, periodic=False), progress=False))
-            finally:
-                sim.compiled_tables = orig
+            fns["base"] = lambda g=g: baseline(g)
+        runs = {k: min(v, key=lambda x: x[1]) for k, v in rotated_runs(fns, a.rounds, i).items()}
+        if not a.skip_baseline:
+            b, cb, wb = runs["base"]
             row.update(base_cpu_s=cb, base_wall_s=wb, base_U=b["U_mean"],
                        base_periods=b["periods_run"])
-        cred.last_orbit = None
-        mm, cm, wm = _timed(lambda g=g: run_reduced(
-            g, dataclasses.replace(st, periodic=False), progress=False))
-        c, cc, wc = _timed(lambda g=g: run_reduced(g, dataclasses.replace(st, periodic=True),
-                                                   progress=False))
+        mm, cm, wm = runs["march"]
+        (c, pr), cc, wc = runs["cand"]
         # the march's settling error: geometric tail of its per-period speed changes
         n = st.samples_per_period
         u = np.asarray(c["U"][1:], float)
@@ -135,7 +157,6 @@ def main(argv=None):
                    multipliers_abs=[round(float(abs(x)), 5)
                                     for x in c.get("floquet_multipliers", [])[:4]],
                    rotation_rad=c.get("periodic_rotation", float("nan")))
-        pr = getattr(cred, "last_orbit", None)
         if pr is not None:
             row.update(floquet_method=pr.floquet_method, refuted=pr.refuted,
                        variational_max_multiplier=pr.variational_max_multiplier,
@@ -156,7 +177,7 @@ def main(argv=None):
         tot["base_cpu_s"] = sum(r["base_cpu_s"] for r in rows)
         tot["ratio_cpu"] = tot["base_cpu_s"] / tot["cand_cpu_s"]
     if a.json:
-        emit({"rows": rows, "total": tot}, as_json=True)
+        emit({"rows": rows, "total": tot, "rounds": a.rounds}, as_json=True)
     else:
         print("total", tot)
 

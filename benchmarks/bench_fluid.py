@@ -6,8 +6,9 @@ For a fully periodic 2-D grid (default 1024 x 512) and 3-D grid (default 128^3, 
 
 * the time of one :meth:`INSSolver.advance` (AB2/CN step, Koren advection, exact Fourier
   Stokes solve) and of one :meth:`FFTPoisson.solve` on the same grid, measured alternately in
-  the same process after a warm-up that compiles the kernels; the ratio of the best times
-  and the median of the per-pair ratios are printed (issue target: <= ~6);
+  the same process after a warm-up that compiles the kernels, in rounds whose order
+  alternates ABBA (``timing.order``); the ratio of the best times
+  and the median of the per-round ratios are printed (issue target: <= ~6);
 * throughput in Mcell-steps/s;
 * peak memory: ``tracemalloc`` peak of NumPy allocations during one 3-D step, and the
   process high-water mark ``ru_maxrss`` (target: a 2 M-cell 3-D run fits in 2 GiB);
@@ -31,31 +32,24 @@ os.environ.setdefault("NUMBA_THREADING_LAYER", "workqueue")
 import argparse  # noqa: E402
 import resource  # noqa: E402
 import sys  # noqa: E402
-import time  # noqa: E402
 import tracemalloc  # noqa: E402
 
 import numpy as np  # noqa: E402
+import timing  # noqa: E402
 from timing import best_time  # noqa: E402
 
 from ib_solver.fluid.advection import advection_term  # noqa: E402
 from ib_solver.fluid.navier_stokes import INSSolver  # noqa: E402
 from ib_solver.fluid.poisson_fft import FFTPoisson  # noqa: E402
 from ib_solver.mesh import uniform_level  # noqa: E402
-from kinematics.cli_output import emit  # noqa: E402
+from undulate_shared.cli import emit  # noqa: E402
 
 
 def interleaved(fa, fb, repeat):
-    """Time ``fa`` and ``fb`` alternately; returns (min a, min b, median of a/b per pair)."""
-    ta, tb = [], []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fa()
-        ta.append(time.perf_counter() - t)
-        t = time.perf_counter()
-        fb()
-        tb.append(time.perf_counter() - t)
-    ta, tb = np.array(ta), np.array(tb)
-    return float(ta.min()), float(tb.min()), float(np.median(ta / tb))
+    """Time ``fa`` and ``fb`` in ``repeat`` rounds, the order ABBA… (``timing.order``);
+    returns (min a, min b, median of a/b per round)."""
+    t = timing.interleaved({"a": fa, "b": fb}, repeat, warmup=0)
+    return float(t["a"].min()), float(t["b"].min()), float(np.median(t["a"] / t["b"]))
 
 
 def random_solenoidal(grid, solver, seed=0):
@@ -122,7 +116,7 @@ def bench_channel(n, repeat):
     step()
     t = best_time(step, repeat)
     return {"grid": list(n), "t_step_s": t, "mcell_steps_per_s": int(np.prod(n)) / t / 1e6,
-            "last_mg_cycles": s._mg.last_info}
+            "last_mg_cycles": dict(s.stokes.last_info)}
 
 
 def main(argv=None):

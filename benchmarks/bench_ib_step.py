@@ -4,7 +4,9 @@ against the same step of another commit (the uniform-grid solver before the patc
 Usage::
 
     python benchmarks/bench_ib_step.py [--nx 1024 --ny 512] [--dim 3 --n3 128]
-        [--baseline REV | --no-baseline] [--patches PX PY [PZ]] [--json]
+        [--repeats 11] [--baseline REV | --no-baseline] [--patches PX PY [PZ]] [--json]
+
+Smallest: ``--nx 64 --ny 32 --repeats 2 --no-baseline`` (seconds once compiled).
 
 ``--baseline REV`` (default :data:`BASELINE_REV`, the last commit of the uniform-grid
 solver) loads that commit's ``ib_solver`` into this process (``benchmarks/baseline.py``) and
@@ -14,10 +16,14 @@ level into that many patches per axis (default one).
 
 2D (default 1024 x 512, the issue's size): domain 8L x 4L, eel L = 1 with gait
 G0 at t ~ 2 periods.  3D (``--dim 3``, default 128^3): the same eel in a
-2L x 2L x 2L box (64 cells per L).  The IB step, the fluid-only advance and the
-FFT Poisson solve are timed interleaved in the same process (medians over the
-repeats, after a warm-up that compiles the Numba kernels) and the ratio is
-printed, together with the split of the IB step into its fluid solve and its
+2L x 2L x 2L box (64 cells per L).  The IB step, its variants below, the baseline
+commit's step, the fluid-only advance and the FFT Poisson solve are timed in the same
+process in ``--repeats`` rounds, each once per round in an order rotated from round to
+round (``timing.order``: every variant takes every place, so none is always timed first
+or always after the same one), after one untimed warm-up round of each (Numba
+compilation, FFT plans).  The medians over the rounds and their ratios are printed, with
+the ratios of the fastest rounds beside them (``fastest_over_step`` in ``--json``);
+printed together with the split of the IB step into its fluid solve and its
 Lagrangian part (interpolation, constraint, spreading, body kinematics), the
 step that transforms the pressure back every step (the baseline of the
 on-demand pressure, :attr:`ib_solver.fluid.navier_stokes.INSSolver.pressure`), the
@@ -36,7 +42,6 @@ process high-water mark ``ru_maxrss``.
 from __future__ import annotations
 
 import argparse
-import functools
 import importlib
 import os
 import resource
@@ -46,14 +51,14 @@ import tracemalloc
 
 import baseline as baseline_loader
 import numpy as np
-from bench_advection_kernel import BASELINE
+from bench_advection_kernel import baseline_kernels
+from timing import order
 
-import ib_solver.fluid.navier_stokes as navier_stokes
 from ib_solver.fluid.operators import curl_cell_reference
 from ib_solver.fluid.poisson_fft import FFTPoisson
 from ib_solver.run.config import DEFAULTS, merge
 from ib_solver.run.simulation import Simulation
-from kinematics.cli_output import emit
+from undulate_shared.cli import emit
 
 #: The last commit of the uniform-grid solver (before the patch hierarchy, issue 24).
 BASELINE_REV = "dcd3033"
@@ -140,13 +145,6 @@ def bench(dim, n, repeats, workers, base_pkg=None, patches=None):
     f = np.random.default_rng(1).standard_normal(sim.grid.n)
     f -= f.mean()
     fft.solve_poisson(f)
-    # Interleaved (Poisson, IB step, baseline commit's step, fluid-only advance) so that a
-    # changing load on a shared machine affects all alike; medians over the repeats.
-    # The eager step (pressure transformed back every step, as before the on-demand
-    # pressure) is the baseline of the lazy one.
-    # The step with the indexed, branching advection kernels (bench_advection_kernel.py)
-    # is the baseline of the row-wise ones.
-    tp, ts, tf, te, ta, tc, tu, td, tn, t1, tb = [], [], [], [], [], [], [], [], [], [], []
     one_patch = len(sim.grid.patches) == 1   # the NumPy baseline reads one patch
     if one_patch:
         a, b = sim.field_diagnostics(), field_diagnostics_numpy(sim)
@@ -154,19 +152,17 @@ def bench(dim, n, repeats, workers, base_pkg=None, patches=None):
             if not np.isclose(a[k], b[k], rtol=1e-12, atol=0.0):
                 raise AssertionError(f"field diagnostics differ from the NumPy baseline: {k} "
                                      f"{a[k]} {b[k]}")
-    def eager():
+
+    def eager():  # the baseline of the on-demand pressure: transformed back every step
         ib.lazy_pressure = False
-        ib.step(dt)
-        ib.lazy_pressure = True
-
-    rowwise = navier_stokes.advection_term
-
-    def indexed():
-        navier_stokes.advection_term = functools.partial(rowwise, kernels=BASELINE)
         try:
             ib.step(dt)
         finally:
-            navier_stokes.advection_term = rowwise
+            ib.lazy_pressure = True
+
+    def indexed():  # the baseline of the row-wise advection kernels
+        with baseline_kernels():
+            ib.step(dt)
 
     def one_thread():  # the baseline of the FFT threads: the same step with 1
         sim.fluid.workers = 1
@@ -175,33 +171,53 @@ def bench(dim, n, repeats, workers, base_pkg=None, patches=None):
         finally:
             sim.fluid.workers = workers
 
-    indexed()  # compile the baseline kernels
+    # Every variant once per round, the order rotated from round to round (timing.order), after
+    # a warm-up round of each (Numba compilation of every kernel, FFT plans of both thread
+    # counts, the baseline commit's caches): no variant always runs first, or always after
+    # the same one.  The fluid-only advance changes the fluid's state; the IB steps go on from
+    # it.  Each round ends with what Simulation.run adds to ib.step, below.
+    variants = {"poisson": lambda: fft.solve_poisson(f),
+                "fluid": lambda: sim.fluid.advance(dt, pressure=False),
+                "step": lambda: ib.step(dt), "eager": eager, "indexed": indexed,
+                "one_thread": one_thread}
+    if base is not None:
+        variants["baseline"] = lambda: base.ib.step(dt)
+    names = list(variants)
+    for name in names:  # the warm-up round
+        variants[name]()
+    times = {name: [] for name in names}
+    tc, tu, td, tn = [], [], [], []
     for k in range(repeats):
-        tp.append(_time(lambda: fft.solve_poisson(f)))
-        # the fluid alone (it changes the fluid's state; the IB steps below go on from it)
-        tf.append(_time(lambda: sim.fluid.advance(dt, pressure=False)))
-        pairs = [(ts, lambda: ib.step(dt)), (te, eager), (ta, indexed), (t1, one_thread)]
-        if base is not None:
-            pairs.append((tb, lambda: base.ib.step(dt)))
-        for store, fn in (pairs if k % 2 else pairs[::-1]):  # alternate the order
-            store.append(_time(fn))
-        # what Simulation.run adds to ib.step: the time step (the CFL limit reusing the
+        for name in order(names, k):
+            times[name].append(_time(variants[name]))
+        # what Simulation.run adds to ib.step: the time step (the CFL limit reusing the last
         # step's max|u_d|; its baseline recomputes them) and the field diagnostics every
         # output.field_diag_every steps (the body's shape at this time computed first: both
-        # calls find it cached)
+        # calls find it cached).  The reuse needs the fluid unchanged since the last step.
+        if ib._speeds is None or ib._speeds[0] != sim.fluid.version:
+            ib.step(dt)
         sim.bodies[0].shape(ib.t)
-        tc.append(_time(sim.choose_dt))
-        ib._speeds = None
-        tu.append(_time(sim.choose_dt))
-        diag = [(td, sim.field_diagnostics)]
+        speeds = ib._speeds
+
+        def recomputed(speeds=speeds):
+            ib._speeds = None
+            try:
+                sim.choose_dt()
+            finally:
+                ib._speeds = speeds
+
+        pairs = [(tc, sim.choose_dt), (tu, recomputed), (td, sim.field_diagnostics)]
         if one_patch:
-            diag.append((tn, lambda: field_diagnostics_numpy(sim)))
-        for store, fn in (diag if k % 2 else diag[::-1]):
+            pairs.append((tn, lambda: field_diagnostics_numpy(sim)))
+        for store, fn in (pairs if k % 2 else pairs[::-1]):
             store.append(_time(fn))
-    t_poisson, t_step, t_fluid, t_eager, t_indexed, t_dt, t_dt_unc, t_diag, t_diag_np, t_one = (
-        float(np.median(x)) if x else float("nan") for x in (tp, ts, tf, te, ta, tc, tu, td, tn,
-                                                              t1))
-    t_base = float(np.median(tb)) if tb else None
+    med = {name: float(np.median(v)) for name, v in times.items()}
+    best = {name: float(np.min(v)) for name, v in times.items()}
+    t_poisson, t_step, t_fluid, t_eager, t_indexed, t_one = (
+        med[k] for k in ("poisson", "step", "fluid", "eager", "indexed", "one_thread"))
+    t_dt, t_dt_unc, t_diag, t_diag_np = (float(np.median(x)) if x else float("nan")
+                                         for x in (tc, tu, td, tn))
+    t_base = med.get("baseline")
     every = int(sim.cfg["output"]["field_diag_every"])
     t_run = t_step + t_dt + t_diag / every
     tracemalloc.start()
@@ -213,6 +229,7 @@ def bench(dim, n, repeats, workers, base_pkg=None, patches=None):
         "dim": dim, "grid": list(sim.grid.n), "cells": cells,
         "patches": sim.hierarchy.patches_per_level()[0],
         "lagrangian_points": int(sim.bodies[0].n_points), "repeats": repeats,
+        "order": "rotated per round (timing.order), one warm-up round", "times_s": times,
         "t_poisson_s": t_poisson, "t_fluid_s": t_fluid, "t_step_s": t_step,
         "t_lagrangian_s": t_step - t_fluid,
         "t_step_eager_pressure_s": t_eager, "eager_over_lazy": t_eager / t_step,
@@ -228,9 +245,13 @@ def bench(dim, n, repeats, workers, base_pkg=None, patches=None):
         "mcell_steps_per_s": cells / t_step / 1e6,
         "tracemalloc_peak_step_MiB": peak / 2**20,
     }
+    # the same ratios from the fastest round of each variant
+    out["fastest_s"] = best
+    out["fastest_over_step"] = {k: v / best["step"] for k, v in best.items()}
     if t_base is not None:
         out.update(t_step_baseline_s=t_base, candidate_over_baseline=t_step / t_base,
-                   baseline_step_over_poisson=t_base / t_poisson)
+                   baseline_step_over_poisson=t_base / t_poisson,
+                   candidate_over_baseline_fastest=best["step"] / best["baseline"])
     return out
 
 
@@ -240,7 +261,7 @@ def main(argv=None):
     ap.add_argument("--nx", type=int, default=1024, help="2D cells in x (y: --ny)")
     ap.add_argument("--ny", type=int, default=512)
     ap.add_argument("--n3", type=int, default=128, help="3D cells per side")
-    ap.add_argument("--repeats", type=int, default=11)
+    ap.add_argument("--repeats", type=int, default=11, help="timed rounds")
     ap.add_argument("--workers", type=int, default=2, help="scipy.fft threads (both sides)")
     ap.add_argument("--baseline", default=BASELINE_REV, metavar="REV",
                     help=f"commit whose step is timed beside this one (default {BASELINE_REV})")
@@ -292,6 +313,8 @@ def main(argv=None):
         f"step, 1 FFT thread       : {r['t_step_one_fft_thread_s'] * 1e3:8.2f} ms "
         f"(1 thread / {a.workers} = {r['one_thread_over_workers']:.2f})",
         f"ratio fluid / Poisson    : {r['fluid_over_poisson']:8.2f}",
+        "fastest rounds, / step   : " + ", ".join(
+            f"{k} {v:.3f}" for k, v in r["fastest_over_step"].items() if k != "step"),
         f"throughput               : {r['mcell_steps_per_s']:8.2f} Mcell-steps/s",
         f"memory                   : step peak (tracemalloc) {r['tracemalloc_peak_step_MiB']:.0f} MiB, "
         f"process ru_maxrss {r['ru_maxrss_MiB']:.0f} MiB",

@@ -3,7 +3,9 @@
 For each point (Table 1 body, N = 40, B = 2.5 cm, travelling wave; the Fig. 9 / Fig. 12
 settings of config/config.yaml: 6 periods, then 4 at a time up to ``--max-periods``
 until the per-period U/(L f) changes by less than ``--tol``, 50 samples per period,
-rtol 1e-6), in one process:
+rtol 1e-6), in one process, ``--rounds`` times each, the order rotated from round to round
+and from point to point (``timing.rotated_runs``; the fastest round (CPU) of each is
+reported):
 
 * ``base_march``: the baseline's ``sweeps.settle`` (commit ``--baseline``, default HEAD:
   SciPy's Radau period by period), what the sweeps did before;
@@ -19,7 +21,10 @@ heading) against the march's own settling error (geometric tail of its last per-
 changes), and the ratios.  Points: ``--points f=10 f=40 E=15848.9`` (``f=`` a Fig. 9
 frequency at E = 0.7 MPa, ``E=`` a Fig. 12 modulus at f = 2 Hz).
 
-    python benchmarks/bench_reduced_periodic.py [--points f=10 E=1e5 ...] [--json]
+    python benchmarks/bench_reduced_periodic.py [--points f=10 E=1e5 ...] [--rounds 1]
+        [--baseline REV | --skip-baseline] [--with-base-periodic] [--json]
+
+Smallest: ``--points f=10 --max-periods 10`` (about a minute with the baseline).
 """
 
 import argparse
@@ -31,11 +36,12 @@ from pathlib import Path
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
+from timing import rotated_runs  # noqa: E402
 
-from kinematics.cli_output import emit  # noqa: E402
 from reduced_model import sweeps  # noqa: E402
 from reduced_model.actuation import TravellingWave  # noqa: E402
 from reduced_model.params import TABLE1  # noqa: E402
+from undulate_shared.cli import emit  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_reduced_figures import load_baseline  # noqa: E402
@@ -67,27 +73,36 @@ def _march_summary(sw, pieces, total, ok, p):
             "settling_error": float(d[-1] * r / (1 - r)), "heading": heading}
 
 
-def _point(spec, base, max_periods, tol, with_base_periodic):
+def _point(spec, base, max_periods, tol, with_base_periodic, rounds=1, start=0):
     act = TravellingWave()
     p = _params(sys.modules["reduced_model.params"], spec)
     out = {"point": spec}
+    fns = {"march": lambda: _clock(lambda: sweeps.settle(p, act, 6, 50, 1e-6, max_periods,
+                                                         tol)),
+           "periodic": lambda: _clock(lambda: sweeps.run_point(p, act, 6, 50, 1e-6, 2,
+                                                               max_periods, tol,
+                                                               method="periodic"))}
     if base is not None:
         bsw = sys.modules["reduced_model_base.sweeps"]
         bp = _params(sys.modules["reduced_model_base.params"], spec)
         bact = sys.modules["reduced_model_base.actuation"].TravellingWave()
-        (pieces, total, _, ok), c, w = _clock(lambda: bsw.settle(bp, bact, 6, 50, 1e-6,
-                                                                 max_periods, tol))
-        out["base_march"] = {"cpu_s": c, "wall_s": w, **_march_summary(bsw, pieces, total, ok, bp)}
+        fns["base_march"] = lambda: _clock(lambda: bsw.settle(bp, bact, 6, 50, 1e-6,
+                                                              max_periods, tol))
         if with_base_periodic:
             bper = sys.modules["reduced_model_base.periodic"]
-            pr, c, w = _clock(lambda: bper.periodic_orbit(bp, bact))
+            fns["base_periodic"] = lambda: _clock(lambda: bper.periodic_orbit(bp, bact))
+    # each variant's fastest round (CPU); the runs are deterministic, so are their results
+    runs = {k: min(v, key=lambda x: x[1]) for k, v in rotated_runs(fns, rounds, start).items()}
+    if base is not None:
+        (pieces, total, _, ok), c, w = runs["base_march"]
+        out["base_march"] = {"cpu_s": c, "wall_s": w, **_march_summary(bsw, pieces, total, ok, bp)}
+        if with_base_periodic:
+            pr, c, w = runs["base_periodic"]
             out["base_periodic"] = {"cpu_s": c, "wall_s": w, "U": pr.U_over_Uw,
                                     "converged": bool(pr.converged)}
-    (pieces, total, _, ok), c, w = _clock(lambda: sweeps.settle(p, act, 6, 50, 1e-6,
-                                                                max_periods, tol))
+    (pieces, total, _, ok), c, w = runs["march"]
     out["march"] = {"cpu_s": c, "wall_s": w, **_march_summary(sweeps, pieces, total, ok, p)}
-    pt, c, w = _clock(lambda: sweeps.run_point(p, act, 6, 50, 1e-6, 2, max_periods, tol,
-                                               method="periodic"))
+    pt, c, w = runs["periodic"]
     pr = pt[6].stats["periodic"]
     out["periodic"] = {"cpu_s": c, "wall_s": w, "U": pr.U_over_Uw, "U_recorded": pt[0],
                        "converged": bool(pr.converged), "accepted": not pt[6].stats[
@@ -114,8 +129,11 @@ def main(argv=None) -> None:
     ap.add_argument("--baseline", default="HEAD")
     ap.add_argument("--skip-baseline", action="store_true")
     ap.add_argument("--with-base-periodic", action="store_true")
+    ap.add_argument("--rounds", type=int, default=1, help="runs of each variant per point")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     a = ap.parse_args(argv)
+    if a.rounds < 1:
+        ap.error(f"--rounds must be >= 1 (got {a.rounds})")
     base = None if a.skip_baseline else load_baseline(a.baseline)[0]
     if base is not None:
         for sub in ("sweeps", "params", "actuation", "periodic"):
@@ -123,8 +141,8 @@ def main(argv=None) -> None:
     # JIT warm-up (compiled kernels are cached on disk; this loads them)
     sweeps.run_point(TABLE1.replace(N=6), TravellingWave(), 2, 8, 1e-5, 2, method="periodic")
     rows, lines = [], []
-    for spec in a.points:
-        r = _point(spec, base, a.max_periods, a.tol, a.with_base_periodic)
+    for i, spec in enumerate(a.points):
+        r = _point(spec, base, a.max_periods, a.tol, a.with_base_periodic, a.rounds, i)
         rows.append(r)
         m, q = r["march"], r["periodic"]
         line = (f"{spec:11s} periodic {q['cpu_s']:6.2f} CPU-s (converged={q['converged']}, "
@@ -142,7 +160,8 @@ def main(argv=None) -> None:
     tot = {k: float(np.sum([r[k]["cpu_s"] for r in rows]))
            for k in ("march", "periodic") + (("base_march",) if base is not None else ())}
     lines.append("total CPU-s: " + ", ".join(f"{k} {v:.2f}" for k, v in tot.items()))
-    emit({"points": rows, "totals_cpu_s": tot, "max_periods": a.max_periods, "tol": a.tol},
+    emit({"points": rows, "totals_cpu_s": tot, "max_periods": a.max_periods, "tol": a.tol,
+          "rounds": a.rounds},
          a.json, text="\n".join(lines))
 
 

@@ -1,7 +1,7 @@
 """Serial against process-parallel sweep points (reduced_model.sweeps), same process.
 
 Runs the same four Fig. 9 points (Table 1 body, PM, Taylor drag) with ``workers=1`` and
-``workers=2`` (interleaved twice, the machine is shared) and prints the wall and CPU
+``workers=2`` (interleaved twice, AB BA: the machine is shared) and prints the wall and CPU
 times (this process and its children) and the ratio serial/parallel.  ``--method
 periodic`` (default): the periodic-orbit solve of each point (the figures' default);
 ``march``: 3 periods marched.  About 1-2 minutes on 2 cores.  Whether it pays depends on
@@ -14,10 +14,11 @@ import argparse
 import time
 
 import numpy as np
+from timing import order
 
-from kinematics.cli_output import emit
 from reduced_model import sweeps
 from reduced_model.params import TABLE1
+from undulate_shared.cli import emit
 
 
 def main(argv=None) -> None:
@@ -33,8 +34,8 @@ def main(argv=None) -> None:
     times = {1: [], 2: []}
     cpu = {1: [], 2: []}
     ref = None
-    for _ in range(2):
-        for w in (1, 2):
+    for k in range(2):
+        for w in order((1, 2), k):  # serial first, then parallel first
             t0, c0 = time.perf_counter(), os.times()
             res = sweeps.frequency_sweep(TABLE1, freqs, workers=w, **kw)
             c1 = os.times()

@@ -172,7 +172,7 @@ add_flux_difference_parallel = numba.njit(cache=True, parallel=True)(_add_flux_d
 
 
 def advection_term(u_padded, scheme: str = "koren", h: float = 1.0, out=None,
-                   parallel: bool = False, work=None, kernels=None):
+                   parallel: bool = False, work=None):
     """Advection terms ``N_d`` for all components of a padded velocity field.
 
     Parameters
@@ -190,9 +190,6 @@ def advection_term(u_padded, scheme: str = "koren", h: float = 1.0, out=None,
         Use the threaded kernel builds.
     work : ndarray, optional
         1-D float64 scratch of at least ``prod(interior shape + 1)`` entries for the fluxes.
-    kernels : (callable, callable), optional
-        Replacements for (:func:`face_flux`, :func:`add_flux_difference`) with the same
-        signatures (the benchmarks time the earlier kernels through this).
 
     Returns
     -------
@@ -206,11 +203,8 @@ def advection_term(u_padded, scheme: str = "koren", h: float = 1.0, out=None,
         out = [np.empty(tuple(m - 2 * G for m in a.shape)) for a in u_padded]
     v = [as3d(a) for a in u_padded]
     off = 3 - dim
-    if kernels is not None:
-        flux, diff = kernels
-    else:
-        flux = face_flux_parallel if parallel else face_flux
-        diff = add_flux_difference_parallel if parallel else add_flux_difference
+    flux = face_flux_parallel if parallel else face_flux
+    diff = add_flux_difference_parallel if parallel else add_flux_difference
     need = max(int(np.prod([m + 1 for m in o.shape])) for o in out)
     if work is None or work.size < need:
         work = np.empty(need)

@@ -6,7 +6,7 @@
 * chain mean over N link midpoints vs the continuum;
 * lattice area/volume error vs h.
 
-    python benchmarks/kin_accuracy.py [--json]    # ~1 min
+    python studies/kin_accuracy.py [--json]    # ~1 min
 """
 
 import argparse
@@ -18,10 +18,10 @@ from scipy.integrate import quad, solve_ivp
 from kinematics.alpha import alpha
 from kinematics.backbone import midline
 from kinematics.body import ibamr_eel_halfheight, ibamr_eel_halfwidth, lattice
-from kinematics.cli_output import emit
 from kinematics.curvature_law import CurvatureLaw
 from kinematics.frames import FRAMES
 from kinematics.gaits import GAITS
+from undulate_shared.cli import emit
 
 
 def reference(law, t, s_eval):

@@ -1,21 +1,16 @@
-"""The time-step study benchmark (``benchmarks/bench_ib_timestep.py``): its observed orders, its
-run loop against :meth:`Simulation.run`, and the slip it measures."""
+"""The time-step study at a fixed grid (:mod:`ib_solver.run.timestep_study`, driven by
+``studies/ib_timestep.py``): its observed orders, its run loop against :meth:`Simulation.run`,
+and the slip it measures."""
 
-import importlib.util
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 
+import ib_solver.run.timestep_study as study
 from ib_solver.run.cases import get_case
 from ib_solver.run.config import DEFAULTS, apply_set, merge
 from ib_solver.run.simulation import Simulation
-
-_PATH = Path(__file__).resolve().parents[2] / "benchmarks" / "bench_ib_timestep.py"
-_spec = importlib.util.spec_from_file_location("bench_ib_timestep", _PATH)
-bench = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(bench)
 
 
 @pytest.mark.parametrize("p", [0.5, 1.0, 2.0])
@@ -25,7 +20,7 @@ def test_observed_order_of_a_power_law(p):
     rows = [{"dt_mean": dt, "Ci_morison": 1.5 + 3.0 * dt**p} for dt in dts]
     base = np.linspace(0.0, 1.0, 12).reshape(3, 4)
     fields = [[base + 0.7 * dt**p, -base] for dt in dts]
-    diffs = bench.differences(rows, fields)
+    diffs = study.differences(rows, fields)
     assert [d["from_dt"] for d in diffs] == dts[:-1]
     assert "order" not in diffs[0]
     for d in diffs[1:]:
@@ -40,20 +35,20 @@ def test_observed_order_with_unequal_step_ratios(p):
     dts = [0.0123, 0.0095, 0.00475, 0.0011]
     rows = [{"dt_mean": dt, "Cd": 2.0 - 0.8 * dt**p} for dt in dts]
     f = [np.zeros((2, 2))]
-    diffs = bench.differences(rows, [f] * len(dts))
+    diffs = study.differences(rows, [f] * len(dts))
     for d in diffs[1:]:
         assert d["order"]["Cd"] == pytest.approx(p, abs=1e-8)
 
 
 def test_no_order_when_none_fits():
-    assert bench.observed_order(1.0, 0.0, 0.04, 0.02, 0.01) is None
-    assert bench.observed_order(1.0, 1.0, 0.04, 0.04, 0.01) is None
+    assert study.observed_order(1.0, 0.0, 0.04, 0.02, 0.01) is None
+    assert study.observed_order(1.0, 1.0, 0.04, 0.04, 0.01) is None
 
 
 def test_numbers_zero_by_symmetry_are_skipped():
     rows = [{"dt_mean": 0.02, "Cl_mean": 1e-16}, {"dt_mean": 0.01, "Cl_mean": -3e-16}]
     f = [np.zeros((2, 2))]
-    (d,) = bench.differences(rows, [f, f])
+    (d,) = study.differences(rows, [f, f])
     assert "Cl_mean" not in d
 
 
@@ -66,11 +61,11 @@ def _small_cylinder(dt_max):
 
 
 def test_run_loop_is_the_simulation_run():
-    """The benchmark's stepping gives the same summary as ``Simulation.run``."""
+    """The study's stepping gives the same summary as ``Simulation.run``."""
     cfg = _small_cylinder(0.02)
     a = Simulation(cfg).run(progress=False)
     sim = Simulation(cfg)
-    slip = bench.run_measuring_slip(sim)
+    slip = study.run_measuring_slip(sim)
     b = sim.summary()
     assert math.isfinite(slip) and slip > 0
     assert b["steps"] == a["steps"]
@@ -81,5 +76,5 @@ def test_run_loop_is_the_simulation_run():
 def test_slip_after_the_correction_falls_with_the_step():
     """The one correction a step leaves part of the prescribed velocity unimposed; smaller steps at
     a fixed grid leave less (VALIDATION.md, the time step at a fixed grid)."""
-    slips = [bench.run_measuring_slip(Simulation(_small_cylinder(dt))) for dt in (0.04, 0.02, 0.01)]
+    slips = [study.run_measuring_slip(Simulation(_small_cylinder(dt))) for dt in (0.04, 0.02, 0.01)]
     assert slips[0] > slips[1] > slips[2] > 0

@@ -3,7 +3,7 @@ its default (1) and without it (null), in one process, one after the other.
 
 Usage::
 
-    python benchmarks/bench_viscous_limit.py --case cylinder-re20 --set resolution=32 [--json]
+    python studies/viscous_limit.py --case cylinder-re20 --set resolution=32 [--json]
 
 Prints per run the steps, wall time and the case's summary quantities (those compared with
 the literature, :data:`ib_solver.run.cases.QUANTITIES`), then the ratio of the wall times and
@@ -11,7 +11,8 @@ the relative change of each quantity.  Crank–Nicolson is stable without the li
 ``viscous_number = 1`` it damps the grid-scale mode completely, beyond it that mode
 alternates in sign (:mod:`ib_solver.fluid.timestep`).  The limit binds only where
 ``rho h^2 / (2 dim mu)`` is below the convective step, i.e. at low Reynolds numbers on fine
-grids.
+grids.  The wall times are of one run each, one after the other: the step counts, not their
+ratio, are the measure of cost here (a speed claim needs a benchmark in ``benchmarks/``).
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ import time
 from ib_solver.run.cases import CASES, QUANTITIES, get_case
 from ib_solver.run.config import DEFAULTS, apply_set, merge
 from ib_solver.run.simulation import Simulation
-from kinematics.cli_output import emit
+from undulate_shared.cli import emit
 
 
 def run(case: str, sets: list[str], viscous_number) -> dict:

@@ -2,7 +2,7 @@
 
 Usage::
 
-    python benchmarks/bench_ib_validation.py CASE RES [RES ...] [--set k=v ...] [--out FILE]
+    python studies/ib_validation.py CASE RES [RES ...] [--set k=v ...] [--out FILE]
         [--workdir DIR] [--json]
 
 Runs the shipped case ``CASE`` (see ``python -m ib_solver cases``) at each
@@ -17,7 +17,7 @@ finished run of the same configuration, so an interrupted study is continued by
 running the same command again.  For example, the eel's
 grid-convergence study in the following frame (``VALIDATION.md``)::
 
-    python benchmarks/bench_ib_validation.py eel2d-frame 128 192 256 384 \
+    python studies/ib_validation.py eel2d-frame 128 192 256 384 \
         --set body.gait=G1 --set fluid.workers=1 --set output.checkpoint_interval=1 \
         --workdir runs/G1 --out runs/G1.jsonl
 """
@@ -32,8 +32,8 @@ from pathlib import Path
 from ib_solver.run.cases import CASES, compare, get_case
 from ib_solver.run.config import DEFAULTS, apply_set, merge
 from ib_solver.run.simulation import Simulation
-from kinematics.cli_output import emit
-from kinematics.validation import ParameterError
+from undulate_shared.cli import emit
+from undulate_shared.validation import ParameterError
 
 
 def _finished(outdir, cfg):
