@@ -1,17 +1,17 @@
 """Settings of the gait-ranking study (issue 27): the ``ranking:`` section of the config.
 
 Every key is validated on construction; an unknown key or an out-of-range value raises
-:class:`kinematics.validation.ParameterError` naming it.  Units are SI (``L = 1 m``,
+:class:`undulate_shared.validation.ParameterError` naming it.  Units are SI (``L = 1 m``,
 ``f = 1 Hz``).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from kinematics.alpha import MASS_MODELS
-from kinematics.validation import (
+from undulate_shared.validation import (
     ParameterError,
     reject_unknown_keys,
     require_choice,
@@ -149,11 +149,15 @@ class RankingSettings:
         """``(levels, ratios, vorticity_thresholds)`` of a resolution (:data:`AMR_LADDER`)."""
         return AMR_LADDER[int(resolution)]
 
-    def reduced(self, cmp_reduced: dict | None):
-        """The study's chain settings: ``comparison.reduced`` with :attr:`chain` on top."""
-        from .config import ReducedSettings
+    def reduced(self, cmp_reduced=None):
+        """The study's chain settings: ``comparison.reduced`` with :attr:`chain` on top.
 
-        base = dict(cmp_reduced or {})
-        base.update(self.chain)
+        ``cmp_reduced``: the comparison's :class:`~comparison.config.ReducedSettings`, or its
+        config mapping (read by :class:`~comparison.config.ComparisonConfig`); None: defaults.
+        """
+        from .config import ComparisonConfig, ReducedSettings
+
+        if not isinstance(cmp_reduced, ReducedSettings):
+            cmp_reduced = ComparisonConfig.from_dict({"reduced": cmp_reduced}).reduced
         reject_unknown_keys("ranking.chain", self.chain, list(ReducedSettings.__dataclass_fields__))
-        return ReducedSettings(**base)
+        return replace(cmp_reduced, **self.chain)

@@ -40,7 +40,7 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 from . import ranking
 from .gait_design import gait_cli_value, study_gait_names, study_gaits
@@ -183,17 +183,19 @@ def resolved_speed(summary: dict, settle_tol: float, diagnostics=None) -> dict:
 def predictor_target(cfg: dict, gait_name: str, results_json) -> dict:
     """Every predictor of one gait, with CPU cost (s) per predictor (JSON-ready)."""
     from kinematics.alpha import AlphaSettings
+    from kinematics.config import KinematicsConfig
 
+    from .config import ComparisonConfig
     from .predictors import chain_predictors, kinematic_predictors
 
     rs = settings_from(cfg)
-    kin = cfg.get("kinematics") or {}
-    L, f = float(kin.get("L", 1.0)), float(kin.get("f", 1.0))
+    opt = KinematicsConfig.from_dict(cfg.get("kinematics")).optimise   # L, f and alpha
+    L, f = float(opt.L), float(opt.f)
     gait = gaits_of(cfg, results_json)[gait_name]
-    red = rs.reduced((cfg.get("comparison") or {}).get("reduced"))
-    a_kw = dict(kin.get("alpha") or {})
-    a_st = AlphaSettings(n_s=int(a_kw.get("n_s", 128)), n_t=int(a_kw.get("n_t", 32)),
-                         n_contact=int(a_kw.get("n_contact", 64)), mass=rs.alpha_mass)
+    red = rs.reduced(ComparisonConfig.from_dict(cfg.get("comparison")).reduced)
+    # alpha's quadrature from the kinematics section, its frames' mass the study's
+    a_st = AlphaSettings(n_s=int(opt.alpha.n_s), n_t=int(opt.alpha.n_t),
+                         n_contact=int(opt.alpha.n_contact), mass=rs.alpha_mass)
     vals, cost = kinematic_predictors(gait, L, f, a_st, rs.elongated_body, rs.strouhal,
                                       red.N, red.min_radius)
     cv, cc, info = chain_predictors(gait, red, rs.chain_variants, L, f)

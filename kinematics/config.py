@@ -30,13 +30,18 @@ from kinematics.alpha import AlphaSettings
 from kinematics.curvature_law import Gait
 from kinematics.frames import FRAMES
 from kinematics.optimise import OptimiseSettings
-from kinematics.validation import (
+from undulate_shared.validation import (
     ParameterError,
     reject_unknown_keys,
     require_choice,
     require_int,
     require_positive,
 )
+
+#: The keys of ``kinematics.optimise``: the fields of :class:`OptimiseSettings` but those the
+#: section sets itself (``L``, ``f``, ``ramp`` and the ``alpha`` block).
+OPTIMISE_KEYS = tuple(k for k in OptimiseSettings.__dataclass_fields__
+                      if k not in ("L", "f", "ramp", "alpha"))
 
 
 @dataclass(frozen=True)
@@ -91,6 +96,10 @@ class KinematicsConfig:
         reject_unknown_keys("kinematics", d, ("L", "f", "ramp", "alpha", "optimise",
                                               "alpha_table", "gaits", "extra_gaits"))
         opt = dict(d.get("optimise") or {})
+        # L, f, ramp and alpha are keys of the section itself, not of its optimise block
+        reject_unknown_keys("kinematics.optimise", opt, OPTIMISE_KEYS)
+        if isinstance(d.get("alpha"), dict):
+            reject_unknown_keys("kinematics.alpha", d["alpha"], AlphaSettings.__dataclass_fields__)
         for k in ("L", "f", "ramp"):
             if k in d:
                 opt[k] = d[k]

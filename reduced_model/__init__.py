@@ -11,9 +11,11 @@ simulate    simulate(params, model="pm"|"leading-order"|"constrained", ...) -> C
 frequency   periodic response of the linear leading-order chain per harmonic (Eq. 24 fast path).
 power       power_budget(result): the six cycle-averaged terms of Eqs. 46-48.
 targets     Fig. 2, Fig. 3, Table 3 (computation, figures, outputs).
+analyses    Figs. 4-9, 12 (computation, figures, outputs): run_target(name, cfg, ...).
+config      the workflow's reduced_model section: one frozen settings class per target block.
 io          the package's only file writer/reader (HDF5, VTKHDF, CSV, figures, YAML).
 cli         ``python -m reduced_model run|modes|power``.
-modal, passive, sweeps   analyses (Eqs. 25-54, Figs. 4-9, 12).
+modal, passive, sweeps   the physics of the analyses (Eqs. 25-54) behind Figs. 4-9, 12.
 """
 
 import os as _os

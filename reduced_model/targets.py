@@ -1,8 +1,8 @@
 """The chain-model artefacts of the paper: Fig. 2, Fig. 3 and Table 3.
 
 Each ``make_*`` function takes the target's config block (``reduced_model:
-fig2|fig3|table3`` of ``config/config.yaml``; omitted keys take the defaults
-below), runs the study, draws the figure and writes the outputs through
+fig2|fig3|table3`` of ``config/config.yaml``; omitted keys take the defaults of
+:mod:`reduced_model.config`), runs the study, draws the figure and writes the outputs through
 :mod:`reduced_model.io`. Speeds in the figures are the COM velocities over
 the wave speed L f, the forward one positive head-first (``U = -u_com``),
 against t f.
@@ -23,34 +23,21 @@ from typing import Any
 
 import numpy as np
 
-from kinematics.validation import ParameterError, reject_unknown_keys
+from undulate_shared.validation import ParameterError
 
 from . import io
 from .actuation import TravellingWave
+from .config import block
 from .params import TABLE1, TABLE2
 from .power import TERMS, power_budget
 from .simulate import simulate
 
 log = logging.getLogger(__name__)
 
-DEFAULTS = {
-    "fig2": {"N": 40, "amplitudes": [0.025, 0.035], "periods": 8, "samples_per_period": 100,
-             "rtol": 1e-6, "vtk_every": 2, "steady": True},
-    "fig3": {"N": 40, "B": 0.00123, "periods": 5, "samples_per_period": 100, "rtol": 1e-6,
-             "vtk_every": 2},
-    "table3": {"N": 40, "B": 0.025, "E": [0.5e4, 0.7e4, 0.2e5, 0.4e5, 0.9e5, 0.2e6],
-               "periods": 20, "samples_per_period": 200, "rtol": 1e-6, "method": "periodic"},
-}
-
-
 def _cfg(name: str, cfg: dict[str, Any] | None) -> dict[str, Any]:
-    cfg = dict(cfg or {})
-    reject_unknown_keys(f"reduced_model.{name}", cfg, DEFAULTS[name])
-    out = dict(DEFAULTS[name])
-    out.update(cfg)
-    if out["periods"] < 2:
-        raise ParameterError(f"reduced_model.{name}.periods must be >= 2, got {out['periods']!r}")
-    return out
+    """Block ``name`` (``fig2``, ``fig3``, ``table3``) read by its settings class
+    (:mod:`reduced_model.config`: defaults, checks, unknown keys named), as a mapping."""
+    return block(name, cfg)
 
 
 def _speeds(res) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -15,8 +15,8 @@ import yaml
 
 from comparison.solver_runs import check_workflow_config, ib_rule_cases
 from ib_solver.run.config import DEFAULTS, apply_overrides, merge, step_estimate, validate
-from kinematics.validation import ParameterError
 from tests.snakemake_run import run_snakemake
+from undulate_shared.validation import ParameterError
 
 REPO = Path(__file__).resolve().parents[1]
 SCHEMA = REPO / "workflow" / "schemas" / "config.schema.yaml"
@@ -193,10 +193,8 @@ def test_schema_case_list_is_the_solvers():
     assert set(ib_rule_cases()) <= set(CASES)
 
 
-def test_schema_time_block_knows_max_steps():
-    time = yaml.safe_load(SCHEMA.read_text())["properties"]["ib_solver"]["$defs"][
-        "overrides"]["properties"]["time"]["properties"]
-    assert set(DEFAULTS["time"]) == set(time)
+# every block of $defs/overrides (time.max_steps among them) has DEFAULTS' keys:
+# tests/test_config_schema.py
 
 
 def test_dry_run_stops_on_the_bad_key_and_runs_the_listed_cases(tmp_path):

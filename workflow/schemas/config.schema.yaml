@@ -495,7 +495,7 @@ properties:
         type: array
         uniqueItems: true
         items: {enum: [taylor, lighthill, taylor2d]}
-      chain: {type: object, description: "comparison.reduced overrides of the study's chains"}
+      chain: {$ref: "#/properties/comparison/properties/reduced", description: "comparison.reduced overrides of the study's chains (its keys)"}
       elongated_body:
         type: object
         additionalProperties: false
