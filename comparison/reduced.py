@@ -141,14 +141,15 @@ def run_reduced(gait: Gait, settings: ReducedSettings, L: float = 1.0, f: float 
         log.warning("gait %s: chain speed not settled after %g periods (last per-period "
                     "change %.3g L f); raise comparison.reduced.max_periods", gait.params,
                     total, change)
-    # one time series over all pieces (each piece's clock starts at 0)
+    # one time series over all pieces (a piece starts at its predecessor's last state; its
+    # clock is the forcing's, whole periods removed: settle)
     t_all, u_all, v_all, t0 = [], [], [], 0.0
     for k, pc in enumerate(pieces):
         sl = slice(0 if k == 0 else 1, None)
-        t_all.append(pc.t[sl] + t0)
+        t_all.append(pc.t[sl] - pc.t[0] + t0)
         u_all.append(pc.com_u[sl])
         v_all.append(pc.com_v[sl])
-        t0 += pc.t[-1]
+        t0 += pc.t[-1] - pc.t[0]
     t_all, u_all, v_all = (np.concatenate(x) for x in (t_all, u_all, v_all))
     err = kappa_error(res, res.actuation)
     if not err <= settings.max_kappa_error:
@@ -179,13 +180,14 @@ def periodic_speed(params: ChainParams, act, settings: ReducedSettings, pieces, 
     """The periodic-orbit entries of :func:`run_reduced` (its docstring).
 
     The solve starts from the march's last state when that state is at phase 0 of the
-    actuation (a continuation piece, or a whole number of ``settings.periods``), from
+    actuation (the march ended after a whole number of periods), from
     :class:`~reduced_model.periodic.PeriodicSettings`' warm-up march otherwise; its
     tolerance is ``max(3e-5, 30 rtol)`` (above the noise of the one-period map) and the
     one-period map runs at ``settings.rtol``.
     """
     res = pieces[-1]
-    at_phase0 = len(pieces) > 1 or float(settings.periods).is_integer()
+    periods_end = float(res.t[-1]) * params.f    # the forcing's clock at the march's end
+    at_phase0 = abs(periods_end - round(periods_end)) <= 1e-9 * max(1.0, periods_end)
     # escape_periods=0: the solve starts from the end of a march that settled already, so
     # the solver's own longer march from rest for an unstable orbit would repeat it
     st = PeriodicSettings(rtol=settings.rtol, tol=max(3e-5, 30.0 * settings.rtol),

@@ -22,7 +22,7 @@ from ib_solver.run.cases import REFERENCE, eel_case_name
 from ib_solver.run.config import layer_overrides
 from ib_solver.run.overrides import check_run, provenance
 from kinematics.gaits import NAMED_GAITS, is_named, user_gaits
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 from .config import ComparisonConfig
 

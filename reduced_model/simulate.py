@@ -43,7 +43,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.integrate import solve_ivp
 
-from kinematics.validation import ParameterError, require_choice, require_int, require_positive
+from undulate_shared.validation import ParameterError, require_choice, require_int, require_positive
 
 from . import _kernels as kern
 from .actuation import TravellingWave
@@ -446,6 +446,7 @@ def simulate(
     initial: np.ndarray | None = None,
     method: str = "auto",
     atol: float | np.ndarray | None = None,
+    t0: float = 0.0,
 ) -> ChainResult:
     """Simulate a chain-link swimmer from rest.
 
@@ -473,6 +474,9 @@ def simulate(
         ``CurvatureLawActuation`` or no actuation),
         SciPy's ``"Radau"`` otherwise; ``"compiled"`` (that integrator or an error);
         or a SciPy integrator (``"Radau"``, ``"BDF"``, or an explicit one).
+    t0 : time (s) of the first sample, for a run continued from ``initial`` at a later
+        time: the run covers ``[t0, t0 + periods / f]``, the actuation and the external flow
+        are evaluated there and ``result.t`` starts at ``t0`` (default 0: from rest).
 
     Returns
     -------
@@ -486,7 +490,10 @@ def simulate(
     n_steps = int(round(periods * samples_per_period))
     if n_steps < 1:
         raise ParameterError("periods * samples_per_period must be >= 1")
-    t_eval = np.arange(n_steps + 1) / (params.f * samples_per_period)
+    t0 = float(t0)
+    if not (np.isfinite(t0) and t0 >= 0.0):
+        raise ParameterError(f"t0 must be a finite time >= 0 s, got {t0!r}")
+    t_eval = t0 + np.arange(n_steps + 1) / (params.f * samples_per_period)
     links0 = straight_state(params) if initial is None else np.asarray(initial, float)
     if links0.shape != (n, 6):
         raise ParameterError(f"initial must have shape ({n}, 6), got {links0.shape}")

@@ -38,7 +38,7 @@ runs, one per process (measured in ``benchmarks/bench_sweep_parallel.py``).
 
 Steady state (issue 30): ``method="march"`` marches each point from rest until its
 per-period speed settles (:func:`settle`).  ``method="periodic"`` (the figures' default,
-``reduced_model._rma_figures``) solves for the relative periodic orbit directly
+``reduced_model.analyses``) solves for the relative periodic orbit directly
 (:mod:`reduced_model.periodic`: a short march, shooting with a chord Newton iteration on
 the monodromy, the translation/rotation gauge removed), falls back to marching for a
 point that does not converge or whose orbit is unstable (flagged, never silently
@@ -59,7 +59,7 @@ from typing import Any
 
 import numpy as np
 
-from kinematics.validation import ParameterError, require_int, require_positive
+from undulate_shared.validation import ParameterError, require_int, require_positive
 
 from .actuation import TravellingWave, smooth_ramp
 from .params import ChainParams
@@ -331,20 +331,22 @@ def settle(params: ChainParams, actuation, periods: float, samples_per_period: i
     Runs ``periods`` periods from rest (with the actuation's smooth start), then, while the
     per-period U/(L f) of the last two periods differ by more than
     ``tol * max(|U/(L f)|, 1e-3)`` and fewer than ``max_periods`` periods have run, continues
-    ``chunk`` periods at a time from the last state (the actuation without its ramp, which
-    is periodic, so restarting the clock at a whole period changes nothing).
-    ``max_periods=None`` means ``periods`` (no continuation).
+    ``chunk`` periods at a time from the last state, at the phase of the forcing it was
+    reached at (the actuation without its ramp, which is periodic: a piece's clock starts
+    at the time reached less its whole periods, 0 after a whole number of periods, half a
+    period after ``periods = 6.5``). ``max_periods=None`` means ``periods`` (no continuation).
 
     Returns
     -------
     (results, periods run, last per-period change, settled): ``results`` is the list of
-    :class:`~reduced_model.simulate.ChainResult` pieces in order (each piece's clock
-    starts at 0; piece ``k >= 1`` starts ``periods + chunk (k - 1)`` periods after the
-    first); ``settled`` is whether the last change met the tolerance.
+    :class:`~reduced_model.simulate.ChainResult` pieces in order (piece ``k >= 1`` starts
+    ``periods + chunk (k - 1)`` periods after the first, at its predecessor's last state;
+    its clock is that time less whole periods, so ``t - t[0]`` is the time since its start);
+    ``settled`` is whether the last change met the tolerance.
     """
     import dataclasses
 
-    from kinematics.validation import require_choice
+    from undulate_shared.validation import require_choice
 
     from .simulate import simulate
 
@@ -374,9 +376,12 @@ def settle(params: ChainParams, actuation, periods: float, samples_per_period: i
         return change > tol * max(abs(us[-1]), 1e-3)
 
     while unsettled() and total + chunk <= max_periods:
+        # the forcing's phase at the last state: whole samples past the last whole period
+        # (0 after whole periods, so such a continuation is the restart at t = 0 it always was)
+        k = int(round(res.t[-1] * params.f * samples_per_period)) % samples_per_period
         res = simulate(params, model=model, actuation=steady_act, periods=chunk,
                        samples_per_period=samples_per_period, rtol=rtol, initial=res.state(-1),
-                       progress=progress)
+                       progress=progress, t0=k / (params.f * samples_per_period))
         pieces.append(res)
         total += chunk
         prev = us[-1]
@@ -496,7 +501,7 @@ def _chain_worker(jobs, progress: bool = False, desc: str = "sweep"):
 def _sweep(name, base: ChainParams, values, actuation, periods, samples_per_period, rtol,
            n_snap, workers, progress, max_periods=None, tol=1e-3, method="march",
            periodic=None) -> SweepResult:
-    from kinematics.validation import require_choice
+    from undulate_shared.validation import require_choice
 
     require_choice("method", method, METHODS)
     values = np.asarray(values, dtype=float)

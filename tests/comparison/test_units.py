@@ -10,7 +10,7 @@ from comparison import reduced, resolved, tables
 from comparison.config import ComparisonConfig
 from kinematics.body import ibamr_eel_halfwidth
 from kinematics.gaits import GAITS
-from kinematics.validation import ParameterError
+from undulate_shared.validation import ParameterError
 
 
 def test_config_rejects_unknown_keys_and_bad_values_by_name():
@@ -136,7 +136,7 @@ def test_extra_gait_reaches_the_solver_as_its_five_parameters(monkeypatch, tmp_p
 def test_chain_drag_law_is_selectable_and_checked():
     from comparison.config import ReducedSettings
     from comparison.reduced import eel_chain
-    from kinematics.validation import ParameterError
+    from undulate_shared.validation import ParameterError
 
     assert eel_chain(ReducedSettings()).drag == "taylor"
     assert eel_chain(ReducedSettings(drag="lighthill")).drag == "lighthill"
@@ -190,22 +190,40 @@ def test_claim_on_every_grid():
     assert {r["claim"]: r for r in claims}["G2 > G1"]["by_resolved_every_grid"] is True
 
 
-def test_reduced_run_continues_until_the_speed_settles():
+# The 8-link G0 chain of the smoke settings from rest (16 samples a period, rtol 1e-4): its
+# per-period change of U/(L f) is 2.96e-4 after 2 periods (|U| < 1e-3, so the test is
+# tol * 1e-3) and 5.93e-4 after 6 (|U| = 0.00237): tol 0.27 lies between the two tests
+# (0.296 and 0.251, 8 % either side); it keeps changing by ~1e-4 a period up to 30 periods.
+@pytest.mark.parametrize("tol, max_periods, periods_run, settled", [
+    (1.0, 14, 2, True),       # settled after the first march: not continued
+    (0.27, 14, 6, True),      # not settled after 2 periods: continued by one chunk, settled
+    (1e-3, 14, 14, False),    # never settled: continued until one more chunk would pass 14
+])
+def test_reduced_run_continues_until_the_speed_settles(tol, max_periods, periods_run, settled):
+    """Both ways out of settle's march, and not continuing an already settled one: the
+    periods run, the flag, the last change against the test, one clock over the pieces."""
     from comparison.config import ReducedSettings
 
-    st = ReducedSettings(N=8, periods=2, max_periods=14, tol=1e-3, samples_per_period=16,
-                         rtol=1e-4, max_kappa_error=10.0)
+    st = ReducedSettings(N=8, periods=2, max_periods=max_periods, tol=tol,
+                         samples_per_period=16, rtol=1e-4, max_kappa_error=10.0)
     r = reduced.run_reduced(GAITS["G0"], st, progress=False)
-    assert 2 < r["periods_run"] <= 14
-    n = int(round(r["periods_run"] * 16)) + 1
+    assert (r["periods_run"], r["settled"]) == (periods_run, settled)
+    test = tol * max(abs(r["U_mean_march"]), 1e-3)   # (U_mean: the periodic orbit's)
+    assert (r["settle_change"] <= test) is settled
+    if not settled:           # stopped because another chunk would pass max_periods
+        assert r["periods_run"] + 4 > max_periods
+    n = periods_run * 16 + 1
     assert r["t"].shape == r["U"].shape == (n,)
     np.testing.assert_allclose(np.diff(r["t"]), 1 / 16, rtol=1e-9)   # one clock, no gaps
-    # the last period's mean of the series is the reported speed
-    assert np.mean(r["U"][-17:-1]) == pytest.approx(r["U_mean"], rel=0.05)
-    if r["settled"]:   # stopped because the speed settled ...
-        assert r["settle_change"] <= 1.01e-3 * max(abs(r["U_mean"]), 1e-3)
-    else:              # ... or because another chunk would pass max_periods
-        assert r["periods_run"] + 4 > 14
+    assert r["t"][0] == 0.0 and r["t"][-1] == pytest.approx(periods_run)
+    # the last period's mean of the series (trapezoidal, 16 intervals) is the march's speed
+    mean = np.trapezoid(r["U"][-17:], r["tf"][-17:])
+    assert mean == pytest.approx(r["U_mean_march"], rel=0.05)
+
+
+def test_reduced_settings_refuse_max_periods_below_periods():
+    from comparison.config import ReducedSettings
+
     with pytest.raises(ParameterError, match="comparison.reduced.max_periods"):
         ReducedSettings(periods=10, max_periods=5)
 

@@ -5,9 +5,9 @@ from dataclasses import dataclass
 import numpy as np
 import pytest
 
-from kinematics.validation import ParameterError
 from reduced_model import modal, sweeps
 from reduced_model.params import TABLE1
+from undulate_shared.validation import ParameterError
 
 
 @dataclass
@@ -105,8 +105,8 @@ def test_bad_sweep_parameters_are_refused_by_name():
 
 
 def test_target_writes_data_and_refuses_unknown_keys(tmp_path):
-    from reduced_model._rma_figures import run_target
-    from reduced_model._rma_io import read_h5
+    from reduced_model.analyses import run_target
+    from reduced_model.io import read_analysis_h5 as read_h5
 
     out = {k: str(tmp_path / f"fig7.{k}") for k in ("png", "pdf", "h5")}
     summary = run_target("fig7", {"N": 6}, out["png"], out["pdf"], out["h5"])
@@ -141,6 +141,27 @@ def test_continuing_from_the_last_state_equals_one_long_run():
     us = -np.diff(last.com_x[::10]) * p.f / p.U_w
     assert out[5] == pytest.approx(abs(us[-1] - us[-2]))
     assert out[0] == pytest.approx(us[-1])
+
+
+def test_settle_continues_a_fractional_march_at_the_forcings_phase():
+    """settle's continuation after a non-integer number of periods (2.5 here) goes on at the
+    forcing's phase there (its clock starts at 0.5/f): it equals one run of 6.5 periods from
+    rest. Restarting the clock at 0 (right only after whole periods) shifts the forcing by half
+    a period and moves phi by up to 2.4 rad here (it did, before the fix)."""
+    from reduced_model.actuation import TravellingWave
+    from reduced_model.simulate import simulate
+
+    p = TABLE1.replace(N=10)
+    long = simulate(p, model="pm", periods=6.5, samples_per_period=10, rtol=1e-5)
+    # tol 0: never settled, so the march is continued by one chunk of 4 periods
+    pieces, total, _, ok = sweeps.settle(p, TravellingWave(), 2.5, 10, 1e-5, max_periods=6.5,
+                                         tol=0.0)
+    assert (len(pieces), total, ok) == (2, 6.5, False)
+    first, rest = pieces
+    np.testing.assert_allclose(rest.x, long.x[25:], atol=1e-4 * p.L)
+    np.testing.assert_allclose(rest.phi, long.phi[25:], atol=1e-3)
+    np.testing.assert_allclose(first.t, long.t[:26], rtol=1e-12)
+    np.testing.assert_allclose(rest.t, long.t[25:] - 2.0 / p.f, rtol=1e-12)  # whole periods off
 
 
 @pytest.mark.slow

@@ -6,7 +6,10 @@
 # that `snakemake -n` stops on a bad value with one message naming the config key
 # (comparison.solver_runs; nothing is built or run).
 from comparison.solver_runs import check_workflow_config as _check_workflow_config
-from kinematics.validation import ParameterError as _ParameterError
+from undulate_shared.validation import ParameterError as _ParameterError
+# solver_threads(case, overrides): the FFT threads (fluid.workers) of one ib_solver run, the
+# threads of its rule. The rules files' helpers live in workflow/lib (see its __init__).
+from workflow.lib.rule_helpers import solver_threads
 
 try:
     _check_workflow_config(config)
@@ -23,16 +26,3 @@ def bench_path(name):
     """Snakemake benchmark TSV (wall time, memory) of a rule."""
     return f"{RESULTS}/benchmarks/{name}.tsv"
 
-
-def solver_threads(case, overrides):
-    """FFT threads of one ib_solver run, its ``fluid.workers`` after the config's overrides
-    (as ``ib_solver.run.simulation.run_case`` applies them): the rule's threads, so a local
-    run with ``--cores N`` and a Slurm job (``--cpus-per-task``) give the run the CPUs it
-    uses."""
-    from ib_solver.run.cases import get_case
-    from ib_solver.run.config import DEFAULTS, apply_overrides, merge
-
-    cfg = merge(DEFAULTS, get_case(case))
-    for part in ("common", "case"):
-        cfg = apply_overrides(cfg, dict((overrides or {}).get(part, {}) or {}))
-    return int(cfg["fluid"]["workers"])

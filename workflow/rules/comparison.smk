@@ -12,7 +12,9 @@
 #   report_index  captioned copies of every other figure/table, for `snakemake --report`
 
 from comparison.config import ComparisonConfig as _CmpConfig
-from kinematics.gaits import names as _gait_names
+from comparison.resolved import run_key as _run_key
+from comparison.resolved import run_key_3d as _run_key_3d
+from workflow.lib import rule_helpers as _lib
 
 CMP = f"{RESULTS}/comparison"
 _CMP = _CmpConfig.from_dict(config.get("comparison"))
@@ -24,77 +26,10 @@ CMP_3D = _CMP.resolved_3d.enabled
 CMP_GAITS_3D = _CMP.gait_names_3d(config["kinematics"]) if CMP_3D else []
 CMP_RES_3D = list(_CMP.resolved_3d.resolutions)
 CMP_FIG_3D = _CMP.resolved_3d.finest      # the finest rung: Figs. 10 and 11 in 3D
+IB_CFG = config.get("ib_solver")
 
 wildcard_constraints:
     res=r"\d+",
-
-
-def _cmp_res_est(res):
-    from comparison.resolved import box_area, estimate_resources
-
-    rs = _CMP.resolved
-    cfl = float(rs.overrides.get("fluid.cfl", 0.3))
-    start = rs.sequence_time if res in rs.sequenced else 0.0
-    return estimate_resources(res, rs.t_end - start, cfl, area=box_area(rs))
-
-
-def _cmp_dir(gait, res):
-    return f"{CMP}/eel/{gait}/n{res}"
-
-
-def _cmp_run_key(gait, res):
-    from comparison.resolved import run_key
-
-    return run_key(_CMP.resolved, config.get("ib_solver"), config["kinematics"], gait, res)
-
-
-def _cmp_dir_3d(gait, res):
-    return f"{CMP}/eel3d/{gait}/n{res}"
-
-
-def _cmp_run_key_3d(gait, res):
-    from comparison.resolved import run_key_3d
-
-    return run_key_3d(_CMP.resolved_3d, config.get("ib_solver"), config["kinematics"], gait, res)
-
-
-def _cmp_res_est_3d(res):
-    # cost model from the eel3d-amr runs measured on this machine (cells, steps, CPU-s per
-    # cell and step, memory; comparison.resolved.estimate_resources_3d), with a margin of 3
-    from comparison.resolved import estimate_resources_3d
-
-    r3 = _CMP.resolved_3d
-    return estimate_resources_3d(res, r3.t_end, r3.adaptive)
-
-
-def _fig11_3d_mem():
-    # the resampled box: ~6 L^3 at the finest spacing, ~100 bytes a sample in all (the
-    # vorticity, velocity, their magnitude and the contour's copies), and the hierarchy
-    r3 = _CMP.resolved_3d
-    h = r3.spacing or 1.0 / CMP_FIG_3D
-    return int(1500 + 6.0 / h**3 * 100 / 1e6 + _cmp_res_est_3d(CMP_FIG_3D)["mem_mb"] / 3)
-
-
-def _cmp_start(wc):
-    """The state a sequenced resolution starts from (none for a run from rest)."""
-    from comparison.resolved import start_state
-
-    st = start_state(_CMP.resolved, int(wc.res), _cmp_dir(wc.gait, CMP_SEQ_FROM))
-    return [] if st is None else [str(st)]
-
-
-def _cmp_threads(dim):
-    """The FFT threads (fluid.workers) of the resolved runs of this study."""
-    from comparison.resolved import overrides
-
-    if dim == 3:
-        from comparison.resolved import case_name_3d, overrides_3d
-
-        r3 = _CMP.resolved_3d
-        return solver_threads(case_name_3d(r3), overrides_3d(config.get("ib_solver"), r3, "G0",
-                                                             CMP_RES_3D[0]))
-    case = "eel2d-frame" if _CMP.resolved.box == "frame" else "eel2d"
-    return solver_threads(case, overrides(config.get("ib_solver"), _CMP.resolved, CMP_RES[0]))
 
 
 rule cmp_reduced:
@@ -116,7 +51,8 @@ rule cmp_reduced:
 rule cmp_resolved:
     input:
         results=rules.optimise.output.json,
-        start=_cmp_start,
+        # the state a sequenced resolution starts from ([] for a run from rest)
+        start=lambda wc: _lib.start_inputs(_CMP.resolved, f"{CMP}/eel", wc.gait, wc.res),
     output:
         summary=f"{CMP}/eel/{{gait}}/n{{res}}/summary.json",
         diagnostics=f"{CMP}/eel/{{gait}}/n{{res}}/diagnostics.h5",
@@ -125,14 +61,15 @@ rule cmp_resolved:
     params:
         # what makes this run's results (comparison.resolved.run_key): a change to the
         # rest of the study (other grids or gaits, tolerance, run control) reruns nothing
-        run=lambda wc: _cmp_run_key(wc.gait, int(wc.res)),
-        outdir=lambda wc: _cmp_dir(wc.gait, wc.res),
-        source_dir=lambda wc: _cmp_dir(wc.gait, CMP_SEQ_FROM) if _cmp_start(wc) else None,
-    threads: _cmp_threads(2)   # fluid.workers: the CPUs of its Slurm job
+        run=lambda wc: _run_key(_CMP.resolved, IB_CFG, config["kinematics"], wc.gait,
+                                int(wc.res)),
+        outdir=lambda wc, output: os.path.dirname(output.summary),
+        source_dir=lambda wc: _lib.sequence_source(_CMP.resolved, f"{CMP}/eel", wc.gait, wc.res),
+    threads: _lib.resolved_threads(_CMP, IB_CFG, 2)   # fluid.workers: the CPUs of its Slurm job
     resources:
         # cluster requests (profiles/slurm); ignored by local runs
-        runtime=lambda wc: _cmp_res_est(int(wc.res))["runtime"],
-        mem_mb=lambda wc: _cmp_res_est(int(wc.res))["mem_mb"],
+        runtime=lambda wc: _lib.resolved_resources(_CMP.resolved, int(wc.res))["runtime"],
+        mem_mb=lambda wc: _lib.resolved_resources(_CMP.resolved, int(wc.res))["mem_mb"],
     log:
         log_path("cmp_resolved_{gait}_n{res}"),
     benchmark:
@@ -169,14 +106,15 @@ rule cmp_eel3d:
     params:
         # what makes this run's results (comparison.resolved.run_key_3d): other gaits or
         # rungs, the figures' settings and run control (threads, checkpoints) rerun nothing
-        run=lambda wc: _cmp_run_key_3d(wc.gait, int(wc.res)),
-        outdir=lambda wc: _cmp_dir_3d(wc.gait, wc.res),
-    threads: _cmp_threads(3)   # fluid.workers: the CPUs of its Slurm job
+        run=lambda wc: _run_key_3d(_CMP.resolved_3d, IB_CFG, config["kinematics"], wc.gait,
+                                   int(wc.res)),
+        outdir=lambda wc, output: os.path.dirname(output.summary),
+    threads: _lib.resolved_threads(_CMP, IB_CFG, 3)   # fluid.workers: the CPUs of its Slurm job
     resources:
         # cluster requests (profiles/slurm, whose set-resources take precedence); a job
         # stopped by its time limit resumes from its folder's checkpoint.h5 when run again
-        runtime=lambda wc: _cmp_res_est_3d(int(wc.res))["runtime"],
-        mem_mb=lambda wc: _cmp_res_est_3d(int(wc.res))["mem_mb"],
+        runtime=lambda wc: _lib.resolved_3d_resources(_CMP.resolved_3d, int(wc.res))["runtime"],
+        mem_mb=lambda wc: _lib.resolved_3d_resources(_CMP.resolved_3d, int(wc.res))["mem_mb"],
     log:
         log_path("cmp_eel3d_{gait}_n{res}"),
     benchmark:
@@ -226,7 +164,7 @@ rule compare:
         res=CMP_RES,
         gaits_3d=CMP_GAITS_3D,
         res_3d=CMP_RES_3D,
-        cmp_dir=CMP,
+        cmp_dir=lambda wc, output: os.path.dirname(output.csv),
     log:
         log_path("compare"),
     benchmark:
@@ -250,7 +188,7 @@ rule fig10:
     params:
         cfg=lambda wc: config,
         gaits=CMP_GAITS,
-        cmp_dir=CMP,
+        cmp_dir=lambda wc, output: os.path.dirname(output.png),
         res=CMP_FIG,
     log:
         log_path("fig10"),
@@ -274,7 +212,7 @@ rule fig11:
     params:
         cfg=lambda wc: config,
         gaits=CMP_GAITS,
-        cmp_dir=CMP,
+        cmp_dir=lambda wc, output: os.path.dirname(output.png),
         res=CMP_FIG,
     log:
         log_path("fig11"),
@@ -305,7 +243,7 @@ rule thrust:
     params:
         cfg=lambda wc: config,
         gaits=CMP_GAITS,
-        cmp_dir=CMP,
+        cmp_dir=lambda wc, output: os.path.dirname(output.png),
         res=CMP_RES[-1],
     log:
         log_path("thrust"),
@@ -334,7 +272,7 @@ rule fig10_3d:
         cfg=lambda wc: config,
         gaits_3d=CMP_GAITS_3D,
         gaits_2d=[g for g in CMP_GAITS_3D if g in CMP_GAITS],
-        cmp_dir=CMP,
+        cmp_dir=lambda wc, output: os.path.dirname(output.png),
         res_3d=CMP_FIG_3D,
         res_2d=CMP_FIG,
     log:
@@ -355,10 +293,10 @@ rule fig11_3d:
     params:
         cfg=lambda wc: config,
         gaits_3d=CMP_GAITS_3D,
-        cmp_dir=CMP,
+        cmp_dir=lambda wc, output: os.path.dirname(output.png),
         res_3d=CMP_FIG_3D,
     resources:
-        mem_mb=_fig11_3d_mem(),
+        mem_mb=_lib.fig11_3d_mem_mb(_CMP.resolved_3d, CMP_FIG_3D),
     log:
         log_path("fig11_3d"),
     benchmark:
@@ -378,10 +316,10 @@ rule wake_3d:
     params:
         cfg=lambda wc: config,
         gaits_3d=CMP_GAITS_3D,
-        cmp_dir=CMP,
+        cmp_dir=lambda wc, output: os.path.dirname(output.csv),
         res_3d=CMP_FIG_3D,
     resources:
-        mem_mb=_fig11_3d_mem(),
+        mem_mb=_lib.fig11_3d_mem_mb(_CMP.resolved_3d, CMP_FIG_3D),
     log:
         log_path("wake_3d"),
     benchmark:
@@ -399,14 +337,10 @@ if CMP_3D:
 # ---- report_index: captioned copies of the other packages' figures and tables ----
 # (their rules do not wrap outputs in report(); copying keeps their rules untouched)
 
-def _kin_report_gaits():
-    """The gaits of rule `gaits` (named and extra), from the gait registry."""
-    return _gait_names(config["kinematics"].get("extra_gaits"))
-
-
 _REPORT_SOURCES = {
+    # the gaits of rule `gaits` (named and extra, kinematics.smk)
     **{f"kinematics_{g}_midlines.png": f"{RESULTS}/kinematics/gaits/{g}_midlines.png"
-       for g in _kin_report_gaits()},
+       for g in KIN_GAITS},
     "kinematics_alpha_table.csv": f"{RESULTS}/kinematics/alpha_table.csv",
     **{f"reduced_model_{n}.png": f"{RESULTS}/reduced_model/{n}.png"
        for n in ("fig2", "fig3", "table3", "fig4", "fig5", "fig6", "fig7", "fig8", "fig9",
@@ -420,18 +354,17 @@ _REPORT_CAPTIONS = {
     "ib_solver": ("../report/ib_solver.rst", "3 Immersed-body solver"),
 }
 
-
-def _report_out(name):
-    pkg = next(p for p in _REPORT_CAPTIONS if name.startswith(p))
-    cap, cat = _REPORT_CAPTIONS[pkg]
-    return report(f"{CMP}/report/{name}", caption=cap, category=cat, labels={"file": name})
+# each copy's (caption, category): those of the package its name starts with
+_REPORT_CAPTION_OF = {n: next(c for p, c in _REPORT_CAPTIONS.items() if n.startswith(p))
+                      for n in _REPORT_SOURCES}
 
 
 rule report_index:
     input:
         [_REPORT_SOURCES[n] for n in _REPORT_SOURCES],
     output:
-        [_report_out(n) for n in _REPORT_SOURCES],
+        [report(f"{CMP}/report/{n}", caption=cap, category=cat, labels={"file": n})
+         for n, (cap, cat) in _REPORT_CAPTION_OF.items()],
     log:
         log_path("report_index"),
     benchmark:

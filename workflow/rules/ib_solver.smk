@@ -18,19 +18,11 @@ IB_CASES = {
 # one 2D eel per named gait (kinematics.gaits); the optimised ones need optimise.json
 from kinematics.gaits import NAMED_GAITS, needs_optimisation
 from ib_solver.run.cases import eel_case_name
+# the overrides of one case, as the config check at parse time builds them (common.smk)
+from comparison.solver_runs import ib_rule_overrides as _ib_overrides
 
 IB_CASES.update({f"ib_eel2d_{_g}": eel_case_name(_g) for _g in NAMED_GAITS})
 _IB_OPTIMISED = {eel_case_name(_g) for _g in NAMED_GAITS if needs_optimisation(_g)}
-
-
-def _ib_overrides(case):
-    from ib_solver.run.config import layer_overrides
-
-    cfg = config.get("ib_solver", {}) or {}
-    common = dict(cfg.get("common", {}) or {})
-    if case.startswith("eel2d"):
-        common = layer_overrides(common, cfg.get("eel"))
-    return {"common": common, "case": dict((cfg.get("cases", {}) or {}).get(case, {}) or {})}
 
 
 for _rule_name, _case in IB_CASES.items():
@@ -47,9 +39,10 @@ for _rule_name, _case in IB_CASES.items():
             points=f"{IBS}/{_case}/points.vtkhdf",
         params:
             case=_case,
-            overrides=lambda wc, c=_case: _ib_overrides(c),
-            outdir=f"{IBS}/{_case}",
-        threads: solver_threads(_case, _ib_overrides(_case))   # fluid.workers
+            # ib_solver.common (+ .eel for the eels) and ib_solver.cases.<case>
+            overrides=lambda wc, c=_case: _ib_overrides(config.get("ib_solver"), c),
+            outdir=lambda wc, output: os.path.dirname(output.summary),
+        threads: solver_threads(_case, _ib_overrides(config.get("ib_solver"), _case))  # workers
         log:
             log_path(_rule_name),
         benchmark:

@@ -4,11 +4,8 @@
 from kinematics.gaits import names as _gait_names
 
 KIN = f"{RESULTS}/kinematics"
-
-
-def _kin_gait_names():
-    """The named gaits and kinematics.extra_gaits, from the gait registry."""
-    return _gait_names(config["kinematics"].get("extra_gaits"))
+# the named gaits and kinematics.extra_gaits, from the gait registry
+KIN_GAITS = _gait_names(config["kinematics"].get("extra_gaits"))
 
 
 rule optimise:
@@ -51,12 +48,12 @@ rule gaits:
     input:
         results=rules.optimise.output.json,
     output:
-        png=[f"{KIN}/gaits/{g}_midlines.png" for g in _kin_gait_names()],
-        pdf=[f"{KIN}/gaits/{g}_midlines.pdf" for g in _kin_gait_names()],
-        vtkhdf=[f"{KIN}/gaits/{g}_backbone.vtkhdf" for g in _kin_gait_names()],
+        png=[f"{KIN}/gaits/{g}_midlines.png" for g in KIN_GAITS],
+        pdf=[f"{KIN}/gaits/{g}_midlines.pdf" for g in KIN_GAITS],
+        vtkhdf=[f"{KIN}/gaits/{g}_backbone.vtkhdf" for g in KIN_GAITS],
     params:
         cfg=lambda wc: config["kinematics"],
-        out_dir=f"{KIN}/gaits",
+        out_dir=lambda wc, output: os.path.dirname(output.png[0]),
     log:
         log_path("gaits"),
     benchmark:

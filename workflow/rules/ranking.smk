@@ -75,7 +75,7 @@ rule ranking_study:
         midlines_png=report(f"{RNK}/ranking_midlines.png", caption="../report/ranking_study.rst",
                             category="6 Gait ranking", labels={"figure": "midlines"}),
     params:
-        root=RNK,
+        root=lambda wc, output: os.path.dirname(output.csv),
     log:
         log_path("ranking_study"),
     benchmark:

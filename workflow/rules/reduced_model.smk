@@ -1,9 +1,7 @@
 # ---- chain models of reduced_model (PM, constrained, leading order): Figs. 2-3, Table 3 ----
 # Science in reduced_model/targets.py; thin scripts workflow/scripts/rm_*.py.
 
-
-def _rm_cfg(name):
-    return lambda wc: (config.get("reduced_model") or {}).get(name) or {}
+from workflow.lib.rule_helpers import config_section as _section
 
 
 rule fig2:
@@ -14,7 +12,7 @@ rule fig2:
         h5=f"{RESULTS}/reduced_model/fig2.h5",
         vtk=f"{RESULTS}/reduced_model/fig2_chain.vtkhdf",
     params:
-        cfg=_rm_cfg("fig2"),
+        cfg=lambda wc: _section(config, "reduced_model", "fig2"),
     log:
         log_path("fig2"),
     benchmark:
@@ -34,7 +32,7 @@ rule fig3:
         h5=f"{RESULTS}/reduced_model/fig3.h5",
         vtk=f"{RESULTS}/reduced_model/fig3_chain.vtkhdf",
     params:
-        cfg=_rm_cfg("fig3"),
+        cfg=lambda wc: _section(config, "reduced_model", "fig3"),
     log:
         log_path("fig3"),
     benchmark:
@@ -54,7 +52,7 @@ rule table3:
         png=f"{RESULTS}/reduced_model/table3.png",
         pdf=f"{RESULTS}/reduced_model/table3.pdf",
     params:
-        cfg=_rm_cfg("table3"),
+        cfg=lambda wc: _section(config, "reduced_model", "table3"),
     log:
         log_path("table3"),
     benchmark:
@@ -70,10 +68,6 @@ TARGETS["table3"] = rules.table3.output
 # ---- analyses of reduced_model (modal, passive, sweeps): Figs. 4-9 and 12 ----
 # Science in reduced_model/{modal,passive,sweeps}.py; one thin script for all.
 
-def _rma_cfg(name):
-    return lambda wc: (config.get("reduced_model") or {}).get(name) or {}
-
-
 rule fig4:
     # rigid link under force and phase-shifted torque (Eq. 33 vs integration)
     output:
@@ -81,13 +75,13 @@ rule fig4:
         pdf=f"{RESULTS}/reduced_model/fig4.pdf",
         h5=f"{RESULTS}/reduced_model/fig4.h5",
     params:
-        cfg=_rma_cfg("fig4"),
+        cfg=lambda wc: _section(config, "reduced_model", "fig4"),
     log:
         log_path("fig4"),
     benchmark:
         bench_path("fig4")
     script:
-        "../scripts/rma_target.py"
+        "../scripts/rm_analysis.py"
 
 
 TARGETS["fig4"] = rules.fig4.output
@@ -100,13 +94,13 @@ rule fig5:
         pdf=f"{RESULTS}/reduced_model/fig5.pdf",
         h5=f"{RESULTS}/reduced_model/fig5.h5",
     params:
-        cfg=_rma_cfg("fig5"),
+        cfg=lambda wc: _section(config, "reduced_model", "fig5"),
     log:
         log_path("fig5"),
     benchmark:
         bench_path("fig5")
     script:
-        "../scripts/rma_target.py"
+        "../scripts/rm_analysis.py"
 
 
 TARGETS["fig5"] = rules.fig5.output
@@ -119,13 +113,13 @@ rule fig6:
         pdf=f"{RESULTS}/reduced_model/fig6.pdf",
         h5=f"{RESULTS}/reduced_model/fig6.h5",
     params:
-        cfg=_rma_cfg("fig6"),
+        cfg=lambda wc: _section(config, "reduced_model", "fig6"),
     log:
         log_path("fig6"),
     benchmark:
         bench_path("fig6")
     script:
-        "../scripts/rma_target.py"
+        "../scripts/rm_analysis.py"
 
 
 TARGETS["fig6"] = rules.fig6.output
@@ -138,13 +132,13 @@ rule fig7:
         pdf=f"{RESULTS}/reduced_model/fig7.pdf",
         h5=f"{RESULTS}/reduced_model/fig7.h5",
     params:
-        cfg=_rma_cfg("fig7"),
+        cfg=lambda wc: _section(config, "reduced_model", "fig7"),
     log:
         log_path("fig7"),
     benchmark:
         bench_path("fig7")
     script:
-        "../scripts/rma_target.py"
+        "../scripts/rm_analysis.py"
 
 
 TARGETS["fig7"] = rules.fig7.output
@@ -157,13 +151,13 @@ rule fig8:
         pdf=f"{RESULTS}/reduced_model/fig8.pdf",
         h5=f"{RESULTS}/reduced_model/fig8.h5",
     params:
-        cfg=_rma_cfg("fig8"),
+        cfg=lambda wc: _section(config, "reduced_model", "fig8"),
     log:
         log_path("fig8"),
     benchmark:
         bench_path("fig8")
     script:
-        "../scripts/rma_target.py"
+        "../scripts/rm_analysis.py"
 
 
 TARGETS["fig8"] = rules.fig8.output
@@ -176,13 +170,13 @@ rule fig9:
         pdf=f"{RESULTS}/reduced_model/fig9.pdf",
         h5=f"{RESULTS}/reduced_model/fig9.h5",
     params:
-        cfg=_rma_cfg("fig9"),
+        cfg=lambda wc: _section(config, "reduced_model", "fig9"),
     log:
         log_path("fig9"),
     benchmark:
         bench_path("fig9")
     script:
-        "../scripts/rma_target.py"
+        "../scripts/rm_analysis.py"
 
 
 TARGETS["fig9"] = rules.fig9.output
@@ -195,13 +189,13 @@ rule fig12:
         pdf=f"{RESULTS}/reduced_model/fig12.pdf",
         h5=f"{RESULTS}/reduced_model/fig12.h5",
     params:
-        cfg=_rma_cfg("fig12"),
+        cfg=lambda wc: _section(config, "reduced_model", "fig12"),
     log:
         log_path("fig12"),
     benchmark:
         bench_path("fig12")
     script:
-        "../scripts/rma_target.py"
+        "../scripts/rm_analysis.py"
 
 
 TARGETS["fig12"] = rules.fig12.output
