@@ -1,5 +1,5 @@
 # Cluster runs:  snakemake --profile profiles/slurm all --configfile config/paper.yaml
-# Needs snakemake-executor-plugin-slurm (a runtime dependency of undulate).
+# Needs snakemake-executor-plugin-slurm, undulate's slurm extra:  pip install -e ".[slurm]"
 # Check first with a dry run:  snakemake -n --profile profiles/slurm all --configfile config/paper.yaml
 #
 # Nothing here needs editing: set these in the environment (README, "Cluster runs").
