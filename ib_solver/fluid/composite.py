@@ -44,7 +44,7 @@ from ib_solver.fluid.multigrid import Multigrid
 from ib_solver.fluid.operators import as3d, ghost_offsets, laplacian_sum
 from ib_solver.fluid.poisson_fft import FFTPoisson
 from ib_solver.mesh import Box
-from kinematics.validation import require_nonnegative, require_positive
+from undulate_shared.validation import require_nonnegative, require_positive
 
 
 @numba.njit(cache=True)
@@ -135,9 +135,9 @@ def _scalar_kinds(domain, bc_lo, bc_hi):
 
 
 #: the default smoothing sweeps of the FAC V-cycle, per level and leg
-SMOOTH = 4
+SMOOTH = 6
 #: the default refresh of the coarse–fine ghosts during a level's smoothing ("once", "sweep")
-GHOST_REFRESH = "once"
+GHOST_REFRESH = "sweep"
 #: the default unknowns up to which a periodic problem is factorised, per dimension
 DIRECT_LIMIT = {2: 400_000, 3: 0}
 
@@ -158,15 +158,16 @@ class CompositeSolver:
         Relative residual (2-norm over the valid cells) at which :meth:`solve` stops.
     smooth : int, optional
         Red–black Gauss–Seidel sweeps before and after the coarse correction, per level.
-        Default :data:`SMOOTH` (4).  Measured on the 3D eel's projection at L/64 (80 000
-        cells, zero initial guess, GMRES iterations to 1e-10): 18 with 2 sweeps, 15 with 3,
-        13 with 4 (ghosts refreshed every sweep); 16, 13, 14, 14 with 3, 4, 5, 6 sweeps and
-        the ghosts interpolated once.
+        Default :data:`SMOOTH` (6).  Measured on the 3D eel's projection at L/64 (79 160
+        cells, ratios 4, 4, the previous step's solution as first guess, GMRES to 1e-10): 11
+        iterations with 4 sweeps and the ghosts interpolated once, 10, 9, 8, 7 with 4, 5, 6, 8
+        sweeps and the ghosts refreshed every sweep; CPU per solve 1.03 s (4, once), 0.71 s
+        (6, every sweep), 0.72 s (8).  With ratio 4 the smoother has to reach the waves
+        between two and four fine cells long, which the coarse level cannot represent, and
+        the ghosts that follow the fine cells next to the interface help it there.
     ghost_refresh : {"once", "sweep"}, optional
         When a level's smoothing interpolates its coarse–fine ghosts (:meth:`_smooth_level`):
-        before its first sweep only (default :data:`GHOST_REFRESH`), or before every sweep.
-        An interpolation costs about as much as a sweep, so "once" with 4 sweeps costs less
-        than "sweep" with 3 and takes fewer iterations.
+        before every sweep (default :data:`GHOST_REFRESH`), or before its first sweep only.
     direct_limit : int, optional
         On a periodic domain the operator is assembled as a sparse matrix
         (:mod:`ib_solver.fluid.composite_matrix`); up to this many unknowns (default
