@@ -42,7 +42,7 @@ from scipy import stats
 
 from undulate_shared.validation import ParameterError
 
-from . import ranking
+from . import io, ranking
 from .gait_design import gait_cli_value, study_gait_names, study_gaits
 from .ranking_config import RankingSettings
 
@@ -449,7 +449,7 @@ def write_outputs(st: dict, cfg: dict, results_json, out: dict) -> None:
 
         fig = ranking_plots.predictors_figure(st, {k: f"{k} [{v[0]}]" for k, v in
                                                    PREDICTORS.items()})
-        fig.savefig(out["predictors_png"], dpi=110)
+        io.save_figure(fig, out["predictors_png"], dpi=110)
         plt.close(fig)
     if "midlines_png" in out:
         import matplotlib.pyplot as plt
@@ -458,7 +458,7 @@ def write_outputs(st: dict, cfg: dict, results_json, out: dict) -> None:
         mids = {g: ranking_plots.midline_arrays(CurvatureLaw(gaits[g]), mass=rs.alpha_mass)
                 for g in st["resolved_gaits"]}
         fig = ranking_plots.midlines_figure(st["rows"], mids)
-        fig.savefig(out["midlines_png"], dpi=110)
+        io.save_figure(fig, out["midlines_png"], dpi=110)
         plt.close(fig)
 
 
