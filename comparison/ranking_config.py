@@ -7,6 +7,7 @@ Every key is validated on construction; an unknown key or an out-of-range value 
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -57,6 +58,10 @@ class RankingSettings:
         checkpoints (a stopped run resumes from it: ``--restart``).
     settle_tol : a run swims periodically when its last two periods' mean speeds differ by
         at most this, relative.
+    extend_periods : periods (of ``1/f``) a resolved run that has not settled at ``t_end``
+        goes on by at a time, from its own end state (an integer >= 1); max_t_end : the
+        longest (s, ``>= t_end``) such a run may go; None: ``t_end`` (no extension).  See
+        :func:`comparison.ranking_runs.run_resolved_gait`.
     bootstrap : resamples of the bootstrap intervals; bootstrap_seed : their seed;
         confidence : the interval's level.
     alpha_mass : the mass model of the com and momentum-free frames of α.
@@ -80,6 +85,8 @@ class RankingSettings:
     t_end: float = 12.0
     checkpoint_interval: float = 0.5
     settle_tol: float = 0.01
+    extend_periods: int = 4
+    max_t_end: float | None = None
     bootstrap: int = 2000
     bootstrap_seed: int = 20261222
     confidence: float = 0.95
@@ -118,6 +125,15 @@ class RankingSettings:
         require_positive(p + "t_end", self.t_end)
         require_nonnegative(p + "checkpoint_interval", self.checkpoint_interval)
         require_range(p + "settle_tol", self.settle_tol, 0.0, 1.0, lo_open=True, hi_open=True)
+        object.__setattr__(self, "extend_periods",
+                           require_int(p + "extend_periods", self.extend_periods, 1))
+        if self.max_t_end is not None:
+            m = self.max_t_end
+            if isinstance(m, bool) or not isinstance(m, int | float) or not (
+                    math.isfinite(m) and m >= self.t_end):
+                raise ParameterError(f"{p}max_t_end must be null (no extension) or a time (s) "
+                                     f">= t_end = {self.t_end:g} and finite, got {m!r}")
+            object.__setattr__(self, "max_t_end", float(m))
         require_int(p + "bootstrap", self.bootstrap, 10)
         require_int(p + "bootstrap_seed", self.bootstrap_seed, 0)
         require_range(p + "confidence", self.confidence, 0.5, 1.0, hi_open=True)
@@ -143,6 +159,19 @@ class RankingSettings:
             if isinstance(d.get(k), list):
                 d[k] = tuple(d[k])
         return cls(**d, elongated_body=ElongatedBodySettings(**eb))
+
+    @property
+    def t_max(self) -> float:
+        """The longest a resolved run may go (s): :attr:`max_t_end`, or :attr:`t_end`."""
+        return self.t_end if self.max_t_end is None else self.max_t_end
+
+    def settling_key(self) -> list:
+        """What of the settling rule a resolved run depends on (in rule ``rank_resolved``'s
+        ``params.run``): ``[]`` without extension (max_t_end None or t_end), else
+        ``[settle_tol, extend_periods, max_t_end]``."""
+        if self.t_max <= self.t_end:
+            return []
+        return [self.settle_tol, self.extend_periods, self.t_max]
 
     @staticmethod
     def amr(resolution: int) -> tuple:

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 
 import h5py
 import numpy as np
@@ -23,6 +24,26 @@ def read_json(path) -> dict:
 def write_text(path, text: str) -> None:
     """Write ``text`` whole (a temporary file renamed into place)."""
     files.write_text(path, text)
+
+
+def finite_or_none(x):
+    """JSON-safe number."""
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x
+
+
+def dumps(obj) -> str:
+    """JSON text with NaN written as null."""
+    def fix(o):
+        if isinstance(o, dict):
+            return {str(k): fix(v) for k, v in o.items()}
+        if isinstance(o, list | tuple):
+            return [fix(v) for v in o]
+        if isinstance(o, np.generic):
+            o = o.item()
+        return finite_or_none(o)
+    return json.dumps(fix(obj), indent=1)
 
 
 def write_table(rows: list[dict], csv_path, h5_path, columns: dict) -> None:

@@ -2,21 +2,13 @@
 
 Data flow (one job per box, :mod:`workflow/rules/ranking.smk`):
 
-1. per gait, the resolved 2D self-propelled eel (``ib_solver`` case ``eel2d-amr``, the
-   resolution's hierarchy from :data:`comparison.ranking_config.AMR_LADDER`) through its
-   command line, :func:`resolved_command` -- ``--restart`` resumes a stopped run from its
-   checkpoint, a finished one is never rerun;
+1. per gait, the resolved 2D self-propelled eel, run on until it swims periodically
+   (:mod:`comparison.ranking_runs`: :func:`~comparison.ranking_runs.run_resolved_gait`, its
+   speed :func:`~comparison.ranking_runs.resolved_speed`);
 2. per gait, the predictors (:func:`predictor_target`: :mod:`comparison.predictors`, cached
    as JSON with their CPU cost);
 3. the study (:func:`study`): the table gait x predictor, the statistics and the
    grid-to-grid check.
-
-Resolved speed (:func:`resolved_speed`): ``U_over_Uw`` of the run's summary, the mean speed
-over its last full period in units of ``L f``; ``settled`` when the last two periods' means
-differ by at most ``settle_tol`` (relative); ``U_extrap`` the geometric extrapolation of the
-per-period means (``U_n + d_n r / (1 - r)``, ``r = d_n / d_{n-1}``, for ``0 < r < 0.95``;
-else ``U_n``) -- a check that the ranking does not hinge on the unsettled tail.  A run shorter
-than one period (the tests) gives the mean of ``-V_x / (L f)`` over its diagnostics.
 
 Statistics (:func:`statistics`): Spearman's ρ and Kendall's τ-b of each predictor against the
 resolved speeds, each with a percentile bootstrap interval (gaits resampled with replacement,
@@ -30,11 +22,7 @@ gait's value is the prediction of the fit to the other gaits.
 from __future__ import annotations
 
 import itertools
-import json
 import logging
-import math
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -43,8 +31,10 @@ from scipy import stats
 from undulate_shared.validation import ParameterError
 
 from . import io, ranking
-from .gait_design import gait_cli_value, study_gait_names, study_gaits
+from .gait_design import study_gait_names, study_gaits
 from .ranking_config import RankingSettings
+from .ranking_io import dumps
+from .ranking_runs import resolved_speed
 
 log = logging.getLogger("comparison")
 
@@ -106,77 +96,6 @@ def gaits_of(cfg: dict, results_json) -> dict:
     extra = (cfg.get("kinematics") or {}).get("extra_gaits")
     allg = study_gaits(results_json, rs.n_sample, rs.seed, rs.local_maxima, extra)
     return {n: allg[n] for n in gait_names(cfg)}
-
-
-def resolved_command(gait_name: str, gait, resolution: int, rs: RankingSettings,
-                     results_json, outdir, python: str = "python") -> list[str]:
-    """The ``ib_solver`` command line of one resolved run (stdout is its JSON summary)."""
-    levels, ratios, thr = rs.amr(resolution)
-    lst = lambda v: "[" + ",".join(f"{x:g}" if isinstance(x, int) else repr(x) for x in v) + "]"  # noqa: E731
-    return [python, "-m", "ib_solver", "run", "--case", "eel2d-amr",
-            "--set", f"body.gait={gait_cli_value(gait_name, gait)}",
-            "--set", f"body.gait_results={results_json}",
-            "--set", f"resolution={int(resolution)}",
-            "--set", f"amr.levels={levels}", "--set", f"amr.ratios={lst(ratios)}",
-            "--set", f"amr.vorticity_thresholds={lst(thr)}",
-            "--set", f"time.t_end={rs.t_end:g}",
-            "--set", f"output.checkpoint_interval={rs.checkpoint_interval:g}",
-            "--out", str(outdir), "--restart", "--json"]
-
-
-def run_resolved_gait(cfg: dict, gait_name: str, resolution: int, results_json, outdir,
-                      summary_path, log_path, cwd=None) -> int:
-    """Run :func:`resolved_command`: the solver writes ``outdir/summary.json`` itself at the
-    end of the run; its stdout (the same JSON) goes to ``<outdir>.stdout.json`` and its
-    stderr to ``log_path``.  A non-zero exit status, or no summary, raises."""
-    from kinematics.gaits import NAMED_GAITS, get_gait
-
-    rs = settings_from(cfg)
-    if gait_name in NAMED_GAITS:
-        gait = get_gait(gait_name, results_json)
-    else:
-        gait = gaits_of(cfg, results_json)[gait_name]
-    Path(outdir).mkdir(parents=True, exist_ok=True)
-    cmd = resolved_command(gait_name, gait, resolution, rs, results_json, outdir,
-                           python=sys.executable)
-    with open(str(outdir).rstrip("/") + ".stdout.json", "w") as fo, open(log_path, "a") as fe:
-        fe.write(" ".join(cmd) + "\n")
-        fe.flush()
-        r = subprocess.run(cmd, stdout=fo, stderr=fe, cwd=cwd)
-    if r.returncode != 0 or not Path(summary_path).exists():
-        raise RuntimeError(f"ib_solver failed for {gait_name} at {resolution} (exit "
-                           f"{r.returncode}); see {log_path}")
-    return r.returncode
-
-
-def resolved_speed(summary: dict, settle_tol: float, diagnostics=None) -> dict:
-    """The resolved speed of one run (module docstring), units of ``L f``."""
-    per = [float(x) for x in (summary.get("U_over_Uw_periods") or []) if x is not None]
-    U = summary.get("U_over_Uw")
-    out = {"periods": len(per), "t_end": float(summary.get("t_end", float("nan")))}
-    if U is None or not per:
-        if diagnostics is None:
-            out.update(U=float("nan"), U_extrap=float("nan"), settled=False, change=float("nan"))
-            return out
-        from .io import read_diagnostics
-        from .resolved import velocity_series
-
-        series, _ = read_diagnostics(diagnostics)
-        vs = velocity_series(series, 1.0, 1.0)
-        Um = float(np.trapezoid(vs["U"], vs["t"]) / (vs["t"][-1] - vs["t"][0]))
-        out.update(U=Um, U_extrap=Um, settled=False, change=float("nan"))
-        return out
-    U = float(U)
-    change = abs(per[-1] - per[-2]) / abs(per[-1]) if len(per) >= 2 else float("nan")
-    ext = U
-    if len(per) >= 3:
-        d1, d0 = per[-1] - per[-2], per[-2] - per[-3]
-        r = d1 / d0 if d0 != 0 else float("nan")
-        if 0.0 < r < 0.95:
-            ext = per[-1] + d1 * r / (1.0 - r)
-    out.update(U=U, U_extrap=float(ext), change=float(change),
-               settled=bool(np.isfinite(change) and change <= settle_tol))
-    return out
 
 
 # ---------------------------------------------------------------- predictors per gait
@@ -314,6 +233,7 @@ def table(names, predictors: dict, resolved: dict, fine: dict, rs: RankingSettin
                "U_resolved": r.get("U", np.nan), "U_resolved_extrap": r.get("U_extrap", np.nan),
                "resolved_settled": r.get("settled", False),
                "resolved_change": r.get("change", np.nan),
+               "resolved_t_end": r.get("t_end", np.nan),
                "U_fine": fr.get("U", np.nan), "fine_settled": fr.get("settled", False)}
         vals = p.get("values", {})
         for k in PREDICTORS:
@@ -398,26 +318,6 @@ def summary_of(st: dict) -> dict:
         "predictors": per, "grid_to_grid": g2g}
 
 
-def finite_or_none(x):
-    """JSON-safe number."""
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    return x
-
-
-def dumps(obj) -> str:
-    """JSON text with NaN written as null."""
-    def fix(o):
-        if isinstance(o, dict):
-            return {str(k): fix(v) for k, v in o.items()}
-        if isinstance(o, list | tuple):
-            return [fix(v) for v in o]
-        if isinstance(o, np.generic):
-            o = o.item()
-        return finite_or_none(o)
-    return json.dumps(fix(obj), indent=1)
-
-
 def write_outputs(st: dict, cfg: dict, results_json, out: dict) -> None:
     """Write the study's files: ``out`` has keys ``csv``, ``h5``, ``stats_csv``, ``json``,
     ``predictors_png``, ``midlines_png`` (each optional)."""
@@ -432,6 +332,8 @@ def write_outputs(st: dict, cfg: dict, results_json, out: dict) -> None:
         "U_resolved_extrap": ("L f", "geometric extrapolation of the per-period speeds"),
         "resolved_settled": ("1", f"last two periods within settle_tol = {rs.settle_tol}"),
         "resolved_change": ("1", "relative change of the last two periods' speeds"),
+        "resolved_t_end": ("1/f", "time the resolved run reached (t_end, or later: extended "
+                                  "until settled or max_t_end)"),
         "U_fine": ("L f", f"resolved speed at {rs.fine_resolution} cells per L"),
         "fine_settled": ("1", "the fine run's settling test"),
         "slip_resolved": ("1", "resolved speed over wave_speed (slip ratio)"),

@@ -136,6 +136,10 @@ ranking:
   t_end: 12.0                  # s (12 periods)
   checkpoint_interval: 0.5     # s; a stopped run resumes from its checkpoint (--restart)
   settle_tol: 0.01             # periodic: the last two periods' speeds within 1 %
+  # An unsettled run goes on from its end state, extend_periods periods at a time, until it
+  # settles or reaches max_t_end (s); null: t_end, no extension (config/ranking.yaml: 40)
+  extend_periods: 4
+  max_t_end: null
   bootstrap: 2000              # resamples of the 95 % intervals of tau and rho
   bootstrap_seed: 20261222
   confidence: 0.95

@@ -86,7 +86,10 @@ Units are SI throughout.
     also at ``points_dense_from + k points_dense_interval``, e.g. a fine sampling of the
     last period for period means; 0 = none),
     ``field_diag_every`` (steps), ``final_state`` (bool: keep the state at ``t_end`` as
-    ``final_state.h5``, a checkpoint another run can start from with ``--init-from``),
+    ``final_state.h5``, a checkpoint another run can start from with ``--init-from``; renamed
+    ``checkpoint.h5``, it also continues the same run, history and all, to a later
+    ``time.t_end`` with ``--restart`` -- for a run without field output, whose finished file
+    is not reopened; :func:`comparison.ranking_runs.run_resolved_gait` does so),
     ``state_times`` (s, ascending, inside ``(0, t_end)``: keep the state at the first step at
     or after each as ``state_t<time>.h5``, named by :func:`state_file`, there when the run
     finishes; the steps are not changed to land on them; times before the run's start are

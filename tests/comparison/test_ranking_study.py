@@ -11,6 +11,8 @@ import h5py
 import numpy as np
 import pytest
 
+from comparison import ranking_io
+from comparison import ranking_runs as rr
 from comparison import ranking_study as rst
 from comparison.elongated_body import ElongatedBodySettings, elongated_body, mean_thrust
 from comparison.predictors import ChainParams2D, chain_params
@@ -72,10 +74,10 @@ def test_leave_one_out_fit():
 
 def test_resolved_speed_settling_and_extrapolation():
     per = [0.1, 0.2, 0.25, 0.275]     # differences halve: limit 0.3
-    s = rst.resolved_speed({"U_over_Uw": per[-1], "U_over_Uw_periods": per, "t_end": 4.0}, 0.01)
+    s = rr.resolved_speed({"U_over_Uw": per[-1], "U_over_Uw_periods": per, "t_end": 4.0}, 0.01)
     assert s["U"] == 0.275 and s["U_extrap"] == pytest.approx(0.3)
     assert s["change"] == pytest.approx(0.025 / 0.275) and s["settled"] is False
-    s = rst.resolved_speed({"U_over_Uw": 0.3, "U_over_Uw_periods": [0.299, 0.3]}, 0.01)
+    s = rr.resolved_speed({"U_over_Uw": 0.3, "U_over_Uw_periods": [0.299, 0.3]}, 0.01)
     assert s["settled"] is True
 
 
@@ -154,15 +156,15 @@ def test_resolved_command_is_the_launch_command():
     rs = RankingSettings()
     g = Gait(3.6512329241641392, 2.7618280147539602, 6.1894325460464845, 6.059405601765197,
              1.5711162433680146)
-    cmd = rst.resolved_command("S5", g, 64, rs, "opt.json", "results/ranking/resolved/S5/n64")
+    cmd = rr.resolved_command("S5", g, 64, rs, "opt.json", "results/ranking/resolved/S5/n64")
     assert " ".join(cmd) == (
         "python -m ib_solver run --case eel2d-amr --set body.gait=[3.6512329241641392,"
         "2.7618280147539602,6.1894325460464845,6.059405601765197,1.5711162433680146] "
         "--set body.gait_results=opt.json --set resolution=64 --set amr.levels=3 "
         "--set amr.ratios=[4,4] --set amr.vorticity_thresholds=[0.5,1.0] --set time.t_end=12 "
-        "--set output.checkpoint_interval=0.5 --out results/ranking/resolved/S5/n64 "
-        "--restart --json")
-    c128 = " ".join(rst.resolved_command("G0", g, 128, rs, "o", "d"))
+        "--set output.checkpoint_interval=0.5 --set output.final_state=true "
+        "--out results/ranking/resolved/S5/n64 --restart --json")
+    c128 = " ".join(rr.resolved_command("G0", g, 128, rs, "o", "d"))
     assert ("body.gait=G0" in c128 and "amr.levels=4" in c128 and "amr.ratios=[4,4,2]" in c128
             and "amr.vorticity_thresholds=[0.5,1.0,2.0]" in c128)
 
@@ -220,15 +222,14 @@ def _study_end_to_end(tmp_path, monkeypatch, capsys, fine: bool):
     root = tmp_path / "results" / "ranking"
     names = rst.gait_names(cfg)
     assert names == ["G0", "G1", "S0"]
-    from comparison import ranking_io
 
     for g in names:
         for res in [16] + ([32] if fine and g in ("G0", "G1") else []):
             d = root / "resolved" / g / f"n{res}"
-            rst.run_resolved_gait(cfg, g, res, str(opt), d, d / "summary.json",
+            rr.run_resolved_gait(cfg, g, res, str(opt), d, d / "summary.json",
                                   tmp_path / f"{g}{res}.log")
         ranking_io.write_text(root / "predictors" / f"{g}.json",
-                              rst.dumps(rst.predictor_target(cfg, g, str(opt))))
+                              ranking_io.dumps(rst.predictor_target(cfg, g, str(opt))))
     out = {"csv": tmp_path / "t.csv", "h5": tmp_path / "t.h5", "stats_csv": tmp_path / "s.csv",
            "json": tmp_path / "s.json", "predictors_png": tmp_path / "p.png",
            "midlines_png": tmp_path / "m.png"}
@@ -299,8 +300,10 @@ def test_shipped_ranking_configs_are_valid():
     for cfg in (base, full):
         validate(copy.deepcopy(cfg), schema)
     assert RankingSettings.from_dict(base["ranking"]).enabled is False
+    assert RankingSettings.from_dict(base["ranking"]).settling_key() == []   # no extension
     rs = RankingSettings.from_dict(full["ranking"])
     assert rs.enabled and len(rs.fine_gaits) >= 8
+    assert rs.extend_periods == 4 and rs.t_max == 40.0 > rs.t_end      # on until settled
     names = rst.gait_names(full)
     assert len(names) == 37 and names[:5] == ["G0", "G1", "G2", "Gglobal", "Gmax3"]
     assert set(rst.fine_gait_names(full)) <= set(names)

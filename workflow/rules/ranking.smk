@@ -2,7 +2,8 @@
 # Science in comparison.ranking_study (and .predictors, .elongated_body); scripts are thin.
 #   rank_resolved    {RNK}/resolved/{gait}/n{res}/summary.json   one ib_solver eel2d-amr run per
 #                    gait and grid (the ib_solver CLI, --restart: a stopped run resumes from its
-#                    checkpoint; a finished one is never rerun)
+#                    checkpoint; a finished one is never rerun), to ranking.t_end and on from its
+#                    end state, extend_periods at a time, until settled or at max_t_end
 #   rank_predictors  {RNK}/predictors/{gait}.json                 every predictor of one gait
 #   ranking_study    table (CSV + HDF5), statistics, summary JSON, the two figures
 # `ranking.enabled` (false in config/config.yaml; config/ranking.yaml turns it on) adds
@@ -27,9 +28,13 @@ rule rank_resolved:
         summary=f"{RNK}/resolved/{{gait}}/n{{res}}/summary.json",
     params:
         # what makes the run (Snakemake reruns on a change): the gait, the grid's hierarchy,
-        # the simulated time and checkpoints
+        # the simulated time and checkpoints, and with extension on (max_t_end > t_end) the
+        # settling rule. A rerun continues the run from its folder's end state when the new
+        # settings ask for more time and otherwise only rewrites summary.json: raising
+        # max_t_end or tightening settle_tol continues the unsettled runs, a settled run is
+        # never run again (comparison.ranking_runs.run_resolved_gait)
         run=lambda wc: [wc.gait, int(wc.res), _RNK.amr(int(wc.res)), _RNK.t_end,
-                        _RNK.checkpoint_interval],
+                        _RNK.checkpoint_interval, *_RNK.settling_key()],
         outdir=lambda wc: f"{RNK}/resolved/{wc.gait}/n{wc.res}",
     wildcard_constraints:
         res=r"\d+",

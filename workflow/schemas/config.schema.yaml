@@ -486,6 +486,8 @@ properties:
       t_end: {type: number, exclusiveMinimum: 0, description: "simulated time (s)"}
       checkpoint_interval: {type: number, minimum: 0, description: "s between checkpoints (--restart resumes)"}
       settle_tol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "periodic when the last two periods' speeds differ by at most this (relative)"}
+      extend_periods: {type: integer, minimum: 1, description: "periods (1/f) an unsettled run goes on by at a time, from its end state"}
+      max_t_end: {type: ["number", "null"], exclusiveMinimum: 0, description: "s, >= t_end: the longest an unsettled run may go; null = t_end (no extension)"}
       bootstrap: {type: integer, minimum: 10, description: "bootstrap resamples of the intervals"}
       bootstrap_seed: {type: integer, minimum: 0}
       confidence: {type: number, minimum: 0.5, exclusiveMaximum: 1}

@@ -3,7 +3,8 @@
 import logging
 
 from comparison import ranking_io
-from comparison.ranking_study import dumps, predictor_target
+from comparison.ranking_io import dumps
+from comparison.ranking_study import predictor_target
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, force=True,
                     format="%(asctime)s %(levelname)s %(message)s")
