@@ -124,6 +124,40 @@ class VelocityBC:
                 fill_side(a, axis, kind, normal=(axis == d), upper=upper, g=g, inflow=inflow)
 
 
+class HomogeneousVelocityBC:
+    """The linear part of :class:`VelocityBC`: the rules with every prescribed boundary value
+    zero (the ghost rules of a velocity *correction*, e.g. the unknowns of a defect-correction
+    solve, :class:`~ib_solver.fluid.composite_face.CompositeFaceHelmholtz`).
+
+    Walls and slip walls are :class:`VelocityBC`'s (already homogeneous); the inflow side is
+    a wall (the correction of the inflow face is zero, its tangential value zero); on the
+    outflow side the normal component's boundary face is zero (it is prescribed by the
+    convective update, not solved for) and its ghosts copy it, and tangential components keep
+    the zero-gradient rule.
+    """
+
+    def __init__(self, domain):
+        self.domain = domain
+
+    def fill(self, level, patch, d: int, a: np.ndarray, g: int) -> None:
+        """Fill the physical ghosts of component ``d`` of ``patch`` (padded array ``a``)."""
+        dom = self.domain
+        box = patch.box
+        for axis in range(dom.dim):
+            if dom.periodic[axis]:
+                continue
+            for upper in (False, True):
+                if (box.hi[axis] != level.n[axis] - 1) if upper else (box.lo[axis] != 0):
+                    continue
+                kind = dom.side(axis, upper)
+                if kind == "inflow":
+                    kind = "wall"
+                elif kind == "outflow" and axis == d:
+                    # the face (prescribed, never an unknown) and its ghosts: zero
+                    a[_sl(a.ndim, axis, a.shape[axis] - g - 1)] = 0.0
+                fill_side(a, axis, kind, normal=(axis == d), upper=upper, g=g)
+
+
 class ScalarBC:
     """Zero-Neumann or zero-Dirichlet rules per side for a cell scalar.
 

@@ -81,3 +81,67 @@ def _sync_plan(fcomp, ccomp) -> list:
                                    inter.shift(tuple(-v for v in s)).slices(cb.lo)))
         plan.append((k, tuple(sl), tuple(shape), tuple(2 * a + 1 for a in range(dim)), writes))
     return plan
+
+
+def covered_point_values(ccomp, fine_level) -> None:
+    """Replace, in place, the coarse faces of ``ccomp`` (a ghost-filled face component) that
+    ``fine_level`` covers -- the means of the fine faces on them, after
+    :func:`synchronise_component` -- by estimates of the point values at their centres:
+    ``u - c sum_b delta_b^2 u`` over the axes ``b`` across the component (the coarse second
+    differences, ghosts included), ``c = (r^2 - 1) / (24 r^2)``, since the mean of the ``r``
+    fine faces across a coarse face along ``b`` is its centre value plus ``(r^2 - 1) h_f^2
+    u_bb / 24``.  Without it a coarse stencil reading a synchronised face sees an
+    ``O(h^2)`` error divided by ``h^2``: an ``O(1)`` truncation error on the faces next to
+    the fine level, which makes the composite viscous operator first order in the maximum
+    norm (:mod:`ib_solver.fluid.composite_face`).  The ghosts are not refilled."""
+    plans = ccomp.__dict__.setdefault("_point_plans", {})   # kept with the coarse data
+    plan = plans.get(id(fine_level))
+    if plan is None or plan[0] is not fine_level:
+        plan = plans[id(fine_level)] = (fine_level, _point_map(ccomp, fine_level))
+    plan[1].set(ccomp.buffer, ccomp.buffer.copy())
+
+
+def covered_point_matrix(ccomp, fine_level):
+    """:func:`covered_point_values` as ``(rows, A)``: ``buffer[rows] = (A @ buffer)`` (for
+    the assembled operators, :mod:`ib_solver.fluid.composite_matrix`)."""
+    m = _point_map(ccomp, fine_level)
+    return m.rows, m.A
+
+
+def _point_map(ccomp, fine_level) -> RowMap:
+    lc, d = ccomp.level, ccomp.d
+    r = refinement_ratio(fine_level, lc)
+    dim = lc.dim
+    c = (r * r - 1) / (24.0 * r * r)
+    per = [(-m, 0, m) if m else (0,) for m in lc.period]
+    rows, cols, vals = [], [], []
+    for k, p in enumerate(lc.patches):
+        fb = data_box(p, d)
+        covered = np.zeros(fb.shape, dtype=bool)
+        for fp in fine_level.patches:
+            cov = fp.box.coarsen(r).faces(d)
+            for s in itertools.product(*per):
+                inter = fb.intersection(cov.shift(s))
+                if not inter.empty:
+                    covered[inter.slices(fb.lo)] = True
+        if not covered.any():
+            continue
+        arr = ccomp.arrays[k]
+        base = ccomp.offsets[k] + np.arange(arr.size).reshape(arr.shape)
+        idx = base[ccomp._interior[k]][covered]
+        stride = [int(np.prod(arr.shape[b + 1:])) for b in range(dim)]
+        across = [b for b in range(dim) if b != d]
+        rows.append(idx)
+        cols.append(idx)
+        vals.append(np.full(idx.size, 1.0 + 2.0 * c * len(across)))
+        for b in across:
+            for s in (-stride[b], stride[b]):
+                rows.append(idx)
+                cols.append(idx + s)
+                vals.append(np.full(idx.size, -c))
+    if not rows:
+        return RowMap(np.zeros(0, dtype=np.int64), sparse.csr_matrix((0, ccomp.buffer.size)))
+    rows, cols, vals = np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
+    out, inv = np.unique(rows, return_inverse=True)
+    A = sparse.csr_matrix((vals, (inv, cols)), shape=(out.size, ccomp.buffer.size))
+    return RowMap(out, A)

@@ -17,7 +17,7 @@ A constant ``q`` gives zero fluxes, and the volume-weighted sum of ``L^c q`` tel
 boundary fluxes: with periodic or zero-Neumann sides and ``alpha = 0`` the problem is
 singular, solvable when ``sum f dV = 0``, and its solution is returned with zero volume mean.
 
-:class:`CompositeSolver` solves it, on a periodic domain small enough, directly: the operator
+:class:`CompositeSolver` solves it, when small enough, directly: the operator
 assembled as a sparse matrix (:mod:`ib_solver.fluid.composite_matrix`) and factorised once
 (SuperLU); otherwise by restarted GMRES (``scipy.sparse.linalg.gmres``; the
 operator is not symmetric at the interfaces) preconditioned by one multiplicative FAC V-cycle
@@ -138,7 +138,7 @@ def _scalar_kinds(domain, bc_lo, bc_hi):
 SMOOTH = 6
 #: the default refresh of the coarse–fine ghosts during a level's smoothing ("once", "sweep")
 GHOST_REFRESH = "sweep"
-#: the default unknowns up to which a periodic problem is factorised, per dimension
+#: the default unknowns up to which a problem is factorised, per dimension
 DIRECT_LIMIT = {2: 400_000, 3: 0}
 
 
@@ -169,15 +169,16 @@ class CompositeSolver:
         When a level's smoothing interpolates its coarse–fine ghosts (:meth:`_smooth_level`):
         before every sweep (default :data:`GHOST_REFRESH`), or before its first sweep only.
     direct_limit : int, optional
-        On a periodic domain the operator is assembled as a sparse matrix
-        (:mod:`ib_solver.fluid.composite_matrix`); up to this many unknowns (default
+        The operator is assembled as a sparse matrix
+        (:mod:`ib_solver.fluid.composite_matrix`; on a bounded domain with its physical
+        rules); up to this many unknowns (default
         :data:`DIRECT_LIMIT`: 400 000 in 2D, 0 in 3D) it is factorised once (SuperLU) and
         every solve is direct, above it GMRES uses the assembled matrix.  0: GMRES in every
         case.  In 3D the fill-in makes the factorisation cost more than it saves (1.4 s for
         the 23 000 cells of the 3D eel at L/32, whose hierarchy changes every few regrids
         early on; ``benchmarks/bench_composite_poisson.py``).
     assemble : bool
-        Assemble the operator on a periodic domain (GMRES multiplies by the matrix, faster
+        Assemble the operator (GMRES multiplies by the matrix, faster
         than the ghost fills and stencils of :meth:`matvec`); False keeps GMRES matrix-free.
     """
 
@@ -236,10 +237,10 @@ class CompositeSolver:
                                      max_cycles=100)
         self._reflux_plans = {}
         self._index = {}
-        self._matrix = None          # the assembled operator (periodic domains)
+        self._matrix = None          # the assembled operator
         self._lu = None
         self.assemble = bool(assemble)
-        #: unknowns up to which a periodic problem is solved directly (sparse LU)
+        #: unknowns up to which a problem is solved directly (sparse LU)
         self.direct_limit = (DIRECT_LIMIT[self.dim] if direct_limit is None
                              else direct_limit)
         self._prolong = [None] * len(self.levels)
@@ -466,8 +467,8 @@ class CompositeSolver:
 
     def _assembled(self):
         """The operator as a sparse matrix (:mod:`ib_solver.fluid.composite_matrix`), built on
-        first use; None on a bounded domain or when ``assemble`` is off (matrix-free)."""
-        if self._matrix is None and self.assemble and self.hierarchy.domain.all_periodic:
+        first use; None when ``assemble`` is off (matrix-free)."""
+        if self._matrix is None and self.assemble:
             from ib_solver.fluid.composite_matrix import cell_operator
 
             self._matrix = cell_operator(self)

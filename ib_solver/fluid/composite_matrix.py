@@ -1,9 +1,11 @@
-"""The composite operators assembled as sparse matrices (periodic domains).
+"""The composite operators assembled as sparse matrices.
 
 Every step of a composite operator is linear in the level buffers
 (:class:`~ib_solver.fields.data.PatchArrays`): averaging down or synchronising, the
-same-level copies, the coarse–fine interpolation (:mod:`ib_solver.fields.rowmaps`), the
-five/seven-point stencil on each patch and the refluxing.  Composing them, in the order the
+same-level copies, the homogeneous physical boundary rules on a bounded domain (each ghost
+beyond a side is plus or minus one entry of its patch, or zero: :func:`boundary_map`), the
+coarse–fine interpolation (:mod:`ib_solver.fields.rowmaps`), the five/seven-point stencil on
+each patch and the refluxing.  Composing them, in the order the
 matrix-free operators apply them, on the vector ``z`` of all levels' buffers gives the
 operator on the valid cells (or faces) as one sparse matrix:
 
@@ -22,7 +24,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import sparse
 
-from ib_solver.fields.face_restriction import synchronise_component
+from ib_solver.fields.face_restriction import covered_point_matrix, synchronise_component
 
 
 class _Z:
@@ -70,6 +72,40 @@ class _Z:
             base = self.bases[level]
             self.replace(sch.dst + base, sch.src + base, np.ones(sch.dst.size), sch.dst + base)
 
+    def boundary(self, field, level) -> None:
+        """The physical rules of ``field`` (after its copies, as ``fill_ghosts``)."""
+        if field.bc is None or field.level.all_periodic:
+            return
+        rows, cols, vals, written = boundary_map(field)
+        base = self.bases[level]
+        self.replace(rows + base, cols + base, vals, written + base)
+
+
+def boundary_map(field):
+    """The homogeneous physical boundary rules of a PatchArrays with ``bc`` as a linear map
+    of its level buffer: ``(rows, cols, vals, written)``, the rules setting
+    ``buffer[written] = 0`` and then ``buffer[rows] = vals * buffer[cols]`` (every rule of
+    :mod:`ib_solver.fields.boundary` with zero boundary values writes one entry of its patch
+    with a sign, or zero; edges and corners, filled axis after axis, compose to the same
+    form).  Found by filling a buffer that holds ``1 + index`` in every entry: a written
+    entry then holds ``+-(1 + source)`` or 0.  Raises ``ValueError`` for inhomogeneous rules."""
+    buf = field.buffer
+    saved = buf.copy()
+    tag = np.arange(1, buf.size + 1, dtype=float)
+    buf[...] = tag
+    for p, a in zip(field.level.patches, field.arrays, strict=True):
+        field.bc.fill(field.level, p, field.d, a, field.ghosts)
+    written = np.nonzero(buf != tag)[0]
+    v = buf[written].copy()
+    buf[...] = saved
+    nz = v != 0.0
+    mag = np.abs(v[nz])
+    src = mag.astype(np.int64) - 1
+    if np.any(mag != src + 1) or np.any(src < 0) or np.any(src >= buf.size):
+        raise ValueError("boundary_map: the physical rules are not homogeneous (a ghost is "
+                         "not plus or minus one entry)")
+    return written[nz], src, np.sign(v[nz]), written
+
 
 def stencil(field, level_index, z: _Z, alpha: float, beta: float, out_base: int, box_of):
     """``alpha q - beta L q`` on the entries ``box_of(patch)`` of every patch (rows in an
@@ -101,7 +137,7 @@ def stencil(field, level_index, z: _Z, alpha: float, beta: float, out_base: int,
 
 def cell_operator(solver) -> sparse.csr_matrix:
     """The operator of a :class:`~ib_solver.fluid.composite.CompositeSolver` on its valid
-    cells (the order of ``to_vector``), periodic domains."""
+    cells (the order of ``to_vector``)."""
     fields = solver._q
     z = _Z(fields)
     L = len(solver.levels)
@@ -119,6 +155,7 @@ def cell_operator(solver) -> sparse.csr_matrix:
             cf.interpolate(fields[l], fields[l - 1])
             z.rowmap(cf._plans[(None, fields[l].ghosts, fields[l - 1].ghosts)], l, l - 1, l)
         z.copies(fields[l], l)
+        z.boundary(fields[l], l)
     # K and R in the output space of apply() (per level, the patches' cells)
     out_base, o = [], 0
     rows, cols, vals = [], [], []
@@ -171,10 +208,19 @@ def face_operator(helm, d: int) -> sparse.csr_matrix:
     for l in range(L):
         if l > 0:
             z.copies(fields[l], l)
+            z.boundary(fields[l], l)
             cf = helm.cf[l]
             cf.interpolate(fields[l], fields[l - 1])
             z.rowmap(cf._plans[(d, fields[l].ghosts, fields[l - 1].ghosts)], l, l - 1, l)
         z.copies(fields[l], l)
+        z.boundary(fields[l], l)
+        if helm.point_values and l + 1 < L:
+            rows, A = covered_point_matrix(fields[l], fields[l + 1].level)
+            A = A.tocoo()
+            base = z.bases[l]
+            z.replace(rows[A.row] + base, A.col + base, A.data, rows + base)
+            z.copies(fields[l], l)
+            z.boundary(fields[l], l)
     rows, cols, vals, o = [], [], [], 0
     for l in range(L):
         r, c, v, o = stencil(fields[l], l, z, 0.0, 1.0, o, lambda p: p.box.faces(d))

@@ -23,10 +23,25 @@ level covers the domain reproduces :class:`~ib_solver.fluid.navier_stokes.INSSol
 solvers' tolerance.  The time step is one for all levels (no subcycling): the finest level's
 CFL number and viscous limit set it (:meth:`CompositeINSSolver.stable_dt`).
 
+Bounded domains (walls, slip walls, inflow-outflow) have the boundary semantics of the
+uniform solver (:mod:`ib_solver.fluid.bounded`): the velocity along its own non-periodic axis
+holds the boundary faces, prescribed (walls, slip walls: 0; inflow: ``Domain.inflow_values``
+at each level's resolution; outflow: the explicit first-order convective update
+``u_b - dt U (u_b - u_{b-1}) / h`` with each level's own ``h``, then synchronised); the
+ghosts beyond a side follow :class:`~ib_solver.fields.boundary.VelocityBC` on every level,
+patches touching the boundary included, and the coarse–fine interpolation next to a side
+reads the coarse level's physical ghosts.  Step 2 is then a defect correction
+(:meth:`~ib_solver.fluid.composite_face.CompositeFaceHelmholtz.correct`: the residual of
+``u^n`` with the boundary values of ``t^{n+1}``, a homogeneous solve for the correction), the
+projection has zero-Neumann sides for ``phi'`` at walls and the inflow and ``phi' = 0`` at
+the outflow (so the outflow faces are corrected and ``D^c u^{n+1} = 0``), and the pressure's
+mean is removed only when no side fixes it (no outflow).  A hierarchy whose finest level
+covers a bounded domain reproduces the uniform solver's multigrid path
+(:class:`~ib_solver.fluid.bounded.BoundedStokes`) to the solvers' tolerance.
+
 What is not done here (yet): refluxing of the advective momentum fluxes across coarse–fine
 interfaces (the advection term is evaluated per level from the synchronised, ghost-filled
-velocity, so total momentum is conserved only to the truncation error at the interfaces),
-bounded domains, regridding.
+velocity, so total momentum is conserved only to the truncation error at the interfaces).
 """
 
 from __future__ import annotations
@@ -37,6 +52,7 @@ from ib_solver.fields import CellField, FaceField, G, VelocityBC
 from ib_solver.fields.coarse_fine import FaceCoarseFine
 from ib_solver.fields.ghosts import data_box
 from ib_solver.fluid.advection import advection_term
+from ib_solver.fluid.bounded import _pressure_bcs
 from ib_solver.fluid.composite_face import CompositeFaceHelmholtz, fill_composite_face
 from ib_solver.fluid.composite_mac import CompositeProjection
 from ib_solver.fluid.measures import Curl
@@ -59,13 +75,17 @@ class CompositeINSSolver:
     Parameters
     ----------
     hierarchy : Hierarchy
-        Level 0 covers the (periodic) domain; finer levels properly nested.
+        Level 0 covers the domain (periodic or bounded); finer levels properly nested.
     rho, mu : float
         Density [kg/m^3] (> 0) and dynamic viscosity [Pa s] (>= 0).
     advection, cfl, viscous_number :
         As for :class:`~ib_solver.fluid.navier_stokes.INSSolver`.
     tol : float
         Relative residual of the composite solves.
+    point_values : bool
+        Coarse stencils read point values of the faces a finer level covers instead of the
+        means of the fine faces (:func:`~ib_solver.fluid.composite_face.fill_composite_face`;
+        second order in the maximum norm next to the fine level).  Default False.
 
     Attributes
     ----------
@@ -82,14 +102,13 @@ class CompositeINSSolver:
     """
 
     def __init__(self, hierarchy, rho: float, mu: float, advection: str = "koren",
-                 cfl: float = 0.3, viscous_number: float | None = 1.0, tol: float = 1e-11):
+                 cfl: float = 0.3, viscous_number: float | None = 1.0, tol: float = 1e-11,
+                 point_values: bool = False):
         if not isinstance(hierarchy, Hierarchy):
             raise ParameterError(f"hierarchy must be an ib_solver.mesh.Hierarchy, got "
                                  f"{type(hierarchy).__name__}")
         dom = hierarchy.domain
-        if not dom.all_periodic:
-            raise ParameterError("the composite-grid solver supports periodic domains only "
-                                 f"(domain bc: {dom.bc})")
+        self.point_values = bool(point_values)
         self.hierarchy = hierarchy
         self.levels = hierarchy.levels
         self.dim = dom.dim
@@ -97,12 +116,14 @@ class CompositeINSSolver:
          self.viscous_number) = fluid_parameters(rho, mu, advection, cfl, viscous_number)
         self.tol = require_range("tol", tol, 0.0, 1.0, lo_open=True, hi_open=True)
         self.velocities = [FaceField(lev, G, VelocityBC(dom)) for lev in self.levels]
-        self.projection = CompositeProjection(hierarchy, tol=tol)
+        plo, phi_hi = _pressure_bcs(dom)
+        self.projection = CompositeProjection(hierarchy, plo, phi_hi, tol=tol)
         self.cell_solver = self.projection.solver
         self.pressures = [CellField(lev, 1, self.cell_solver.bc) for lev in self.levels]
         self.cf = [None] + [FaceCoarseFine(self.levels[l], self.levels[l - 1])
                             for l in range(1, len(self.levels))]
-        self.helmholtz = CompositeFaceHelmholtz(hierarchy, 1.0, 0.0, tol=tol)
+        self.helmholtz = CompositeFaceHelmholtz(hierarchy, 1.0, 0.0, tol=tol,
+                                                point_values=self.point_values)
         self._rhs = [[[np.empty(data_box(p, d).shape) for p in lev.patches]
                       for lev in self.levels] for d in range(self.dim)]
         self._n_now = self._history_arrays()
@@ -122,7 +143,7 @@ class CompositeINSSolver:
         """Synchronise the velocity (finest level down) and fill every ghost, coarse–fine
         ghosts included."""
         for d in range(self.dim):
-            fill_composite_face([u[d] for u in self.velocities], self.cf)
+            fill_composite_face([u[d] for u in self.velocities], self.cf, self.point_values)
 
     def set_velocity(self, values) -> None:
         """Set the velocity from a callable ``values(d, x)`` of the face coordinates
@@ -179,7 +200,8 @@ class CompositeINSSolver:
         """The largest step [s] the finest level's CFL number and viscous limit allow."""
         speeds = self.speeds() if speeds is None else speeds
         h = self.levels[-1].dx
-        dt = convective_dt(None, h, self.cfl, 0.0, speeds=speeds)
+        dt = convective_dt(None, h, self.cfl, self.hierarchy.domain.inflow_peak,
+                           speeds=speeds)
         if self.viscous_number is not None:
             dt = min(dt, viscous_dt(self.rho, self.mu, h, self.dim, self.viscous_number))
         if not np.isfinite(dt):
@@ -227,12 +249,20 @@ class CompositeINSSolver:
                     out -= grad
         self.helmholtz.set_coefficients(rho / dt, 0.5 * mu)
         info = {"helmholtz_iterations": []}
+        bounded = not self.hierarchy.domain.all_periodic
+        if bounded:
+            self._outflow_values(dt)
         for d in range(dim):
             comps = [u[d] for u in self.velocities]
-            views = self.helmholtz.interiors(comps)
-            x = self.helmholtz.solve(d, self._rhs[d], x0=views)
-            self.helmholtz.from_vector(d, x, views)
-            fill_composite_face(comps, self.cf)
+            if bounded:
+                # the guess u^n with the boundary values of t^{n+1}, every ghost rule
+                fill_composite_face(comps, self.cf, self.point_values)
+                self.helmholtz.correct(d, comps, self._rhs[d])
+            else:
+                views = self.helmholtz.interiors(comps)
+                x = self.helmholtz.solve(d, self._rhs[d], x0=views)
+                self.helmholtz.from_vector(d, x, views)
+            fill_composite_face(comps, self.cf, self.point_values)
             info["helmholtz_iterations"].append(self.helmholtz.last_info["iterations"])
         # warm start: the previous step's increment (it changes slowly from step to step)
         phi, pinfo = self.projection.project(self.velocities, x0=self._phi_prev)
@@ -246,7 +276,10 @@ class CompositeINSSolver:
                 sl = patch.box.slices(p.origins[k])
                 p.arrays[k][sl] += (rho / dt) * q.arrays[k][patch.box.slices(q.origins[k])] \
                     + 0.5 * mu * lphi[l][k]
-        self._remove_pressure_mean()
+        if self.cell_solver.singular:
+            self._remove_pressure_mean()
+        else:
+            self.cell_solver.fill(self.pressures)
         self._check_finite(dt)
         if self._n_prev is None:
             self._n_prev = self._history_arrays()
@@ -255,6 +288,23 @@ class CompositeINSSolver:
         self.steps += 1
         self.version += 1
         self.last_info = info
+
+    def _outflow_values(self, dt: float) -> None:
+        """Set the outflow faces of every level to ``t^{n+1}``: the explicit first-order
+        convective update ``u_b - dt U (u_b - u_{b-1}) / h`` (``U = Domain.inflow``, each
+        level's own ``h``; :meth:`~ib_solver.fluid.bounded.BoundedStokes.boundary_values`).
+        Walls and the inflow need nothing: their faces are set by the ghost rules."""
+        dom = self.hierarchy.domain
+        if dom.bc[0] != "inflow-outflow":
+            return
+        for lev, u in zip(self.levels, self.velocities, strict=True):
+            c = max(dom.inflow, 0.0) * dt / lev.dx
+            comp = u[0]
+            for k, p in enumerate(lev.patches):
+                if p.box.hi[0] != lev.n[0] - 1:
+                    continue
+                v = comp.interior(k)
+                v[-1] -= c * (v[-1] - v[-2])
 
     def _remove_pressure_mean(self) -> None:
         s = self.cell_solver
@@ -334,7 +384,8 @@ class CompositeINSSolver:
             levels = [Level(dom, b, ratio=r, number=l) for l, (r, b) in enumerate(stored)]
             target = CompositeINSSolver(Hierarchy(dom, levels), self.rho, self.mu,
                                         advection=self.advection, cfl=self.cfl,
-                                        viscous_number=self.viscous_number, tol=self.tol)
+                                        viscous_number=self.viscous_number, tol=self.tol,
+                                        point_values=self.point_values)
         target._load(state)
         return target
 
@@ -375,7 +426,8 @@ class CompositeINSSolver:
         coarse cell outward).  Not conserved to round-off across coarse–fine interfaces: the
         face unknowns' fluxes are not refluxed (IBAMR's scheme), so the total drifts at the
         truncation error, second order in the grid spacing
-        (``tests/ib_solver/test_composite_ns.py``)."""
+        (``tests/ib_solver/test_composite_ns.py``).  On a bounded domain the prescribed
+        boundary faces are left out (:func:`~ib_solver.fluid.composite_face.face_volumes`)."""
         return [float(self.rho * np.dot(*self._valid_faces(d))) for d in range(self.dim)]
 
     def enstrophy(self) -> float:

@@ -3,7 +3,8 @@
 :func:`regrid_solver` builds a :class:`~ib_solver.fluid.composite_ns.CompositeINSSolver` on
 the new hierarchy and fills it level by level, coarsest first:
 
-* level 0 (the whole domain, never changed) is copied;
+* level 0 (the whole domain, never changed) is copied (with ``point_values`` the old
+  velocity's covered faces are synchronised back to the means of the fine faces first);
 * on a finer level, every entry is first prolonged from the new coarser level
   (:mod:`ib_solver.fluid.prolongation`: the velocity divergence-preserving, the advection
   history piecewise linear, the pressure piecewise linear), then overwritten wherever the old
@@ -13,6 +14,14 @@ the new hierarchy and fills it level by level, coarsest first:
   refilled; the pressure is averaged down;
 * optionally a regrid projection (:class:`~ib_solver.fluid.composite_mac.CompositeProjection`)
   removes the divergence made where old fine data meet prolonged data.
+
+On a bounded domain the ghosts beyond the sides are the physical rules of every level (the
+prolongation next to a wall reads them) and the boundary faces are prolonged like the others,
+then reset by those rules.  Walls, slip walls and a uniform inflow keep the field
+divergence-free without the projection; a non-uniform (parabolic) inflow does not: each
+level samples the profile at its own faces, and the mean of the fine inflow faces on a
+coarse one differs from the coarse value by ``O(h^2)``, so a level appearing or vanishing at
+the inflow changes the flux through it -- the regrid projection (the default) removes that.
 
 The time-step history (``dt_prev``, the step count) carries over, so the AB2 step after a
 regrid is the one it would have been.
@@ -52,8 +61,15 @@ def regrid_solver(old: CompositeINSSolver, hierarchy, divergence_preserving: boo
     """The state of ``old`` on ``hierarchy`` (same domain; level 0 unchanged); see the
     module docstring.  Returns the new solver (``old`` is left as it was)."""
     new = CompositeINSSolver(hierarchy, old.rho, old.mu, advection=old.advection, cfl=old.cfl,
-                             viscous_number=old.viscous_number, tol=old.tol)
+                             viscous_number=old.viscous_number, tol=old.tol,
+                             point_values=old.point_values)
     dim = new.dim
+    old_vel = old.velocities
+    if old.point_values:
+        # the covered faces as the means of the fine faces again (what the divergence and
+        # the divergence-preserving prolongation read), on copies: ``old`` is kept as it was
+        old_vel = [f.copy() for f in old.velocities]
+        old.projection.synchronise(old_vel)
     has_hist = old._n_prev is not None
     # the history as ghost-filled FaceFields per level (scratch, for the prolongation)
     old_hist = _history_fields(old) if has_hist else None
@@ -75,7 +91,7 @@ def regrid_solver(old: CompositeINSSolver, hierarchy, divergence_preserving: boo
         if l < old.hierarchy.n_levels:
             olev = old.levels[l]
             for d in range(dim):
-                src, dst = old.velocities[l][d], new.velocities[l][d]
+                src, dst = old_vel[l][d], new.velocities[l][d]
                 _copy_overlap(dst.arrays, dst.origins, [data_box(p, d) for p in lev.patches],
                               src.arrays, src.origins, [data_box(p, d) for p in olev.patches])
                 if has_hist:

@@ -76,7 +76,8 @@ def build_fluid(cfg: dict, hierarchy: Hierarchy):
     if hierarchy.n_levels > 1 or cfg["amr"]["levels"] > 1:
         return CompositeINSSolver(hierarchy, fl["rho"], fl["mu"], advection=fl["advection"],
                                   cfl=fl["cfl"], viscous_number=fl["viscous_number"],
-                                  tol=cfg["amr"]["tol"])
+                                  tol=cfg["amr"]["tol"],
+                                  point_values=cfg["amr"]["point_values"])
     return INSSolver(hierarchy, fl["rho"], fl["mu"], advection=fl["advection"], cfl=fl["cfl"],
                      viscous_number=fl["viscous_number"], workers=fl["workers"])
 

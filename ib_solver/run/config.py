@@ -45,9 +45,13 @@ Units are SI throughout.
     ``reuse_buffer`` cells, 0 ... ``tag_buffer``, and every point's stencil with
     ``regrid_interval + 1`` finest cells to spare, and has at most ``1 + reuse_tolerance``
     times the new one's cells; see :mod:`ib_solver.ib.adaptive`),
-    ``tol`` (relative residual of the composite solves).  With ``levels > 1``,
+    ``tol`` (relative residual of the composite solves), ``point_values`` (bool, default
+    false: the coarse viscous stencils next to a finer level read point values of the
+    faces it covers instead of the means of the fine faces, second order in the maximum
+    norm there; see :mod:`ib_solver.fluid.composite_face`).  With ``levels > 1``,
     ``resolution`` is that of the finest level and the coarsest has ``1 / prod(ratios)`` of
-    it; periodic domains only.
+    it; any ``domain.bc`` (walls, slip walls and the inflow-outflow channel as on the
+    uniform grid, fine patches may touch them).
 ``ib``
     ``kernel`` (``IB_4``, ``IB_3``), ``projection`` (bool: the optional projection),
     ``deformation_velocity_time`` (``midpoint``: the eel's deformation velocity imposed on
@@ -143,7 +147,8 @@ DEFAULTS: dict[str, Any] = {
     "amr": {"levels": 1, "ratios": None, "regrid_interval": 0.5, "tag_buffer": 2,
             "nesting_buffer": 1, "vorticity_thresholds": None, "efficiency": 0.6,
             "combine": 0.8, "min_patch": 8, "max_patch": 512, "regrid_projection": True,
-            "tol": 1e-10, "tag_bodies": True, "reuse_tolerance": None, "reuse_buffer": 1},
+            "tol": 1e-10, "tag_bodies": True, "reuse_tolerance": None, "reuse_buffer": 1,
+            "point_values": False},
     "ib": {"kernel": "IB_4", "projection": False, "deformation_velocity_time": "midpoint"},
     "fringe": {"enabled": True, "x0": 20.0, "x1": 24.0, "sigma_max": 5.0},
     "frame": {"enabled": False, "tau": 1.0},
@@ -462,7 +467,7 @@ def _validate_amr(cfg: dict, n: list[int], dim: int) -> list[int]:
     require_range("amr.combine", am["combine"], 0.0, 1.0, lo_open=True)
     mn = require_int("amr.min_patch", am["min_patch"], 1, None)
     require_int("amr.max_patch", am["max_patch"], 2 * mn - 1, None)
-    for key in ("regrid_projection", "tag_bodies"):
+    for key in ("regrid_projection", "tag_bodies", "point_values"):
         if not isinstance(am[key], bool):
             raise ParameterError(f"amr.{key} must be true or false, got {am[key]!r}")
     require_range("amr.tol", am["tol"], 0.0, 1e-4, lo_open=True)
@@ -482,9 +487,6 @@ def _validate_amr(cfg: dict, n: list[int], dim: int) -> list[int]:
         if n[a] % total:
             raise ParameterError(f"resolution: the finest level's {n[a]} cells along axis {a} "
                                  f"must be a multiple of prod(amr.ratios) = {total}")
-    if any(bc != "periodic" for bc in cfg["domain"]["bc"]):
-        raise ParameterError("amr.levels > 1 needs domain.bc periodic on every axis (the "
-                             f"composite solver's limit for now), got {cfg['domain']['bc']}")
     if cfg["mesh"]["patches"] is not None:
         raise ParameterError("mesh.patches sets the patches of a uniform grid; with amr.levels "
                              "> 1 the patches come from the clustering (set it to null)")

@@ -301,7 +301,7 @@ def test_an_adaptive_eel_run_reports_its_hierarchy():
     ({"amr.efficiency": 1.5}, "amr.efficiency"),
     ({"amr.reuse_tolerance": -0.1}, "amr.reuse_tolerance"),
     ({"amr.reuse_buffer": 3}, "amr.reuse_buffer"),
-    ({"domain.bc": ["periodic", "wall"]}, "amr.levels > 1 needs domain.bc periodic"),
+    ({"amr.point_values": 1}, "amr.point_values must be true or false"),
 ])
 def test_bad_amr_settings_are_refused_before_any_step(over, match):
     with pytest.raises(ParameterError, match=match):

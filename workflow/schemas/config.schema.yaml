@@ -301,6 +301,7 @@ properties:
               tag_bodies: {type: boolean}
               reuse_tolerance: {type: [number, "null"], minimum: 0}
               reuse_buffer: {type: integer, minimum: 0}
+              point_values: {type: boolean}
           ib:
             type: object
             additionalProperties: false
