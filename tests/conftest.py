@@ -10,6 +10,11 @@ import yaml
 os.environ.setdefault("MPLBACKEND", "Agg")
 os.environ.setdefault("NUMBA_CACHE_DIR", os.path.join(tempfile.gettempdir(), "undulate-numba-cache"))
 os.environ.setdefault("NUMBA_THREADING_LAYER", "workqueue")
+# one BLAS thread, as ib_solver sets it when imported first (ib_solver/__init__.py): here
+# NumPy is often imported before ib_solver, and a multi-threaded BLAS made the small
+# dense products inside GMRES 3-4 times slower on a busy 2-core machine
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
 from tests.snakemake_run import REPO, run_snakemake  # noqa: E402
 
