@@ -30,8 +30,9 @@ across the component, :func:`~ib_solver.fields.face_restriction.covered_point_va
 before the coarse stencils and the next level's coarse–fine ghosts read them, and the
 operator is second order (2.01, 2.00, 2.00 and 2.01, 1.99, 1.99 there; walls:
 ``tests/ib_solver/test_composite_bounded.py``).  The projection is not affected: it
-synchronises again (means) before it takes the composite divergence.  Off by default (the
-scheme of the validated periodic runs).
+synchronises again (means) before it takes the composite divergence.  On by default since 2026-12-21; the adaptive runs of
+VALIDATION.md made before used the means (on the G1 eel at 128 cells per L to t = 1/f the
+switch changes the velocity by 3e-6 relative, for 1.6 % more CPU).
 
 Solver: restarted GMRES (``scipy.sparse.linalg.gmres``; the operator is not symmetric at the
 interfaces) with a point-Jacobi preconditioner.  For the Crank–Nicolson viscous step
@@ -194,13 +195,13 @@ class CompositeFaceHelmholtz:
         Assemble the operator as sparse matrices (:meth:`assemble`) for fast products.
     point_values : bool
         Let the coarse stencils read point values of the covered faces instead of the means
-        of the fine faces (:func:`fill_composite_face`; the module doc).  Default False (the
-        scheme as it was: first order in the maximum norm on the coarse faces next to the
-        fine level once the grid is fine enough).
+        of the fine faces (:func:`fill_composite_face`; the module doc).  Default True; False is
+        the scheme as it was before 2026-12-21, first order in the maximum norm on the coarse
+        faces next to the fine level once the grid is fine enough.
     """
 
     def __init__(self, hierarchy, alpha: float, beta: float, tol: float = 1e-12,
-                 assemble: bool = True, point_values: bool = False):
+                 assemble: bool = True, point_values: bool = True):
         dom = hierarchy.domain
         self.hierarchy = hierarchy
         self.levels = hierarchy.levels

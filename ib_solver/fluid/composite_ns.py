@@ -85,7 +85,8 @@ class CompositeINSSolver:
     point_values : bool
         Coarse stencils read point values of the faces a finer level covers instead of the
         means of the fine faces (:func:`~ib_solver.fluid.composite_face.fill_composite_face`;
-        second order in the maximum norm next to the fine level).  Default False.
+        second order in the maximum norm next to the fine level).  Default True (False: the
+        scheme of the adaptive runs made before 2026-12-21).
 
     Attributes
     ----------
@@ -103,7 +104,7 @@ class CompositeINSSolver:
 
     def __init__(self, hierarchy, rho: float, mu: float, advection: str = "koren",
                  cfl: float = 0.3, viscous_number: float | None = 1.0, tol: float = 1e-11,
-                 point_values: bool = False):
+                 point_values: bool = True):
         if not isinstance(hierarchy, Hierarchy):
             raise ParameterError(f"hierarchy must be an ib_solver.mesh.Hierarchy, got "
                                  f"{type(hierarchy).__name__}")
@@ -410,8 +411,12 @@ class CompositeINSSolver:
 
     # ------------------------------------------------------------------ measures
     def max_divergence(self) -> float:
-        """``max |D^c u|`` over the valid cells [1/s]."""
-        return self.projection.max_divergence(self.velocities)
+        """``max |D^c u|`` over the valid cells [1/s].  No side effect: the divergence reads
+        synchronised faces (the means of the fine faces), which with :attr:`point_values` are
+        not the state's covered faces, so it is taken of a copy (a diagnostic that changed
+        them changed the next step: a resumed run then differed from an uninterrupted one)."""
+        u = [f.copy() for f in self.velocities] if self.point_values else self.velocities
+        return self.projection.max_divergence(u)
 
     def _valid_faces(self, d: int):
         """Component ``d`` on the valid faces and each face's control volume

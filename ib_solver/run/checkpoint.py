@@ -102,6 +102,19 @@ def save(sim, path) -> None:
     io.write_checkpoint(path, to_tree(sim))
 
 
+def config_differences(a: dict, b: dict, prefix: str = "") -> list[str]:
+    """The dotted keys whose values differ between two recorded configurations, with the
+    two values (``amr.point_values: False != True``)."""
+    out = []
+    for k in sorted(set(a) | set(b)):
+        x, y = a.get(k), b.get(k)
+        if isinstance(x, dict) and isinstance(y, dict):
+            out += config_differences(x, y, f"{prefix}{k}.")
+        elif x != y:
+            out.append(f"{prefix}{k}: {x!r} != {y!r}")
+    return out
+
+
 def restore(sim, path) -> int:
     """Load ``path`` into ``sim`` (built from the same configuration); return the field frame count.
 
@@ -115,8 +128,10 @@ def restore(sim, path) -> int:
     except ParameterError as e:
         raise ValueError(f"checkpoint {path} was written by a different configuration "
                          f"({e})") from e
-    if stored != sim.config_for_record():
-        raise ValueError(f"checkpoint {path} was written by a different configuration")
+    current = sim.config_for_record()
+    if stored != current:
+        raise ValueError(f"checkpoint {path} was written by a different configuration "
+                         f"(differing: {', '.join(config_differences(stored, current))})")
     sim.ib.load_state_dict(integrator_state(tree, path))
     ad = tree.get("adaptive") or {}
     if sim.adaptive is not None and ad:

@@ -46,9 +46,10 @@ Units are SI throughout.
     ``regrid_interval + 1`` finest cells to spare, and has at most ``1 + reuse_tolerance``
     times the new one's cells; see :mod:`ib_solver.ib.adaptive`),
     ``tol`` (relative residual of the composite solves), ``point_values`` (bool, default
-    false: the coarse viscous stencils next to a finer level read point values of the
+    true: the coarse viscous stencils next to a finer level read point values of the
     faces it covers instead of the means of the fine faces, second order in the maximum
-    norm there; see :mod:`ib_solver.fluid.composite_face`).  With ``levels > 1``,
+    norm there; false is the scheme of the adaptive runs before 2026-12-21, first order
+    there; see :mod:`ib_solver.fluid.composite_face`).  With ``levels > 1``,
     ``resolution`` is that of the finest level and the coarsest has ``1 / prod(ratios)`` of
     it; any ``domain.bc`` (walls, slip walls and the inflow-outflow channel as on the
     uniform grid, fine patches may touch them).
@@ -148,7 +149,7 @@ DEFAULTS: dict[str, Any] = {
             "nesting_buffer": 1, "vorticity_thresholds": None, "efficiency": 0.6,
             "combine": 0.8, "min_patch": 8, "max_patch": 512, "regrid_projection": True,
             "tol": 1e-10, "tag_bodies": True, "reuse_tolerance": None, "reuse_buffer": 1,
-            "point_values": False},
+            "point_values": True},
     "ib": {"kernel": "IB_4", "projection": False, "deformation_velocity_time": "midpoint"},
     "fringe": {"enabled": True, "x0": 20.0, "x1": 24.0, "sigma_max": 5.0},
     "frame": {"enabled": False, "tau": 1.0},
@@ -211,11 +212,23 @@ def record(cfg: dict) -> dict:
 def recorded(config_json: str) -> dict:
     """A recorded configuration (``config_json`` of a checkpoint) brought to the current keys.
 
-    Keys added to :data:`DEFAULTS` after the checkpoint was written take their defaults, which
-    reproduce the behaviour of the code that wrote it, so such a checkpoint still resumes.  Raises
-    :class:`ParameterError` for keys this version does not know.
+    Keys added to :data:`DEFAULTS` after the checkpoint was written take the value that
+    reproduces the behaviour of the code that wrote it: their default, or for a key whose
+    default differs from that behaviour its entry in :data:`ABSENT_MEANS`; so such a
+    checkpoint still resumes as it was run.  Raises :class:`ParameterError` for keys this
+    version does not know.
     """
-    return record(merge(DEFAULTS, json.loads(config_json)))
+    raw = json.loads(config_json)
+    for (section, key), value in ABSENT_MEANS.items():
+        if isinstance(raw.get(section), dict) and key not in raw[section]:
+            raw[section][key] = copy.deepcopy(value)
+    return record(merge(DEFAULTS, raw))
+
+
+#: What a key added later with a default that changes the behaviour means when a recorded
+#: configuration lacks it (the code before the key behaved so): ``amr.point_values`` appeared
+#: with the default false (2026-12-21) and became true the same day.
+ABSENT_MEANS = {("amr", "point_values"): False}
 
 
 def apply_set(cfg: dict, assignment: str) -> dict:

@@ -408,7 +408,8 @@ def test_an_adaptive_run_starts_from_a_coarser_adaptive_state_with_a_level_added
     they were and the start's regrid adds the finer level (body and vorticity tags; the
     level below may grow to nest it), with a divergence-free composite velocity; the time
     and the body carry over; the coarsest level's velocity changes only by the regrid
-    projection and the synchronisation under the new level (a few per cent here)."""
+    projection and the synchronisation under the new level (a few per cent here: 2.2 % of
+    the largest speed, 2.18 % with ``amr.point_values`` off)."""
     src = Simulation(_cylinder_amr(**{"output.final_state": True}), outdir=tmp_path / "a")
     src.run(progress=False)
     u0 = [a.copy() for a in src.fluid.velocities[0][0].arrays]
@@ -419,7 +420,7 @@ def test_an_adaptive_run_starts_from_a_coarser_adaptive_state_with_a_level_added
     assert sim.hierarchy.n_levels == 3 and sim.ib.t == pytest.approx(src.ib.t)
     assert sim.init_from["resolution"] == 8.0
     assert sim.grid.dx == pytest.approx(1 / 16)
-    div = sim.fluid.projection.max_divergence(sim.fluid.velocities)
+    div = sim.fluid.max_divergence()       # of a copy: the state's covered faces unchanged
     umax = max(float(np.abs(a).max()) for a in u0)
     assert div <= 1e-9 * umax / sim.grid.dx
     du = max(float(np.abs(a - b).max()) for a, b in

@@ -237,3 +237,21 @@ def test_cli_json_summary_swimmer_and_refusal(tmp_path):
     bad = _cli("run", "--config", str(cfg), "--set", "fluid.mu=-0.1", "--json")
     assert bad.returncode == 2
     assert "fluid.mu" in json.loads(bad.stdout)["error"]
+
+
+def test_a_recorded_configuration_without_a_later_key_means_the_old_behaviour():
+    """``amr.point_values`` became true by default after checkpoints without it were written
+    (with the means of the fine faces): such a record reads as ``point_values: false``, so
+    it resumes only under the scheme it was run with, and the refusal names the key."""
+    from ib_solver.run.checkpoint import config_differences
+    from ib_solver.run.config import DEFAULTS, merge, record, recorded, validate
+
+    cfg = validate(merge(DEFAULTS, {"amr": {"levels": 2, "ratios": [2],
+                                            "vorticity_thresholds": [1.0]}}))
+    assert cfg["amr"]["point_values"] is True
+    old = record(cfg)
+    del old["amr"]["point_values"]
+    back = recorded(json.dumps(old))
+    assert back["amr"]["point_values"] is False
+    assert config_differences(back, record(cfg)) == ["amr.point_values: False != True"]
+    assert recorded(json.dumps(record(cfg))) == record(cfg)
