@@ -5,7 +5,8 @@ adaptive time spent in the composite solves (projection, viscous solves) and in 
 Usage::
 
     python benchmarks/bench_amr_step.py [--case eel2d-amr] [--uniform eel2d]
-        [--resolution 256] [--set body.gait=G1 ...] [--warmup-time 0.5 | --restart DIR]
+        [--resolution 256] [--set body.gait=G1 ...] [--amr-set amr.levels=4 ...]
+        [--warmup-time 0.5 | --restart DIR]
         [--steps 20] [--rounds 4] [--reuse-tolerance X | --no-reuse] [--json]
 
 Smallest: ``--resolution 32 --warmup-time 0 --steps 2 --rounds 2``.
@@ -20,7 +21,9 @@ included, in ``--rounds`` blocks, the two runs' blocks interleaved (the order al
 ABBA from round to round, ``timing.order``), and the seconds per step are the totals over
 all blocks.  The shares come from ``--steps`` more adaptive steps under the profiler (not
 timed).  ``--reuse-tolerance`` / ``--no-reuse`` replace the case's ``amr.reuse_tolerance``
-for the timed steps (see :mod:`ib_solver.ib.adaptive`).
+for the timed steps (see :mod:`ib_solver.ib.adaptive`).  ``--set`` applies to both runs,
+``--amr-set`` to the adaptive one only (e.g. a uniform case made adaptive: ``--case
+eel2d-frame --uniform eel2d-frame --amr-set amr.levels=4 ...``).
 """
 
 from __future__ import annotations
@@ -146,6 +149,8 @@ def main(argv=None) -> int:
     ap.add_argument("--resolution", type=float, default=256.0)
     ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                     help="a setting of both runs (JSON value), as for python -m ib_solver run")
+    ap.add_argument("--amr-set", action="append", default=[], metavar="NAME=VALUE",
+                    help="a setting of the adaptive run only (after --set)")
     start = ap.add_mutually_exclusive_group()
     start.add_argument("--warmup-time", type=float, default=0.5)
     start.add_argument("--restart", default=None, metavar="DIR",
@@ -163,10 +168,11 @@ def main(argv=None) -> int:
     if not 1 <= a.rounds <= a.steps:
         ap.error(f"--rounds must be in [1, --steps], got {a.rounds}")
     sets = _parse_sets(a.set)
+    amr_sets = {**sets, **_parse_sets(a.amr_set)}
     tol = None if a.no_reuse else (a.reuse_tolerance if a.reuse_tolerance is not None
                                    else "case")
     with contextlib.ExitStack() as stack:
-        sims = {"adaptive": prepare(stack, a.case, a.resolution, sets,
+        sims = {"adaptive": prepare(stack, a.case, a.resolution, amr_sets,
                                     warmup=0.0 if a.restart else a.warmup_time,
                                     restart=a.restart, reuse=tol),
                 "uniform": prepare(stack, a.uniform, a.resolution, sets)}

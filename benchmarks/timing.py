@@ -6,9 +6,17 @@ machine fall on every variant alike; :func:`rotated_runs` calls whole runs that 
 own clocks in that order (:func:`order`).
 """
 
+import os
 import time
 
-import numpy as np
+# One BLAS thread, as ib_solver sets it when it is imported before NumPy: the benchmarks
+# import this module (and so NumPy) first, and a threaded OpenBLAS made the composite
+# solves' GMRES three times slower on a busy 2-core machine (bench_amr_step on the eel,
+# 2026-12-21: 0.0876 against 0.0294 s a step) -- timings made so measured BLAS contention.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import numpy as np  # noqa: E402
 
 
 def call_times(fn, repeats: int) -> np.ndarray:
