@@ -69,7 +69,9 @@ def _velocity_bcs(grid: Domain, d: int):
     return tuple(cen), tuple(lo), tuple(hi)
 
 
-def _pressure_bcs(grid: Domain):
+def pressure_bcs(grid: Domain):
+    """The sides of the pressure increment per axis, ``(lo, hi)``: periodic, zero Neumann
+    (walls, slip walls, the inflow) or zero Dirichlet (the outflow)."""
     lo, hi = [], []
     for kind in grid.bc:
         if kind == "periodic":
@@ -112,7 +114,7 @@ class BoundedStokes:
         self.h = grid.dx
         self._vel_mg = [None] * self.dim
         self._vel_coef = [None] * self.dim
-        plo, phi_hi = _pressure_bcs(dom)
+        plo, phi_hi = pressure_bcs(dom)
         self._plo, self._phi_hi = plo, phi_hi
         self.p_mg = Multigrid(grid.n, self.h, ("cell",) * self.dim, plo, phi_hi, 0.0, 1.0,
                               tol=tol, max_cycles=100)

@@ -52,7 +52,7 @@ from ib_solver.fields import CellField, FaceField, G, VelocityBC
 from ib_solver.fields.coarse_fine import FaceCoarseFine
 from ib_solver.fields.ghosts import data_box
 from ib_solver.fluid.advection import advection_term
-from ib_solver.fluid.bounded import _pressure_bcs
+from ib_solver.fluid.bounded import pressure_bcs
 from ib_solver.fluid.composite_face import CompositeFaceHelmholtz, fill_composite_face
 from ib_solver.fluid.composite_mac import CompositeProjection
 from ib_solver.fluid.measures import Curl
@@ -117,7 +117,7 @@ class CompositeINSSolver:
          self.viscous_number) = fluid_parameters(rho, mu, advection, cfl, viscous_number)
         self.tol = require_range("tol", tol, 0.0, 1.0, lo_open=True, hi_open=True)
         self.velocities = [FaceField(lev, G, VelocityBC(dom)) for lev in self.levels]
-        plo, phi_hi = _pressure_bcs(dom)
+        plo, phi_hi = pressure_bcs(dom)
         self.projection = CompositeProjection(hierarchy, plo, phi_hi, tol=tol)
         self.cell_solver = self.projection.solver
         self.pressures = [CellField(lev, 1, self.cell_solver.bc) for lev in self.levels]
