@@ -21,11 +21,6 @@ def read_json(path) -> dict:
         return json.load(f)
 
 
-def write_text(path, text: str) -> None:
-    """Write ``text`` whole (a temporary file renamed into place)."""
-    files.write_text(path, text)
-
-
 def finite_or_none(x):
     """JSON-safe number."""
     if isinstance(x, float) and not math.isfinite(x):

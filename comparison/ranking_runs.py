@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from undulate_shared import files
 from undulate_shared.validation import ParameterError
 
 from . import ranking_io
@@ -167,7 +168,7 @@ def _adopt_finished_run(outdir: Path, cmd: list[str], results_json, note) -> dic
 
 
 def _save_progress(outdir: Path, prog: dict) -> None:
-    ranking_io.write_text(outdir / PROGRESS_FILE, dumps(prog))
+    files.write_text(outdir / PROGRESS_FILE, dumps(prog))
 
 
 def _discard_state(outdir: Path) -> list[str]:
@@ -330,7 +331,7 @@ def run_resolved_gait(cfg: dict, gait_name: str, resolution: int, results_json, 
                          "max_t_end": rs.t_max, "stopped": why,
                          "segments": [g["t_end"] for g in segs],
                          "reused": any(g["reason"] == "adopted" for g in segs)})
-    ranking_io.write_text(summary_path, dumps(out))
+    files.write_text(summary_path, dumps(out))
     note(f"settling: {'settled' if sp['settled'] else 'not settled'} at t = "
          f"{out['t_reached']:g} s after {n_ext} extension(s) (stopped: {why}; last change "
          f"{sp['change']:.3g})")

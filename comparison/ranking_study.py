@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
+from undulate_shared import files
 from undulate_shared.validation import ParameterError
 
 from . import io, ranking
@@ -345,7 +346,7 @@ def write_outputs(st: dict, cfg: dict, results_json, out: dict) -> None:
     if "stats_csv" in out:
         ranking_io.write_statistics_csv(st["predictors"], out["stats_csv"])
     if "json" in out:
-        ranking_io.write_text(out["json"], dumps(st))
+        files.write_text(out["json"], dumps(st))
     if "predictors_png" in out:
         import matplotlib.pyplot as plt
 

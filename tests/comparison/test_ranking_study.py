@@ -17,6 +17,7 @@ from comparison import ranking_study as rst
 from comparison.elongated_body import ElongatedBodySettings, elongated_body, mean_thrust
 from comparison.predictors import ChainParams2D, chain_params
 from comparison.ranking_config import RankingSettings
+from undulate_shared import files
 from undulate_shared.validation import ParameterError
 
 
@@ -228,8 +229,8 @@ def _study_end_to_end(tmp_path, monkeypatch, capsys, fine: bool):
             d = root / "resolved" / g / f"n{res}"
             rr.run_resolved_gait(cfg, g, res, str(opt), d, d / "summary.json",
                                   tmp_path / f"{g}{res}.log")
-        ranking_io.write_text(root / "predictors" / f"{g}.json",
-                              ranking_io.dumps(rst.predictor_target(cfg, g, str(opt))))
+        files.write_text(root / "predictors" / f"{g}.json",
+                         ranking_io.dumps(rst.predictor_target(cfg, g, str(opt))))
     out = {"csv": tmp_path / "t.csv", "h5": tmp_path / "t.h5", "stats_csv": tmp_path / "s.csv",
            "json": tmp_path / "s.json", "predictors_png": tmp_path / "p.png",
            "midlines_png": tmp_path / "m.png"}

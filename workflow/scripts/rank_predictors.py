@@ -2,12 +2,12 @@
 
 import logging
 
-from comparison import ranking_io
 from comparison.ranking_io import dumps
 from comparison.ranking_study import predictor_target
+from undulate_shared import files
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, force=True,
                     format="%(asctime)s %(levelname)s %(message)s")
-ranking_io.write_text(snakemake.output.json,
-                      dumps(predictor_target(snakemake.config, snakemake.wildcards.gait,
-                                             snakemake.input.results)))
+files.write_text(snakemake.output.json,
+                 dumps(predictor_target(snakemake.config, snakemake.wildcards.gait,
+                                        snakemake.input.results)))
