@@ -100,6 +100,18 @@ def fill_side(a: np.ndarray, axis: int, kind: str, normal: bool, upper: bool, g:
             a[_sl(nd, axis, lo - s)] = sign * a[_sl(nd, axis, lo + s - 1)]
 
 
+def physical_sides(domain, level, patch):
+    """The sides of the domain that ``patch`` (on ``level``) touches: ``(axis, upper, kind)``
+    for every non-periodic axis, ``kind`` as :meth:`Domain.side` names it."""
+    box = patch.box
+    for axis in range(domain.dim):
+        if domain.periodic[axis]:
+            continue
+        for upper in (False, True):
+            if (box.hi[axis] == level.n[axis] - 1) if upper else (box.lo[axis] == 0):
+                yield axis, upper, domain.side(axis, upper)
+
+
 class VelocityBC:
     """The velocity rules of the domain's sides (table in the module docstring)."""
 
@@ -109,19 +121,12 @@ class VelocityBC:
     def fill(self, level, patch, d: int, a: np.ndarray, g: int) -> None:
         """Fill the physical ghosts of component ``d`` of ``patch`` (padded array ``a``)."""
         dom = self.domain
-        box = patch.box
-        for axis in range(dom.dim):
-            if dom.periodic[axis]:
-                continue
-            for upper in (False, True):
-                if (box.hi[axis] != level.n[axis] - 1) if upper else (box.lo[axis] != 0):
-                    continue
-                kind = dom.side(axis, upper)
-                inflow = 0.0
-                if kind == "inflow" and d == 0:
-                    start = tuple(lo - g for lo in box.lo)
-                    inflow = dom.inflow_values(level.n, start, a.shape)
-                fill_side(a, axis, kind, normal=(axis == d), upper=upper, g=g, inflow=inflow)
+        for axis, upper, kind in physical_sides(dom, level, patch):
+            inflow = 0.0
+            if kind == "inflow" and d == 0:
+                start = tuple(lo - g for lo in patch.box.lo)
+                inflow = dom.inflow_values(level.n, start, a.shape)
+            fill_side(a, axis, kind, normal=(axis == d), upper=upper, g=g, inflow=inflow)
 
 
 class HomogeneousVelocityBC:
@@ -141,21 +146,13 @@ class HomogeneousVelocityBC:
 
     def fill(self, level, patch, d: int, a: np.ndarray, g: int) -> None:
         """Fill the physical ghosts of component ``d`` of ``patch`` (padded array ``a``)."""
-        dom = self.domain
-        box = patch.box
-        for axis in range(dom.dim):
-            if dom.periodic[axis]:
-                continue
-            for upper in (False, True):
-                if (box.hi[axis] != level.n[axis] - 1) if upper else (box.lo[axis] != 0):
-                    continue
-                kind = dom.side(axis, upper)
-                if kind == "inflow":
-                    kind = "wall"
-                elif kind == "outflow" and axis == d:
-                    # the face (prescribed, never an unknown) and its ghosts: zero
-                    a[_sl(a.ndim, axis, a.shape[axis] - g - 1)] = 0.0
-                fill_side(a, axis, kind, normal=(axis == d), upper=upper, g=g)
+        for axis, upper, kind in physical_sides(self.domain, level, patch):
+            if kind == "inflow":
+                kind = "wall"
+            elif kind == "outflow" and axis == d:
+                # the face (prescribed, never an unknown) and its ghosts: zero
+                a[_sl(a.ndim, axis, a.shape[axis] - g - 1)] = 0.0
+            fill_side(a, axis, kind, normal=(axis == d), upper=upper, g=g)
 
 
 class ScalarBC:
@@ -180,11 +177,6 @@ class ScalarBC:
 
     def fill(self, level, patch, d, a: np.ndarray, g: int) -> None:
         """Fill the physical ghosts of ``patch``'s padded scalar ``a`` (``d`` is None)."""
-        box = patch.box
-        for axis in range(self.domain.dim):
-            if self.domain.periodic[axis]:
-                continue
-            if box.lo[axis] == 0:
-                fill_side(a, axis, self.lo[axis], normal=False, upper=False, g=g)
-            if box.hi[axis] == level.n[axis] - 1:
-                fill_side(a, axis, self.hi[axis], normal=False, upper=True, g=g)
+        for axis, upper, _ in physical_sides(self.domain, level, patch):
+            kind = self.hi[axis] if upper else self.lo[axis]
+            fill_side(a, axis, kind, normal=False, upper=upper, g=g)
