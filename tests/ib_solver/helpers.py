@@ -107,3 +107,35 @@ def plain_field(level, u) -> FaceField:
     f = FaceField(level, G)
     f.scatter(u)
     return f
+
+
+def check_whole_domain_refinement(dom, fine, velocity, steps: int = 4, dt: float = 0.004,
+                                  **uniform_kw) -> None:
+    """Test 1 of the adaptive grid on ``dom``: a level 1 covering it (four patches, ratio 2;
+    ``fine`` its Domain) under level 0 gives the uniform solver's velocity (to 1e-10 of the
+    largest speed) and pressure (1e-9 of its largest value) step after step, and a composite
+    divergence <= 1e-10 of the largest speed per fine cell.  ``velocity(d, x)`` the initial
+    field (projected first); ``uniform_kw`` passed to the uniform INSSolver."""
+    from ib_solver.fluid.composite_ns import CompositeINSSolver
+    from ib_solver.fluid.navier_stokes import INSSolver
+    from ib_solver.mesh import Box, Hierarchy, Level
+
+    dim = dom.dim
+    full = Box((0,) * dim, tuple(2 * m - 1 for m in dom.n))
+    h = Hierarchy(dom, [Level(dom), Level(dom, full.split((2, 2) + (1,) * (dim - 2)),
+                                          ratio=2, number=1)])
+    C = CompositeINSSolver(h, 1.0, 0.01, tol=1e-13)
+    C.set_velocity(velocity)
+    C.project()
+    U = INSSolver(Level(fine), 1.0, 0.01, **uniform_kw)
+    U.set_velocity([C.velocities[1][d].gather() for d in range(dim)])
+    scale = max(C.speeds())
+    for _ in range(steps):
+        C.advance(dt)
+        U.advance(dt)
+        du = max(float(np.abs(C.velocities[1][d].gather() - U.velocity[d].gather()).max())
+                 for d in range(dim))
+        dp = float(np.abs(C.pressures[1].gather() - U.pressure).max())
+        assert du <= 1e-10 * scale, du
+        assert dp <= 1e-9 * float(np.abs(U.pressure).max()), dp
+    assert C.max_divergence() <= 1e-10 * scale * fine.n[0]

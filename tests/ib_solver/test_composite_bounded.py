@@ -14,14 +14,13 @@ from ib_solver.fluid.composite_face import CompositeFaceHelmholtz
 from ib_solver.fluid.composite_matrix import face_operator
 from ib_solver.fluid.composite_ns import CompositeINSSolver, face_coordinates
 from ib_solver.fluid.composite_regrid import regrid_solver
-from ib_solver.fluid.navier_stokes import INSSolver
 from ib_solver.mesh import Box, Domain, Hierarchy, Level
 from ib_solver.run.cases import get_case
 from ib_solver.run.config import DEFAULTS, apply_overrides, merge, validate
 from ib_solver.run.simulation import Simulation
 from undulate_shared.validation import ParameterError
 
-from .helpers import amr_eel_config
+from .helpers import amr_eel_config, check_whole_domain_refinement
 
 K = 2.0 * np.pi
 
@@ -67,24 +66,7 @@ def test_whole_domain_refinement_reproduces_the_uniform_bounded_solver(dim, bc, 
     dom = _domain(dim, n, bc, inflow, profile)
     fine = Domain(tuple(2 * m for m in dom.n), dom.lower, dom.upper, bc, inflow=inflow,
                   inflow_profile=profile)
-    full = Box((0,) * dim, tuple(2 * m - 1 for m in dom.n))
-    h = Hierarchy(dom, [Level(dom), Level(dom, full.split((2, 2) + (1,) * (dim - 2)),
-                                          ratio=2, number=1)])
-    C = CompositeINSSolver(h, 1.0, 0.01, tol=1e-13)
-    C.set_velocity(_swirl)
-    C.project()
-    U = INSSolver(Level(fine), 1.0, 0.01, mg_tol=1e-13)
-    U.set_velocity([C.velocities[1][d].gather() for d in range(dim)])
-    scale = max(C.speeds())
-    for _ in range(4):
-        C.advance(0.004)
-        U.advance(0.004)
-        du = max(float(np.abs(C.velocities[1][d].gather() - U.velocity[d].gather()).max())
-                 for d in range(dim))
-        dp = float(np.abs(C.pressures[1].gather() - U.pressure).max())
-        assert du <= 1e-10 * scale, du
-        assert dp <= 1e-9 * float(np.abs(U.pressure).max()), dp
-    assert C.max_divergence() <= 1e-10 * scale * fine.n[0]
+    check_whole_domain_refinement(dom, fine, _swirl, mg_tol=1e-13)
 
 
 # ---------------------------------------------------------------------------- viscous solve

@@ -10,8 +10,9 @@ from ib_solver.fields.coarse_fine import FaceCoarseFine
 from ib_solver.fields.data import PatchArrays
 from ib_solver.fluid.composite_face import CompositeFaceHelmholtz
 from ib_solver.fluid.composite_ns import CompositeINSSolver, face_coordinates
-from ib_solver.fluid.navier_stokes import INSSolver
 from ib_solver.mesh import Box, Domain, Hierarchy, Level
+
+from .helpers import check_whole_domain_refinement
 
 K = 2.0 * np.pi
 
@@ -112,25 +113,7 @@ def test_whole_domain_refinement_reproduces_the_uniform_solver(dim):
     n = 16 if dim == 2 else 8
     dom = Domain((n,) * dim, (0.0,) * dim, (1.0,) * dim, ("periodic",) * dim)
     fine = Domain((2 * n,) * dim, (0.0,) * dim, (1.0,) * dim, ("periodic",) * dim)
-    full = Box((0,) * dim, (2 * n - 1,) * dim)
-    h = Hierarchy(dom, [Level(dom), Level(dom, full.split((2, 2) + (1,) * (dim - 2)),
-                                          ratio=2, number=1)])
-    C = CompositeINSSolver(h, 1.0, 0.01, tol=1e-13)
-    C.set_velocity(_swirl)
-    C.projection.project(C.velocities)
-    C.fill_velocity()
-    U = INSSolver(Level(fine), 1.0, 0.01)
-    U.set_velocity([C.velocities[1][d].gather() for d in range(dim)])
-    scale = max(C.speeds())
-    for _ in range(4):
-        C.advance(0.004)
-        U.advance(0.004)
-        du = max(float(np.abs(C.velocities[1][d].gather() - U.velocity[d].gather()).max())
-                 for d in range(dim))
-        dp = float(np.abs(C.pressures[1].gather() - U.pressure).max())
-        assert du <= 1e-10 * scale, du
-        assert dp <= 1e-9 * float(np.abs(U.pressure).max()), dp
-    assert C.max_divergence() <= 1e-10 * scale * 2 * n
+    check_whole_domain_refinement(dom, fine, _swirl)
 
 
 @pytest.mark.parametrize("dim, r", [(2, 2), (2, 4), (3, 2)])
